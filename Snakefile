@@ -1,0 +1,23 @@
+# rliac: RL-IAC (Craye, Filliat & Goudou, IROS 2016) as a reproducible workflow.
+# `snakemake --cores 2` runs the default experiment (config/config.yaml); choose another
+# with `--configfile config/ci.yaml`. Stages live in workflow/rules/, one file each.
+
+from pathlib import Path
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+# The default experiment; `--configfile FILE` is merged on top of it.
+configfile: Path(workflow.basedir) / "config" / "config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/data.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        MANIFEST,

@@ -1,0 +1,19 @@
+# Default experiment: the synthetic building at the paper's scale.
+# Every key is documented in config/README.md; defaults live in
+# workflow/schemas/config.schema.yaml.
+experiment: default
+seed: 0
+
+dataset:
+  source: synthetic
+
+synthetic:
+  seed: 0
+  rooms: 5               # the paper's building has 5 rooms
+  frames_per_room: 180   # RGB-D Scenes v1 sequences have 98-228 frames
+  corridor_sequences: 2
+  frames_per_corridor: 120
+  width: 640
+  height: 480
+  max_depth_m: 4.0
+  fps: 5.0

@@ -1,0 +1,213 @@
+"""The ``rliac`` command: one subcommand per workflow rule, so any step runs on its own.
+
+    rliac config check config/ci.yaml
+    rliac synthesize --config config/ci.yaml --sequence room1_1
+    rliac download --url URL --sha256 HEX --out resources/rgbd-scenes-v1
+    rliac dataset index results/ci/data/rgbd-scenes
+    rliac dataset check results/ci/data/rgbd-scenes
+    rliac prepare --config config/ci.yaml
+
+Errors caused by the input (a missing file, a corrupt image, a bad configuration key)
+print one line naming the file or key and exit with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from rliac import __version__
+from rliac.errors import RliacError
+
+log = logging.getLogger("rliac.cli")
+
+
+def _cmd_config_check(args: argparse.Namespace) -> int:
+    import yaml
+
+    from rliac.config import load_config
+
+    config = load_config(args.file)
+    print(f"{args.file}: valid")
+    if args.show:
+        print(yaml.safe_dump(config, sort_keys=False), end="")
+    return 0
+
+
+def _cmd_synthesize(args: argparse.Namespace) -> int:
+    import rliac.config
+    import rliac.layout as layout
+    from rliac.data.synthetic import SyntheticSpec, render_sequence, sequence_names
+
+    config = rliac.config.load_config(args.config)
+    if config["dataset"]["source"] != "synthetic":
+        raise RliacError(f"{args.config}: dataset.source is not 'synthetic'")
+    spec = SyntheticSpec.from_config(config["synthetic"])
+    root = Path(args.dataset_root or layout.synthetic_dataset_root(config))
+    gt_root = Path(args.groundtruth_root or layout.synthetic_groundtruth_root(config))
+    names = sequence_names(spec)
+    if args.sequence:
+        known = {seq: scene for scene, seq in names}
+        unknown = [s for s in args.sequence if s not in known]
+        if unknown:
+            raise RliacError(
+                f"unknown sequence(s) {', '.join(unknown)}; this building has "
+                f"{', '.join(known)}"
+            )
+        names = [(known[s], s) for s in args.sequence]
+    for scene, seq in names:
+        render_sequence(spec, scene, seq, root, gt_root, logger=log)
+        print(f"{root / scene / seq}")
+    return 0
+
+
+def _cmd_download(args: argparse.Namespace) -> int:
+    from rliac.data.download import Archive, fetch_dataset
+
+    sums = args.sha256 or []
+    if sums and len(sums) != len(args.url):
+        raise RliacError("give one --sha256 per --url (or none)")
+    archives = [
+        Archive(u, sums[i] if sums else None) for i, u in enumerate(args.url)
+    ]
+    root = fetch_dataset(
+        archives, Path(args.out), Path(args.cache_dir), timeout_s=args.timeout, logger=log
+    )
+    print(root)
+    return 0
+
+
+def _cmd_dataset_index(args: argparse.Namespace) -> int:
+    from rliac.formats.frames import index_dataset
+
+    index = index_dataset(args.root)
+    rows = [
+        {
+            "scene": s.scene,
+            "sequence": s.name,
+            "frames": len(s),
+            "labels": str(s.labels_path) if s.labels_path else None,
+        }
+        for s in index.values()
+    ]
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        print(f"{'sequence':<24} {'scene':<18} {'frames':>6}  labels")
+        for r in rows:
+            print(f"{r['sequence']:<24} {r['scene']:<18} {r['frames']:>6}  {r['labels'] or '-'}")
+    return 0
+
+
+def _cmd_dataset_check(args: argparse.Namespace) -> int:
+    from rliac.formats.frames import index_dataset, read_frame
+    from rliac.progress import Progress
+
+    index = index_dataset(args.root)
+    names = args.sequence or list(index)
+    for name in names:
+        if name not in index:
+            raise RliacError(f"sequence '{name}' is not in {args.root}")
+    total = sum(len(index[n]) for n in names)
+    with Progress(total, "check", logger=log) as progress:
+        for name in names:
+            seq = index[name]
+            boxes = seq.boxes()
+            for frame in seq.frames:
+                read_frame(frame)
+                progress.update()
+            n_boxes = sum(len(b) for b in boxes)
+            print(f"{name}: {len(seq)} frames, {n_boxes} boxes: ok")
+    return 0
+
+
+def _cmd_prepare(args: argparse.Namespace) -> int:
+    import rliac.config
+    import rliac.layout as layout
+    from rliac.data.download import locate_dataset_root
+    from rliac.data.prepare import build_manifest
+    from rliac.formats.manifest import write_manifest
+
+    config = rliac.config.load_config(args.config)
+    if config["dataset"]["source"] == "synthetic":
+        root = layout.synthetic_dataset_root(config)
+        gt_root: Path | None = layout.synthetic_groundtruth_root(config)
+    else:
+        root = locate_dataset_root(layout.real_dataset_search_root(config))
+        gt_root = None
+    manifest = build_manifest(
+        config["dataset"]["source"], root, gt_root,
+        rliac.config.intrinsics(config), rliac.config.sequences(config),
+        check_all_frames=args.all_frames,
+    )
+    out = Path(args.out or layout.manifest_path(config))
+    write_manifest(out, manifest)
+    print(out)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="rliac", description=__doc__.split("\n\n")[0])
+    p.add_argument("--version", action="version", version=f"rliac {__version__}")
+    p.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    cfg = sub.add_parser("config", help="check a configuration file")
+    cfg_sub = cfg.add_subparsers(dest="config_command", required=True, metavar="ACTION")
+    chk = cfg_sub.add_parser("check", help="validate against the schema, fill defaults")
+    chk.add_argument("file", type=Path)
+    chk.add_argument("--show", action="store_true", help="print the config with defaults")
+    chk.set_defaults(func=_cmd_config_check)
+
+    syn = sub.add_parser("synthesize", help="render the synthetic building (rule synthesize_sequence)")
+    syn.add_argument("--config", required=True, type=Path)
+    syn.add_argument("--sequence", action="append", help="only this sequence (repeatable)")
+    syn.add_argument("--dataset-root", type=Path, help="default: results/<experiment>/data/rgbd-scenes")
+    syn.add_argument("--groundtruth-root", type=Path, help="default: results/<experiment>/data/groundtruth")
+    syn.set_defaults(func=_cmd_synthesize)
+
+    dl = sub.add_parser("download", help="download and extract RGB-D Scenes v1 (rule download_rgbd_scenes)")
+    dl.add_argument("--url", action="append", required=True, help="archive URL (repeatable)")
+    dl.add_argument("--sha256", action="append", help="expected checksum, one per --url")
+    dl.add_argument("--out", required=True, type=Path, help="folder to extract into")
+    dl.add_argument("--cache-dir", default=Path("resources/downloads"), type=Path)
+    dl.add_argument("--timeout", default=120.0, type=float, help="seconds")
+    dl.set_defaults(func=_cmd_download)
+
+    ds = sub.add_parser("dataset", help="inspect a folder in the RGB-D Scenes v1 layout")
+    ds_sub = ds.add_subparsers(dest="dataset_command", required=True, metavar="ACTION")
+    idx = ds_sub.add_parser("index", help="list sequences and frame counts")
+    idx.add_argument("root", type=Path)
+    idx.add_argument("--json", action="store_true")
+    idx.set_defaults(func=_cmd_dataset_index)
+    dchk = ds_sub.add_parser("check", help="read every frame and label file")
+    dchk.add_argument("root", type=Path)
+    dchk.add_argument("--sequence", action="append")
+    dchk.set_defaults(func=_cmd_dataset_check)
+
+    prep = sub.add_parser("prepare", help="check the sequences, write the manifest (rule dataset_manifest)")
+    prep.add_argument("--config", required=True, type=Path)
+    prep.add_argument("--out", type=Path, help="default: results/<experiment>/data/dataset.json")
+    prep.add_argument("--all-frames", action="store_true", help="read every frame, not only the first")
+    prep.set_defaults(func=_cmd_prepare)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    from rliac.logs import configure
+
+    args = build_parser().parse_args(argv)
+    configure(None, logging.DEBUG if args.verbose else logging.INFO)
+    try:
+        return int(args.func(args) or 0)
+    except RliacError as exc:
+        print(f"rliac: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,56 @@
+"""Logging set-up shared by the ``rliac`` command and the workflow scripts.
+
+A workflow script runs its work through :func:`run_script`: log lines go to the rule's
+``log:`` file, and an error caused by bad input (a :class:`~rliac.errors.RliacError`) is
+written there as one clear message and ends the job with a non-zero exit, without a
+Python traceback.  Unexpected errors keep their traceback.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from rliac.errors import RliacError
+
+FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
+
+
+def configure(log_path: str | Path | None = None, level: int = logging.INFO) -> logging.Logger:
+    """Send the ``rliac`` loggers to ``log_path`` (appending) or to standard error."""
+    root = logging.getLogger("rliac")
+    root.setLevel(level)
+    for h in list(root.handlers):
+        root.removeHandler(h)
+        h.close()
+    if log_path is not None:
+        Path(log_path).parent.mkdir(parents=True, exist_ok=True)
+        handler: logging.Handler = logging.FileHandler(log_path, mode="w", encoding="utf-8")
+    else:
+        handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter(FORMAT, datefmt="%H:%M:%S"))
+    root.addHandler(handler)
+    root.propagate = False
+    return root
+
+
+def run_script(snakemake: Any, main: Callable[[Any, logging.Logger], None]) -> None:
+    """Run ``main(snakemake, logger)`` with logging to the rule's log file.
+
+    On a :class:`RliacError`, the message is logged (and echoed to standard error, so it
+    is shown in Snakemake's own output) and the process exits with status 1.
+    """
+    log_path = snakemake.log[0] if len(snakemake.log) else None
+    logger = configure(log_path)
+    try:
+        main(snakemake, logger)
+    except RliacError as exc:
+        logger.error("%s", exc)
+        print(f"rliac error: {exc}", file=sys.stderr)
+        raise SystemExit(1) from None
+    except Exception:
+        logger.exception("unexpected error")
+        raise

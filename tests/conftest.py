@@ -1,0 +1,41 @@
+"""Shared fixtures: the repository root and a way to run Snakemake on it."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def snakemake_cmd() -> list[str]:
+    exe = shutil.which("snakemake", path=str(Path(sys.executable).parent)) or shutil.which(
+        "snakemake"
+    )
+    assert exe, "snakemake is not installed in this environment"
+    return [exe]
+
+
+def run_snakemake(
+    workdir: Path, *args: str, timeout: float = 600, check: bool = False
+) -> subprocess.CompletedProcess:
+    """Run the repository's workflow with ``workdir`` as its working directory."""
+    cmd = snakemake_cmd() + ["-s", str(REPO / "Snakefile"), "-d", str(workdir), *args]
+    env = dict(os.environ)
+    env.setdefault("PYTHONHASHSEED", "0")
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+    if check and proc.returncode != 0:
+        raise AssertionError(
+            f"snakemake failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}"
+        )
+    return proc
+
+
+@pytest.fixture(scope="session")
+def repo() -> Path:
+    return REPO

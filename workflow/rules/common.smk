@@ -1,0 +1,65 @@
+# Configuration validation, path conventions and input functions shared by every stage.
+
+from pathlib import Path
+
+import jsonschema
+
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+import rliac.config
+import rliac.layout as layout
+
+try:
+    validate(config, "../schemas/config.schema.yaml", set_default=True)
+except WorkflowError as exc:
+    cause = exc.__cause__ or exc.__context__
+    if not isinstance(cause, jsonschema.ValidationError):
+        raise
+    raise WorkflowError(rliac.config.describe_validation_error(cause)) from None
+
+try:
+    rliac.config.check_consistency(config)
+except rliac.errors.ConfigError as exc:
+    raise WorkflowError(str(exc)) from None
+
+
+EXP = config["experiment"]
+RESULTS = f"results/{EXP}"
+LOGS = f"{RESULTS}/logs"
+BENCH = f"{RESULTS}/benchmarks"
+MANIFEST = str(layout.manifest_path(config))
+SOURCE = config["dataset"]["source"]
+SEQUENCES = rliac.config.sequences(config)  # [(scene, sequence, role)]
+SCENE_OF = {seq: scene for scene, seq, _ in SEQUENCES}
+SYN_ROOT = str(layout.synthetic_dataset_root(config))
+SYN_GT = str(layout.synthetic_groundtruth_root(config))
+
+
+wildcard_constraints:
+    scene=r"[A-Za-z0-9_]+",
+    sequence=r"[A-Za-z0-9_]+_[0-9]+",
+
+
+def synthetic_sequence_outputs(scene, sequence):
+    """Files and folders that make up one rendered synthetic sequence."""
+    return {
+        "frames": f"{SYN_ROOT}/{scene}/{sequence}",
+        "labels": f"{SYN_ROOT}/{scene}/{sequence}.mat",
+        "masks": f"{SYN_GT}/{scene}/{sequence}",
+        "poses": f"{SYN_GT}/{scene}/{sequence}_poses.txt",
+        "info": f"{SYN_GT}/{scene}/{sequence}_info.json",
+    }
+
+
+def dataset_inputs(wildcards=None):
+    """What the dataset manifest depends on: rendered sequences, or the real dataset."""
+    if SOURCE == "synthetic":
+        out = []
+        for scene, seq, _ in SEQUENCES:
+            o = synthetic_sequence_outputs(scene, seq)
+            out += [o["frames"], o["labels"], o["masks"], o["poses"], o["info"]]
+        return out
+    if config["dataset"]["root"]:
+        return []  # an extracted copy given by the user: nothing to make
+    return [config["dataset"]["download_dir"]]

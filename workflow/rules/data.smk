@@ -1,0 +1,72 @@
+# Data stage: the synthetic building (offline default) or UW RGB-D Scenes v1, and the
+# dataset manifest that later stages read.
+
+
+rule synthesize_sequence:
+    """Render one sequence of the synthetic building in the RGB-D Scenes v1 layout,
+    with its exact object masks, camera poses and scene description."""
+    output:
+        frames=directory(f"{SYN_ROOT}/{{scene}}/{{sequence}}"),
+        labels=f"{SYN_ROOT}/{{scene}}/{{sequence}}.mat",
+        masks=directory(f"{SYN_GT}/{{scene}}/{{sequence}}"),
+        poses=f"{SYN_GT}/{{scene}}/{{sequence}}_poses.txt",
+        info=f"{SYN_GT}/{{scene}}/{{sequence}}_info.json",
+    log:
+        f"{LOGS}/synthesize/{{scene}}/{{sequence}}.log",
+    benchmark:
+        f"{BENCH}/synthesize/{{scene}}/{{sequence}}.tsv"
+    conda:
+        "../envs/rliac.yaml"
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=30,
+    params:
+        synthetic=config["synthetic"],
+        # the roots, two folders above this sequence's outputs
+        dataset_root=lambda w, output: str(Path(output.frames).parents[1]),
+        groundtruth_root=lambda w, output: str(Path(output.masks).parents[1]),
+    script:
+        "../scripts/synthesize_sequence.py"
+
+
+rule download_rgbd_scenes:
+    """Download UW RGB-D Scenes v1, verify its checksums and extract it safely."""
+    output:
+        directory(config["dataset"]["download_dir"]),
+    log:
+        f"{LOGS}/download_rgbd_scenes.log",
+    benchmark:
+        f"{BENCH}/download_rgbd_scenes.tsv"
+    conda:
+        "../envs/rliac.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=120,
+    params:
+        archives=config["dataset"]["archives"],
+        cache_dir=config["dataset"]["cache_dir"],
+        timeout_s=config["dataset"]["timeout_s"],
+    script:
+        "../scripts/download_rgbd_scenes.py"
+
+
+rule dataset_manifest:
+    """Index the dataset, check every configured sequence and write the manifest."""
+    input:
+        dataset_inputs,
+    output:
+        MANIFEST,
+    log:
+        f"{LOGS}/dataset_manifest.log",
+    benchmark:
+        f"{BENCH}/dataset_manifest.tsv"
+    conda:
+        "../envs/rliac.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/dataset_manifest.py"
