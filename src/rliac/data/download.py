@@ -1,0 +1,703 @@
+"""Download, verify and unpack the UW RGB-D Scenes v1 dataset.
+
+The dataset is laid out as ``<root>/<scene>/<scene>_<k>/<scene>_<k>_<i>.png`` (with
+``_depth.png`` next to each colour frame) and ``<root>/<scene>/<scene>_<k>.mat`` for
+the labels.  Its archives (URLs and sha256 checksums come from the configuration,
+key ``dataset.archives``) are downloaded into a cache directory, verified, unpacked
+into one staging tree and moved into place atomically, so that a failure at any step
+never leaves a half-downloaded file or a half-extracted tree behind.
+
+Extraction is defensive: tar archives go through the ``'data'`` extraction filter
+(no absolute paths, no ``..``, no links pointing outside, no device files) and zip
+members are checked the same way before anything is written.
+
+Without network access, download the archives by other means and put them in the
+cache directory (they are picked up there), or extract them and set the
+configuration key ``dataset.root`` to the folder that holds the scene folders.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import http.client
+import logging
+import lzma
+import math
+import os
+import posixpath
+import re
+import socket
+import stat
+import tarfile
+import urllib.error
+import urllib.parse
+import urllib.request
+import zipfile
+import zlib
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from rliac.atomic import atomic_dir, atomic_path
+from rliac.errors import ConfigError, DataError, DownloadError, RliacError
+from rliac.progress import Progress
+
+__all__ = [
+    "ROOT_CONFIG_KEY",
+    "Archive",
+    "archive_file_name",
+    "download",
+    "fetch_dataset",
+    "locate_dataset_root",
+    "safe_extract",
+    "sha256sum",
+]
+
+#: Configuration key that points at an already extracted copy of the dataset.
+ROOT_CONFIG_KEY = "dataset.root"
+
+_LOG = logging.getLogger(__name__)
+_CHUNK = 1 << 20
+_MB = 1_000_000
+_USER_AGENT = "rliac/0.1 (dataset download; Python urllib)"
+_SHA256_RE = re.compile(r"[0-9a-f]{64}")
+_DRIVE_RE = re.compile(r"[A-Za-z]:")
+#: How many folder levels below the extracted folder are searched for the dataset root.
+_MAX_ROOT_DEPTH = 3
+#: Folders that archivers add and that never hold the dataset.
+_IGNORED_DIRS = frozenset({"__MACOSX"})
+
+
+@dataclass(frozen=True)
+class Archive:
+    """One archive of the dataset: where to download it and its expected checksum.
+
+    ``sha256`` is a 64-digit hexadecimal string (case and surrounding blanks are
+    ignored, an optional ``sha256:`` prefix is accepted) or ``None``: the archive is
+    then not verified and a warning logs its computed checksum, to be put in the
+    configuration.  An invalid value raises :class:`~rliac.errors.ConfigError`.
+    """
+
+    url: str
+    sha256: str | None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.url, str) or not self.url.strip():
+            raise ConfigError(f"dataset archive URL must be a non-empty string, got {self.url!r}")
+        object.__setattr__(self, "url", self.url.strip())
+        object.__setattr__(self, "sha256", _normalize_sha256(self.sha256, self.url))
+
+    @property
+    def file_name(self) -> str:
+        """Name of the archive in the download cache (the last component of the URL path)."""
+        return archive_file_name(self.url)
+
+
+def _normalize_sha256(value: str | None, url: str) -> str | None:
+    """Return ``value`` as 64 lower-case hex digits, or ``None`` when not given."""
+    if value is None:
+        return None
+    if not isinstance(value, str):
+        raise ConfigError(f"sha256 of {url} must be a string or null, got {value!r}")
+    digest = value.strip().lower()
+    digest = digest.removeprefix("sha256:").strip()
+    if not digest:
+        return None
+    if not _SHA256_RE.fullmatch(digest):
+        raise ConfigError(
+            f"sha256 of {url} must be 64 hexadecimal digits (or null to skip the check), "
+            f"got {value!r}"
+        )
+    return digest
+
+
+def archive_file_name(url: str) -> str:
+    """File name under which the archive at ``url`` is cached: the last URL path component.
+
+    Raises :class:`~rliac.errors.ConfigError` when the URL path does not end with a
+    usable file name.
+    """
+    path = urllib.parse.urlsplit(url).path
+    name = urllib.parse.unquote(posixpath.basename(path))
+    if not name or name in {".", ".."} or any(c in name for c in "/\\\x00"):
+        raise ConfigError(
+            f"cannot derive an archive file name from the URL {url!r}: its path must end "
+            "with the archive's file name (e.g. .../rgbd-scenes.tar)"
+        )
+    return name
+
+
+def sha256sum(path: str | os.PathLike[str]) -> str:
+    """Return the sha256 of the file at ``path`` as 64 lower-case hex digits."""
+    with open(path, "rb") as f:
+        return hashlib.file_digest(f, "sha256").hexdigest()
+
+
+def _fmt_size(n_bytes: int) -> str:
+    """Human-readable size in MB."""
+    return f"{n_bytes / _MB:.1f} MB"
+
+
+# --------------------------------------------------------------------------- download
+
+
+class _TransferError(DownloadError):
+    """The server could not be reached or did not deliver the whole file."""
+
+
+def _offline_hint(pairs: Sequence[tuple[str, Path]]) -> str:
+    """Explain how to provide the archives without network access."""
+    if len(pairs) == 1:
+        url, dest = pairs[0]
+        return (
+            f"To work offline, download {url} yourself and put it at {dest}, or extract it "
+            f"and set the configuration key `{ROOT_CONFIG_KEY}` to the extracted folder "
+            "(the one that holds the scene folders)."
+        )
+    lines = [
+        "To work offline, download the archives yourself and put each one where it will "
+        "be picked up:"
+    ]
+    for url, dest in pairs:
+        lines.append(f"  {url}\n    -> {dest}")
+    lines.append(
+        f"or extract them and set the configuration key `{ROOT_CONFIG_KEY}` to the extracted "
+        "folder (the one that holds the scene folders)."
+    )
+    return "\n".join(lines)
+
+
+def _describe(exc: BaseException, timeout_s: float) -> str:
+    """Say in words why a network operation failed."""
+    reason: object = exc.reason if isinstance(exc, urllib.error.URLError) else exc
+    if isinstance(reason, TimeoutError):
+        return f"timed out (no answer within {timeout_s:g} s)"
+    if isinstance(reason, ConnectionRefusedError):
+        return "connection refused (the server is down or the port is wrong)"
+    if isinstance(reason, socket.gaierror):
+        return f"the host name could not be resolved ({reason}); is the network up?"
+    if isinstance(reason, str):
+        return reason
+    if isinstance(reason, BaseException):
+        text = str(reason)
+        return f"{type(reason).__name__}: {text}" if text else type(reason).__name__
+    return str(reason)
+
+
+def _open_url(url: str, timeout_s: float) -> http.client.HTTPResponse:
+    """Open ``url`` for reading; raise :class:`_TransferError` saying what failed."""
+    request = urllib.request.Request(url, headers={"User-Agent": _USER_AGENT})
+    try:
+        return urllib.request.urlopen(request, timeout=timeout_s)  # noqa: S310 (URL from config)
+    except urllib.error.HTTPError as exc:
+        exc.close()
+        raise _TransferError(
+            f"Could not download {url}: the server answered HTTP {exc.code} {exc.reason}."
+        ) from None
+    except ValueError as exc:
+        raise DownloadError(f"Could not download {url}: invalid URL ({exc}).") from None
+    except (OSError, http.client.HTTPException) as exc:
+        raise _TransferError(f"Could not download {url}: {_describe(exc, timeout_s)}.") from exc
+
+
+def _content_length(response: http.client.HTTPResponse) -> int | None:
+    """The announced size of the response body, if any."""
+    value = response.headers.get("Content-Length")
+    try:
+        length = int(value) if value is not None else None
+    except ValueError:
+        return None
+    return length if length is not None and length >= 0 else None
+
+
+def _stream(
+    url: str, out_path: Path, name: str, timeout_s: float, log: logging.Logger
+) -> tuple[str, int]:
+    """Stream ``url`` into ``out_path``; return the sha256 and size of what was received.
+
+    ``name`` (the final file name) labels the progress lines.
+    """
+    digest = hashlib.sha256()
+    size = 0
+    with _open_url(url, timeout_s) as response:
+        length = _content_length(response)
+        log.info(
+            "downloading %s (%s) to %s",
+            url, _fmt_size(length) if length is not None else "size unknown", out_path.parent,
+        )
+        progress = (
+            Progress(
+                total=max(1, math.ceil(length / _MB)),
+                desc=f"download {name}",
+                logger=log,
+                unit="MB",
+            )
+            if length
+            else None
+        )
+        with progress or contextlib.nullcontext(), open(out_path, "wb") as out:
+            while True:
+                try:
+                    chunk = response.read(_CHUNK)
+                except (OSError, http.client.HTTPException) as exc:
+                    raise _TransferError(
+                        f"Could not download {url}: the transfer failed after {size} bytes: "
+                        f"{_describe(exc, timeout_s)}."
+                    ) from exc
+                if not chunk:
+                    break
+                out.write(chunk)
+                digest.update(chunk)
+                size += len(chunk)
+                if progress is not None:
+                    step = min(size // _MB, progress.total) - progress.done
+                    if step > 0:
+                        progress.update(step)
+            if length is not None and size != length:
+                raise _TransferError(
+                    f"Could not download {url}: the transfer ended after {size} of "
+                    f"{length} bytes."
+                )
+            if progress is not None and progress.done < progress.total:
+                progress.update(progress.total - progress.done)
+    return digest.hexdigest(), size
+
+
+def _download(
+    url: str, dest: Path, expected: str | None, timeout_s: float, log: logging.Logger
+) -> Path:
+    """:func:`download` without the offline hint on transfer errors."""
+    if dest.is_file():
+        actual = sha256sum(dest)
+        if expected is None:
+            log.warning(
+                "using %s as it is: no sha256 is configured for %s, so it is not verified. "
+                "Its sha256 is %s; put it in the configuration to verify it.",
+                dest, url, actual,
+            )
+            return dest
+        if actual == expected:
+            log.info("%s is already downloaded (sha256 verified); not downloading it again", dest)
+            return dest
+        log.warning(
+            "%s exists but its sha256 is %s, not the expected %s; downloading it again",
+            dest, actual, expected,
+        )
+    with atomic_path(dest) as tmp:
+        actual, size = _stream(url, tmp, dest.name, timeout_s, log)
+        if expected is not None and actual != expected:
+            raise DownloadError(
+                f"Checksum mismatch for {url}: expected sha256 {expected}, got {actual} "
+                f"({size} bytes received); the download was discarded. If the archive was "
+                "changed on purpose, put its new sha256 in the configuration."
+            )
+    if expected is None:
+        log.warning(
+            "downloaded %s to %s without verification: no sha256 is configured for it. "
+            "Its sha256 is %s; put it in the configuration to verify later downloads.",
+            url, dest, actual,
+        )
+    else:
+        log.info("downloaded %s (%s, sha256 verified)", dest, _fmt_size(size))
+    return dest
+
+
+def download(
+    url: str,
+    dest: Path,
+    sha256: str | None,
+    *,
+    timeout_s: float = 60,
+    logger: logging.Logger | None = None,
+) -> Path:
+    """Download ``url`` to ``dest``, verify its sha256 and return ``dest``.
+
+    The file is streamed to a temporary name in ``dest``'s directory and renamed only
+    once complete and verified.  If ``dest`` already exists with the expected
+    checksum (or ``sha256`` is ``None``), nothing is downloaded.  With ``sha256`` set
+    to ``None`` the file is not verified and a warning logs its computed checksum.
+
+    Raises :class:`~rliac.errors.DownloadError` on a checksum mismatch (naming the URL
+    and both checksums; the temporary file is removed) and when the server cannot be
+    reached or fails (naming the URL, the reason and how to provide the file
+    offline).
+    """
+    log = logger or _LOG
+    dest = Path(dest)
+    expected = _normalize_sha256(sha256, url)
+    try:
+        return _download(url, dest, expected, timeout_s, log)
+    except _TransferError as exc:
+        raise DownloadError(f"{exc}\n{_offline_hint([(url, dest)])}") from exc
+
+
+# --------------------------------------------------------------------------- extraction
+
+
+class _UnsafeMemberError(tarfile.FilterError):
+    """A tar member refused before the standard ``'data'`` filter is even applied."""
+
+    def __init__(self, tarinfo: tarfile.TarInfo, reason: str) -> None:
+        self.tarinfo = tarinfo
+        super().__init__(f"{tarinfo.name!r} {reason}")
+
+
+def _unsafe_member_name(name: str) -> str | None:
+    """Why an archive member name is unsafe to extract, or ``None`` if it is fine."""
+    if not name:
+        return "has an empty name"
+    if "\x00" in name:
+        return "has a NUL byte in its name"
+    norm = name.replace("\\", "/")
+    if norm.startswith("/"):
+        return "has an absolute path"
+    if _DRIVE_RE.match(norm):
+        return "has a drive letter"
+    if ".." in norm.split("/"):
+        return "has a '..' component in its path"
+    return None
+
+
+def _tar_filter(member: tarfile.TarInfo, dest: str) -> tarfile.TarInfo | None:
+    """Refuse absolute and ``..`` names outright, then apply the ``'data'`` filter.
+
+    (The ``'data'`` filter alone would silently strip a leading ``/``.)
+    """
+    problem = _unsafe_member_name(member.name)
+    if problem is not None:
+        raise _UnsafeMemberError(member, problem)
+    return tarfile.data_filter(member, dest)
+
+
+def _is_zip(archive: Path) -> bool:
+    """Whether ``archive`` starts like a zip file."""
+    with open(archive, "rb") as f:
+        return f.read(2) == b"PK"
+
+
+def _corrupt(archive: Path, exc: BaseException) -> DownloadError:
+    """The error for an archive that cannot be read."""
+    text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    return DownloadError(
+        f"Could not extract {archive}: {text}. The archive is corrupt, truncated or not a "
+        "tar or zip archive; delete it and download it again."
+    )
+
+
+def _extract_tar(archive: Path, target: Path, log: logging.Logger) -> None:
+    """Extract the tar ``archive`` (any compression) into the existing folder ``target``."""
+    if not hasattr(tarfile, "data_filter"):  # pragma: no cover (Python < 3.11.4)
+        raise RliacError("Extracting tar archives safely needs Python 3.11.4 or newer.")
+    with open(archive, "rb") as raw:
+        try:
+            tf = tarfile.open(fileobj=raw, mode="r:*")
+        except (tarfile.TarError, EOFError, OSError, zlib.error, lzma.LZMAError) as exc:
+            raise DownloadError(
+                f"Could not extract {archive}: it is not a readable tar or zip archive "
+                "(corrupt, truncated or of an unsupported kind); delete it and download it "
+                "again."
+            ) from exc
+        size = os.fstat(raw.fileno()).st_size
+        with (
+            tf,
+            Progress(
+                total=max(1, math.ceil(size / _MB)),
+                desc=f"extract {archive.name}",
+                logger=log,
+                unit="MB",
+            ) as progress,
+        ):
+
+            def members() -> Iterator[tarfile.TarInfo]:
+                for member in tf:
+                    step = min(raw.tell() // _MB, progress.total) - progress.done
+                    if step > 0:
+                        progress.update(step)
+                    yield member
+
+            try:
+                tf.extractall(target, members=members(), filter=_tar_filter)
+            except tarfile.FilterError as exc:
+                member = getattr(exc, "tarinfo", None)
+                name = member.name if member is not None else "?"
+                detail = str(exc)
+                if not detail.startswith(repr(name)):
+                    detail = f"{name!r}: {detail}"
+                raise DownloadError(
+                    f"Refusing to extract {archive}: unsafe member {detail}. "
+                    "Nothing was extracted."
+                ) from exc
+            except (tarfile.TarError, EOFError, OSError, zlib.error, lzma.LZMAError) as exc:
+                raise _corrupt(archive, exc) from exc
+            if progress.done < progress.total:
+                progress.update(progress.total - progress.done)
+
+
+def _unsafe_link_target(name: str, link: str) -> str | None:
+    """Why a symbolic link member ``name`` -> ``link`` is unsafe, or ``None``."""
+    norm = link.replace("\\", "/")
+    if not norm:
+        return "is a symbolic link with an empty target"
+    if norm.startswith("/") or _DRIVE_RE.match(norm):
+        return f"is a symbolic link to the absolute path {link!r}"
+    resolved = posixpath.normpath(posixpath.join(posixpath.dirname(name.rstrip("/")), norm))
+    if resolved == ".." or resolved.startswith("../"):
+        return f"is a symbolic link to {link!r}, outside the extraction folder"
+    return None
+
+
+def _within(path: str, root: str) -> bool:
+    """Whether the resolved ``path`` is ``root`` or inside it."""
+    return os.path.commonpath([path, root]) == root
+
+
+def _extract_zip(archive: Path, target: Path, log: logging.Logger) -> None:
+    """Extract the zip ``archive`` into the existing folder ``target``.
+
+    Every member is checked before anything is written.  Symbolic links (which
+    :mod:`zipfile` would write as plain files) are created after the regular members
+    and only if they stay inside ``target``.
+    """
+
+    def refuse(name: str, problem: str) -> DownloadError:
+        return DownloadError(
+            f"Refusing to extract {archive}: unsafe member {name!r}: it {problem}. "
+            "Nothing was extracted."
+        )
+
+    try:
+        with zipfile.ZipFile(archive) as zf:
+            files: list[zipfile.ZipInfo] = []
+            links: list[tuple[str, str]] = []
+            for info in zf.infolist():
+                problem = _unsafe_member_name(info.filename)
+                if problem is not None:
+                    raise refuse(info.filename, problem)
+                mode = info.external_attr >> 16
+                kind = stat.S_IFMT(mode)
+                if kind == stat.S_IFLNK:
+                    try:
+                        link = zf.read(info).decode("utf-8")
+                    except UnicodeDecodeError:
+                        raise refuse(
+                            info.filename, "is a symbolic link to a non-UTF-8 path"
+                        ) from None
+                    problem = _unsafe_link_target(info.filename, link)
+                    if problem is not None:
+                        raise refuse(info.filename, problem)
+                    links.append((info.filename.rstrip("/"), link))
+                elif kind not in (0, stat.S_IFREG, stat.S_IFDIR):
+                    raise refuse(info.filename, "is a special file (device, FIFO or socket)")
+                else:
+                    files.append(info)
+            with Progress(
+                total=len(files), desc=f"extract {archive.name}", logger=log, unit="file"
+            ) as progress:
+                for info in files:
+                    zf.extract(info, target)
+                    progress.update()
+            root = os.path.realpath(target)
+            for name, link in links:
+                path = target / name
+                path.parent.mkdir(parents=True, exist_ok=True)
+                os.symlink(link, path)
+            for name, link in links:
+                if not _within(os.path.realpath(target / name), root):
+                    raise refuse(name, f"is a symbolic link to {link!r}, which leads outside")
+    except DownloadError:
+        raise
+    except (
+        zipfile.BadZipFile,
+        zipfile.LargeZipFile,
+        EOFError,
+        OSError,
+        zlib.error,
+        lzma.LZMAError,
+        NotImplementedError,
+        RuntimeError,
+    ) as exc:
+        raise _corrupt(archive, exc) from exc
+
+
+def _extract_into(archive: Path, target: Path, log: logging.Logger) -> None:
+    """Extract ``archive`` (tar of any compression, or zip) into the existing ``target``."""
+    if not archive.is_file():
+        raise DownloadError(f"Archive {archive} does not exist or is not a file.")
+    log.info("extracting %s (%s)", archive, _fmt_size(archive.stat().st_size))
+    if _is_zip(archive):
+        _extract_zip(archive, target, log)
+    else:
+        _extract_tar(archive, target, log)
+
+
+def safe_extract(
+    archive: Path, dest_dir: Path, *, logger: logging.Logger | None = None
+) -> Path:
+    """Extract ``archive`` (tar with any compression, or zip) to ``dest_dir``; return it.
+
+    The content is extracted into a temporary folder next to ``dest_dir`` and renamed
+    into place at the end (replacing an existing ``dest_dir``), so a hostile, corrupt
+    or truncated archive leaves nothing behind.  Members with absolute paths, ``..``
+    components or drive letters, links pointing outside and device files are refused
+    with a :class:`~rliac.errors.DownloadError` naming the archive and the member.
+    """
+    log = logger or _LOG
+    archive, dest_dir = Path(archive), Path(dest_dir)
+    with atomic_dir(dest_dir) as staging:
+        _extract_into(archive, staging, log)
+    log.info("extracted %s into %s", archive, dest_dir)
+    return dest_dir
+
+
+# --------------------------------------------------------------------------- dataset root
+
+
+def _subdirs(folder: Path) -> list[Path]:
+    """Visible sub-folders of ``folder``, sorted by name."""
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return []
+    return sorted(
+        Path(e.path)
+        for e in entries
+        if e.is_dir() and not e.name.startswith(".") and e.name not in _IGNORED_DIRS
+    )
+
+
+def _scene_folders(folder: Path) -> list[Path]:
+    """Sub-folders ``<scene>`` of ``folder`` that hold at least one ``<scene>_<k>/``."""
+    scenes = []
+    for scene in _subdirs(folder):
+        pattern = re.compile(re.escape(scene.name) + r"_\d+")
+        if any(pattern.fullmatch(seq.name) for seq in _subdirs(scene)):
+            scenes.append(scene)
+    return scenes
+
+
+def locate_dataset_root(extracted: Path) -> Path:
+    """Return the folder under ``extracted`` that holds the scene folders.
+
+    That is ``extracted`` itself or the folder nested in it (e.g.
+    ``extracted/rgbd-scenes``, searched up to a few levels deep) that contains
+    ``<scene>/<scene>_<k>/`` sub-folders.  Raises :class:`~rliac.errors.DataError`
+    when there is none or when several folders qualify.
+    """
+    extracted = Path(extracted)
+    if not extracted.is_dir():
+        raise DataError(f"Dataset folder {extracted} does not exist or is not a folder.")
+    level = [extracted]
+    for _ in range(_MAX_ROOT_DEPTH + 1):
+        found = [folder for folder in level if _scene_folders(folder)]
+        if len(found) == 1:
+            return found[0]
+        if len(found) > 1:
+            listing = ", ".join(str(f) for f in found)
+            raise DataError(
+                f"Several folders in {extracted} look like the UW RGB-D Scenes dataset "
+                f"({listing}); set the configuration key `{ROOT_CONFIG_KEY}` to the right one."
+            )
+        level = [sub for folder in level for sub in _subdirs(folder)]
+        if not level:
+            break
+    raise DataError(
+        f"No UW RGB-D Scenes dataset found in {extracted}: expected scene folders laid out "
+        "as <scene>/<scene>_<k>/ (e.g. desk/desk_1/) in it or in a folder inside it (e.g. "
+        f"rgbd-scenes/). Set the configuration key `{ROOT_CONFIG_KEY}` to the folder that "
+        "holds the scene folders."
+    )
+
+
+# --------------------------------------------------------------------------- whole dataset
+
+
+def _fetch_failure_message(
+    targets: Sequence[tuple[Archive, Path]], failures: Sequence[tuple[Archive, DownloadError]]
+) -> str:
+    """The error message when some archives could not be downloaded."""
+    failed = {archive.url for archive, _ in failures}
+    lines = [
+        f"Could not download the dataset ({len(failures)} of {len(targets)} "
+        f"archive{'s' if len(targets) > 1 else ''} failed):"
+    ]
+    lines += [f"  - {str(exc).strip()}" for _, exc in failures]
+    pairs = [(a.url, path) for a, path in targets]
+    hint = _offline_hint(pairs)
+    if len(targets) > 1:
+        for a, path in targets:
+            if a.url not in failed:
+                hint = hint.replace(f"    -> {path}", f"    -> {path} (already there)", 1)
+    lines.append(hint)
+    return "\n".join(lines)
+
+
+def fetch_dataset(
+    archives: Sequence[Archive],
+    dest_dir: Path,
+    cache_dir: Path,
+    *,
+    timeout_s: float = 60,
+    logger: logging.Logger | None = None,
+) -> Path:
+    """Download, verify and extract the dataset; return the folder holding the scenes.
+
+    Each archive is downloaded into ``cache_dir`` under the file name of its URL
+    (an archive already there with the right checksum is reused, so a manually
+    downloaded archive is picked up).  All archives are then extracted into one
+    staging tree next to ``dest_dir``, which is moved to ``dest_dir`` (replacing it)
+    only once complete.  Returns :func:`locate_dataset_root` of ``dest_dir``.
+
+    Raises :class:`~rliac.errors.DownloadError` when downloads fail (listing every
+    URL with the cache path where a manual download is picked up) or an archive is
+    unsafe or corrupt, :class:`~rliac.errors.DataError` when the archives do not hold
+    the dataset layout, and :class:`~rliac.errors.ConfigError` for an empty archive
+    list or URLs that do not end with distinct file names.
+    """
+    log = logger or _LOG
+    dest_dir, cache_dir = Path(dest_dir), Path(cache_dir)
+    archives = list(archives)
+    if not archives:
+        raise ConfigError(
+            "no dataset archives are configured (dataset.archives); list them, or set "
+            f"`{ROOT_CONFIG_KEY}` to an extracted copy of the dataset"
+        )
+    targets: list[tuple[Archive, Path]] = []
+    by_name: dict[str, str] = {}
+    for archive in archives:
+        if not isinstance(archive, Archive):
+            raise TypeError(f"expected an Archive, got {archive!r}")
+        name = archive.file_name
+        if name in by_name:
+            raise ConfigError(
+                f"the dataset archives {by_name[name]} and {archive.url} would both be "
+                f"cached as {cache_dir / name}; their URLs must end with distinct file names"
+            )
+        by_name[name] = archive.url
+        targets.append((archive, cache_dir / name))
+
+    failures: list[tuple[Archive, DownloadError]] = []
+    for archive, path in targets:
+        try:
+            _download(archive.url, path, archive.sha256, timeout_s, log)
+        except DownloadError as exc:
+            failures.append((archive, exc))
+    if failures:
+        raise DownloadError(_fetch_failure_message(targets, failures))
+
+    with atomic_dir(dest_dir) as staging:
+        for _, path in targets:
+            _extract_into(path, staging, log)
+        try:
+            root = locate_dataset_root(staging)
+        except DataError as exc:
+            names = ", ".join(str(path) for _, path in targets)
+            raise DataError(
+                f"The dataset archives ({names}) do not contain the UW RGB-D Scenes layout "
+                "<scene>/<scene>_<k>/ (e.g. desk/desk_1/); nothing was extracted to "
+                f"{dest_dir}."
+            ) from exc
+        relative = root.relative_to(staging)
+    root = dest_dir / relative
+    log.info("dataset ready in %s", root)
+    return root

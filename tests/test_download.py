@@ -1,0 +1,558 @@
+"""Tests of :mod:`rliac.data.download` against a loopback HTTP server (127.0.0.1 only)."""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import http.server
+import io
+import logging
+import os
+import socket
+import stat
+import tarfile
+import threading
+import zipfile
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from rliac.data.download import (
+    Archive,
+    archive_file_name,
+    download,
+    fetch_dataset,
+    locate_dataset_root,
+    safe_extract,
+    sha256sum,
+)
+from rliac.errors import ConfigError, DataError, DownloadError
+
+pytestmark = pytest.mark.network
+
+LOGGER = "rliac.data.download"
+
+
+# --------------------------------------------------------------------------- server
+
+
+class _Server(http.server.ThreadingHTTPServer):
+    # Track the request threads so that server_close() joins them.
+    daemon_threads = False
+
+
+@dataclass
+class Server:
+    """A loopback HTTP server serving ``root``; ``requests`` lists the paths asked for."""
+
+    base_url: str
+    root: Path
+    requests: list[str]
+
+    def url(self, name: str) -> str:
+        return f"{self.base_url}/{name}"
+
+    def publish(self, name: str, data: bytes) -> str:
+        (self.root / name).write_bytes(data)
+        return self.url(name)
+
+
+@pytest.fixture
+def server(tmp_path: Path) -> Iterator[Server]:
+    """Serve ``tmp_path/www`` on 127.0.0.1; ``/stall`` never answers, ``/short`` is cut."""
+    root = tmp_path / "www"
+    root.mkdir()
+    requests: list[str] = []
+    release = threading.Event()
+
+    class Handler(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, format: str, *args: object) -> None:  # noqa: A002
+            pass
+
+        def do_GET(self) -> None:  # noqa: N802
+            requests.append(self.path)
+            if self.path == "/stall":
+                release.wait(5)
+                return
+            if self.path == "/short":
+                self.send_response(200)
+                self.send_header("Content-Length", "1000")
+                self.end_headers()
+                self.wfile.write(b"x" * 10)
+                return
+            super().do_GET()
+
+    httpd = _Server(("127.0.0.1", 0), functools.partial(Handler, directory=str(root)))
+    thread = threading.Thread(
+        target=httpd.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True
+    )
+    thread.start()
+    try:
+        yield Server(f"http://127.0.0.1:{httpd.server_address[1]}", root, requests)
+    finally:
+        release.set()
+        httpd.shutdown()
+        httpd.server_close()
+        thread.join(5)
+        assert not thread.is_alive()
+
+
+@pytest.fixture
+def closed_port() -> int:
+    """A loopback port that was bound and closed again: connecting to it is refused."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+# --------------------------------------------------------------------------- archives
+
+
+def _png(array: np.ndarray) -> bytes:
+    return iio.imwrite("<bytes>", array, extension=".png")
+
+
+def dataset_files(scene: str = "desk", prefix: str = "rgbd-scenes/", size=(24, 32)) -> dict:
+    """Files of a tiny dataset in the UW RGB-D Scenes layout: name -> bytes."""
+    rng = np.random.default_rng(abs(hash(scene)) % 1000)
+    files: dict[str, bytes] = {}
+    for i in (1, 2):
+        rgb = rng.integers(0, 256, (*size, 3), dtype=np.uint8)
+        depth = rng.integers(0, 10_000, size, dtype=np.uint16)
+        files[f"{prefix}{scene}/{scene}_1/{scene}_1_{i}.png"] = _png(rgb)
+        files[f"{prefix}{scene}/{scene}_1/{scene}_1_{i}_depth.png"] = _png(depth)
+    files[f"{prefix}{scene}/{scene}_1.mat"] = b"MATLAB 5.0 MAT-file, labels placeholder"
+    return files
+
+
+def make_tar(files: dict[str, bytes], mode: str = "w:gz", extra=()) -> bytes:
+    """A tar archive of ``files`` plus the raw ``(TarInfo, data)`` members in ``extra``."""
+    buf = io.BytesIO()
+    with tarfile.open(fileobj=buf, mode=mode) as tf:
+        for name, data in files.items():
+            info = tarfile.TarInfo(name)
+            info.size = len(data)
+            tf.addfile(info, io.BytesIO(data))
+        for info, data in extra:
+            tf.addfile(info, io.BytesIO(data) if data is not None else None)
+    return buf.getvalue()
+
+
+def make_zip(files: dict[str, bytes], extra=()) -> bytes:
+    """A zip archive of ``files`` plus the raw ``(ZipInfo, data)`` members in ``extra``."""
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+        for name, data in files.items():
+            zf.writestr(name, data)
+        for info, data in extra:
+            zf.writestr(info, data)
+    return buf.getvalue()
+
+
+def sha(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def assert_same_files(root: Path, files: dict[str, bytes]) -> None:
+    for name, data in files.items():
+        assert (root / name).read_bytes() == data, name
+
+
+def listing(folder: Path) -> list[str]:
+    return sorted(os.listdir(folder)) if folder.exists() else []
+
+
+# --------------------------------------------------------------------------- success
+
+
+def test_fetch_tar_gz_downloads_verifies_extracts_and_reuses_cache(
+    server: Server, tmp_path: Path
+) -> None:
+    files = dataset_files()
+    data = make_tar(files)
+    url = server.publish("rgbd-scenes.tar.gz", data)
+    dest, cache = tmp_path / "data" / "rgbd-scenes-v1", tmp_path / "cache"
+
+    root = fetch_dataset([Archive(url, sha(data))], dest, cache)
+
+    assert root == dest / "rgbd-scenes"
+    assert (root / "desk" / "desk_1").is_dir()
+    assert_same_files(dest, files)
+    assert (cache / "rgbd-scenes.tar.gz").read_bytes() == data
+    assert listing(cache) == ["rgbd-scenes.tar.gz"]
+    assert listing(dest.parent) == ["rgbd-scenes-v1"]
+    assert server.requests == ["/rgbd-scenes.tar.gz"]
+
+    again = fetch_dataset([Archive(url, sha(data).upper())], dest, cache)
+    assert again == root
+    assert server.requests == ["/rgbd-scenes.tar.gz"]
+    assert_same_files(dest, files)
+    assert listing(dest.parent) == ["rgbd-scenes-v1"]
+
+
+def test_fetch_zip(server: Server, tmp_path: Path) -> None:
+    files = dataset_files()
+    data = make_zip(files)
+    url = server.publish("rgbd-scenes.zip", data)
+    root = fetch_dataset([Archive(url, sha(data))], tmp_path / "ds", tmp_path / "cache")
+    assert root == tmp_path / "ds" / "rgbd-scenes"
+    assert_same_files(tmp_path / "ds", files)
+
+
+def test_fetch_merges_several_archives_without_top_folder(server: Server, tmp_path: Path) -> None:
+    desk, table = dataset_files("desk", prefix=""), dataset_files("table", prefix="")
+    tar_data, zip_data = make_tar(desk, mode="w:bz2"), make_zip(table)
+    archives = [
+        Archive(server.publish("desk.tar.bz2", tar_data), sha(tar_data)),
+        Archive(server.publish("table.zip", zip_data) + "?download=1", sha(zip_data)),
+    ]
+    root = fetch_dataset(archives, tmp_path / "ds", tmp_path / "cache")
+    assert root == tmp_path / "ds"
+    assert_same_files(root, desk | table)
+    assert listing(tmp_path / "cache") == ["desk.tar.bz2", "table.zip"]
+
+
+def test_sha256_none_works_and_logs_computed_hash(
+    server: Server, tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    data = make_tar(dataset_files())
+    url = server.publish("rgbd-scenes.tar", data)
+    with caplog.at_level(logging.INFO, logger=LOGGER):
+        root = fetch_dataset([Archive(url, None)], tmp_path / "ds", tmp_path / "cache")
+    assert (root / "desk").is_dir()
+    warnings = [r.getMessage() for r in caplog.records if r.levelno == logging.WARNING]
+    assert any(sha(data) in w for w in warnings)
+
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger=LOGGER):
+        fetch_dataset([Archive(url, None)], tmp_path / "ds", tmp_path / "cache")
+    assert sha(data) in caplog.text
+    assert server.requests == ["/rgbd-scenes.tar"]
+
+
+def test_download_skips_verified_file_and_replaces_corrupt_one(
+    server: Server, tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    data = b"archive content" * 100
+    url = server.publish("a.tar", data)
+    dest = tmp_path / "cache" / "a.tar"
+    assert download(url, dest, sha(data)) == dest
+    assert dest.read_bytes() == data
+    with caplog.at_level(logging.INFO, logger=LOGGER):
+        download(url, dest, sha(data))
+    assert "already downloaded" in caplog.text
+    assert server.requests == ["/a.tar"]
+
+    dest.write_bytes(b"garbage")
+    download(url, dest, sha(data))
+    assert dest.read_bytes() == data
+    assert len(server.requests) == 2
+    assert listing(dest.parent) == ["a.tar"]
+
+
+def test_sha256sum(tmp_path: Path) -> None:
+    path = tmp_path / "f"
+    path.write_bytes(b"hello" * 1000)
+    assert sha256sum(path) == sha(b"hello" * 1000)
+
+
+# --------------------------------------------------------------------------- failures
+
+
+def test_checksum_mismatch(server: Server, tmp_path: Path) -> None:
+    data = make_tar(dataset_files())
+    url = server.publish("rgbd-scenes.tar.gz", data)
+    dest, cache = tmp_path / "out" / "ds", tmp_path / "cache"
+    wrong = "0" * 64
+    with pytest.raises(DownloadError) as info:
+        fetch_dataset([Archive(url, wrong)], dest, cache)
+    message = str(info.value)
+    assert url in message and wrong in message and sha(data) in message
+    assert not dest.exists()
+    assert listing(cache) == []
+
+    with pytest.raises(DownloadError, match=wrong):
+        download(url, cache / "x.tar.gz", wrong)
+    assert listing(cache) == []
+
+
+def test_server_down(closed_port: int, tmp_path: Path) -> None:
+    url = f"http://127.0.0.1:{closed_port}/rgbd-scenes.tar"
+    cache = tmp_path / "cache"
+    with pytest.raises(DownloadError) as info:
+        fetch_dataset([Archive(url, None)], tmp_path / "ds", cache)
+    message = str(info.value)
+    assert url in message
+    assert "refused" in message
+    assert str(cache / "rgbd-scenes.tar") in message
+    assert "dataset.root" in message
+    assert not (tmp_path / "ds").exists()
+    assert listing(cache) == []
+
+    dest = tmp_path / "manual" / "rgbd-scenes.tar"
+    with pytest.raises(DownloadError) as info:
+        download(url, dest, None, timeout_s=5)
+    message = str(info.value)
+    assert url in message and str(dest) in message and "dataset.root" in message
+
+
+def test_fetch_failure_lists_every_archive(
+    server: Server, closed_port: int, tmp_path: Path
+) -> None:
+    data = make_tar(dataset_files())
+    good = server.publish("good.tar", data)
+    bad = f"http://127.0.0.1:{closed_port}/bad.zip"
+    missing = server.url("missing.tar")
+    cache = tmp_path / "cache"
+    archives = [Archive(good, sha(data)), Archive(bad, None), Archive(missing, None)]
+    with pytest.raises(DownloadError) as info:
+        fetch_dataset(archives, tmp_path / "ds", cache)
+    message = str(info.value)
+    assert "2 of 3" in message
+    for url, name in [(good, "good.tar"), (bad, "bad.zip"), (missing, "missing.tar")]:
+        assert url in message
+        assert str(cache / name) in message
+    assert "404" in message
+    assert not (tmp_path / "ds").exists()
+    assert listing(cache) == ["good.tar"]
+
+
+def test_http_404(server: Server, tmp_path: Path) -> None:
+    url = server.url("missing.tar.gz")
+    dest = tmp_path / "cache" / "missing.tar.gz"
+    with pytest.raises(DownloadError, match="HTTP 404") as info:
+        download(url, dest, None)
+    assert url in str(info.value)
+    assert listing(dest.parent) == []
+
+
+def test_timeout(server: Server, tmp_path: Path) -> None:
+    with pytest.raises(DownloadError, match="timed out"):
+        download(server.url("stall"), tmp_path / "stall.tar", None, timeout_s=0.2)
+    assert listing(tmp_path) == ["www"]
+
+
+def test_body_shorter_than_announced(server: Server, tmp_path: Path) -> None:
+    with pytest.raises(DownloadError, match="10 of 1000 bytes"):
+        download(server.url("short"), tmp_path / "c" / "short.tar", None)
+    assert listing(tmp_path / "c") == []
+
+
+def _tar_member(name: str, kind: bytes = tarfile.REGTYPE, link: str = "") -> tuple:
+    info = tarfile.TarInfo(name)
+    info.type = kind
+    info.linkname = link
+    data = b"evil" if kind == tarfile.REGTYPE else None
+    info.size = len(data) if data is not None else 0
+    return info, data
+
+
+HOSTILE_TARS: dict[str, Callable[[Path], tuple]] = {
+    "absolute path": lambda tmp: _tar_member(str(tmp / "abs_evil")),
+    "dot-dot": lambda tmp: _tar_member("../evil"),
+    "nested dot-dot": lambda tmp: _tar_member("rgbd-scenes/../../evil"),
+    "symlink absolute": lambda tmp: _tar_member("rgbd-scenes/link", tarfile.SYMTYPE, "/etc/passwd"),
+    "symlink outside": lambda tmp: _tar_member("rgbd-scenes/link", tarfile.SYMTYPE, "../../x"),
+    "hardlink outside": lambda tmp: _tar_member("rgbd-scenes/hard", tarfile.LNKTYPE, "../../x"),
+    "device": lambda tmp: _tar_member("rgbd-scenes/dev", tarfile.CHRTYPE),
+}
+
+
+@pytest.mark.parametrize("case", list(HOSTILE_TARS))
+def test_hostile_tar_refused(case: str, tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("kept")
+    before = listing(out)
+    member = HOSTILE_TARS[case](tmp_path)
+    archive = tmp_path / "hostile.tar.gz"
+    archive.write_bytes(make_tar(dataset_files(), extra=[member]))
+
+    with pytest.raises(DownloadError) as info:
+        safe_extract(archive, out / "ds")
+    message = str(info.value)
+    assert str(archive) in message and member[0].name in message
+    assert listing(out) == before
+    assert listing(tmp_path) == ["hostile.tar.gz", "out"]
+
+
+def test_hostile_tar_through_fetch(server: Server, tmp_path: Path) -> None:
+    data = make_tar(dataset_files(), extra=[_tar_member("../evil")])
+    url = server.publish("rgbd-scenes.tar.gz", data)
+    out = tmp_path / "out"
+    with pytest.raises(DownloadError, match="evil"):
+        fetch_dataset([Archive(url, sha(data))], out / "ds", tmp_path / "cache")
+    assert listing(out) == []
+    assert not (tmp_path / "evil").exists()
+
+
+def _zip_member(name: str, link: str | None = None) -> tuple:
+    info = zipfile.ZipInfo(name)
+    if link is None:
+        return info, b"evil"
+    info.create_system = 3
+    info.external_attr = (stat.S_IFLNK | 0o777) << 16
+    return info, link.encode()
+
+
+HOSTILE_ZIPS: dict[str, tuple] = {
+    "dot-dot": _zip_member("../evil"),
+    "nested dot-dot": _zip_member("rgbd-scenes/../../evil"),
+    "backslash dot-dot": _zip_member("..\\evil"),
+    "absolute path": _zip_member("/tmp/evil"),
+    "drive letter": _zip_member("C:/evil"),
+    "symlink absolute": _zip_member("rgbd-scenes/link", "/etc/passwd"),
+    "symlink outside": _zip_member("rgbd-scenes/link", "../../x"),
+}
+
+
+@pytest.mark.parametrize("case", list(HOSTILE_ZIPS))
+def test_hostile_zip_refused(case: str, tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("kept")
+    before = listing(out)
+    member = HOSTILE_ZIPS[case]
+    archive = tmp_path / "hostile.zip"
+    archive.write_bytes(make_zip(dataset_files(), extra=[member]))
+
+    with pytest.raises(DownloadError) as info:
+        safe_extract(archive, out / "ds")
+    message = str(info.value)
+    assert str(archive) in message and repr(member[0].filename) in message
+    assert listing(out) == before
+    assert listing(tmp_path) == ["hostile.zip", "out"]
+
+
+def test_zip_symlink_chain_leading_outside_refused(tmp_path: Path) -> None:
+    # Each link looks harmless on its own; together they lead out of the tree.
+    extra = [_zip_member("a/b", ".."), _zip_member("c", "a/b/../..")]
+    archive = tmp_path / "chain.zip"
+    archive.write_bytes(make_zip(dataset_files(), extra=extra))
+    with pytest.raises(DownloadError, match="leads outside"):
+        safe_extract(archive, tmp_path / "out" / "ds")
+    assert listing(tmp_path / "out") == []
+
+
+def test_symlinks_inside_are_kept(tmp_path: Path) -> None:
+    files = dataset_files()
+    link = ("rgbd-scenes/latest", "desk/desk_1")
+    tar_extra = [_tar_member(link[0], tarfile.SYMTYPE, link[1])]
+    for name, data in [
+        ("in.tar", make_tar(files, mode="w", extra=tar_extra)),
+        ("in.zip", make_zip(files, extra=[_zip_member(*link)])),
+    ]:
+        archive = tmp_path / name
+        archive.write_bytes(data)
+        dest = safe_extract(archive, tmp_path / f"out-{name}")
+        assert (dest / link[0]).is_symlink()
+        assert (dest / link[0] / "desk_1_1.png").read_bytes() == files[
+            "rgbd-scenes/desk/desk_1/desk_1_1.png"
+        ]
+
+
+@pytest.mark.parametrize("kind", ["tar.gz", "tar", "zip"])
+def test_truncated_archive(kind: str, tmp_path: Path) -> None:
+    files = dataset_files(size=(96, 128))
+    if kind == "zip":
+        data = make_zip(files)
+    else:
+        data = make_tar(files, mode="w:gz" if kind == "tar.gz" else "w")
+    # Cut in the middle, inside a member's data (a plain tar has no index to check).
+    data = data[: len(data) // 2 + 100]
+    archive = tmp_path / f"cut.{kind}"
+    archive.write_bytes(data)
+    out = tmp_path / "out"
+    out.mkdir()
+    with pytest.raises(DownloadError, match="Could not extract") as info:
+        safe_extract(archive, out / "ds")
+    assert str(archive) in str(info.value)
+    assert listing(out) == []
+
+
+def test_not_an_archive(tmp_path: Path) -> None:
+    archive = tmp_path / "junk.tar.gz"
+    archive.write_bytes(np.random.default_rng(0).bytes(5000))
+    with pytest.raises(DownloadError, match="not a readable tar or zip"):
+        safe_extract(archive, tmp_path / "out" / "ds")
+    assert listing(tmp_path / "out") == []
+
+
+def test_safe_extract_replaces_existing_dest(tmp_path: Path) -> None:
+    archive = tmp_path / "a.zip"
+    archive.write_bytes(make_zip(dataset_files()))
+    dest = tmp_path / "out" / "ds"
+    dest.mkdir(parents=True)
+    (dest / "stale.txt").write_text("old")
+    assert safe_extract(archive, dest) == dest
+    assert listing(dest) == ["rgbd-scenes"]
+    assert listing(dest.parent) == ["ds"]
+
+
+def test_archive_without_dataset_layout(server: Server, tmp_path: Path) -> None:
+    data = make_tar({"readme.txt": b"nothing here"})
+    url = server.publish("other.tar.gz", data)
+    with pytest.raises(DataError, match="desk/desk_1"):
+        fetch_dataset([Archive(url, sha(data))], tmp_path / "out" / "ds", tmp_path / "cache")
+    assert listing(tmp_path / "out") == []
+
+
+# --------------------------------------------------------------------------- dataset root
+
+
+def _make_tree(base: Path, names: list[str]) -> None:
+    for name in names:
+        (base / name).mkdir(parents=True)
+
+
+def test_locate_dataset_root(tmp_path: Path) -> None:
+    _make_tree(tmp_path / "flat", ["desk/desk_1", "table/table_2"])
+    assert locate_dataset_root(tmp_path / "flat") == tmp_path / "flat"
+
+    _make_tree(tmp_path / "nested", ["rgbd-scenes/desk/desk_1", "__MACOSX/x/x_1"])
+    assert locate_dataset_root(tmp_path / "nested") == tmp_path / "nested" / "rgbd-scenes"
+
+    _make_tree(tmp_path / "deep", ["a/rgbd-scenes/background/background_1"])
+    assert locate_dataset_root(tmp_path / "deep") == tmp_path / "deep" / "a" / "rgbd-scenes"
+
+    _make_tree(tmp_path / "none", ["desk/frames", "other"])
+    with pytest.raises(DataError, match="dataset.root"):
+        locate_dataset_root(tmp_path / "none")
+
+    _make_tree(tmp_path / "two", ["x/desk/desk_1", "y/desk/desk_1"])
+    with pytest.raises(DataError, match="Several"):
+        locate_dataset_root(tmp_path / "two")
+
+    with pytest.raises(DataError):
+        locate_dataset_root(tmp_path / "missing")
+
+
+# --------------------------------------------------------------------------- configuration
+
+
+def test_archive_validation() -> None:
+    digest = "AB" * 32
+    assert Archive("http://h/x.tar", digest).sha256 == digest.lower()
+    assert Archive("http://h/x.tar", f" sha256:{digest} ").sha256 == digest.lower()
+    assert Archive("http://h/x.tar", None).sha256 is None
+    with pytest.raises(ConfigError, match="64 hexadecimal"):
+        Archive("http://h/x.tar", "abc")
+    with pytest.raises(ConfigError):
+        Archive("", None)
+    assert archive_file_name("https://h/d/rgbd%20scenes.tar?x=1#f") == "rgbd scenes.tar"
+    for bad in ["https://h/", "https://h", "https://h/a/..", "https://h/a%2F..%2Fb"]:
+        with pytest.raises(ConfigError):
+            archive_file_name(bad)
+
+
+def test_fetch_configuration_errors(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError):
+        fetch_dataset([], tmp_path / "ds", tmp_path / "cache")
+    same = [Archive(f"http://127.0.0.1:1/{d}/x.tar", None) for d in "ab"]
+    with pytest.raises(ConfigError, match="distinct"):
+        fetch_dataset(same, tmp_path / "ds", tmp_path / "cache")
+    assert listing(tmp_path) == []
