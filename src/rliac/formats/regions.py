@@ -1,0 +1,98 @@
+"""Region tables: which region each frame belongs to, and whether it is held out.
+
+Two tab-separated files per sequence, written by the ``regions`` rule:
+
+``<sequence>_regions.tsv`` -- one row per frame::
+
+    sequence  frame  region  role
+    room1_1   1      0       train
+    room1_1   2      0       eval
+
+``frame`` is the 1-based frame number of the RGB-D Scenes layout, ``region`` the
+region number within the sequence (0, 1, ...; numbered in the order the trajectory
+first enters them), ``role`` is ``train`` (frames the robot may learn from) or
+``eval`` (held out: the evaluation set, never used for learning).
+
+``<sequence>_centroids.tsv`` -- one row per region::
+
+    sequence  region  x_m  y_m  theta_rad  frames  train_frames  eval_frames
+
+the region's centroid on the ground plane (mean position, circular mean heading) in the
+sequence's ground-plane frame (:mod:`rliac.formats.ground_poses`).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from rliac.atomic import atomic_path
+from rliac.errors import DataError
+
+FRAME_COLUMNS = ["sequence", "frame", "region", "role"]
+CENTROID_COLUMNS = [
+    "sequence", "region", "x_m", "y_m", "theta_rad", "frames", "train_frames", "eval_frames",
+]
+ROLES = ("train", "eval")
+
+PathLike = str | os.PathLike[str]
+
+
+@dataclass
+class RegionTable:
+    """Frames -> regions of one sequence, and the regions' centroids."""
+
+    frames: pd.DataFrame     # FRAME_COLUMNS
+    centroids: pd.DataFrame  # CENTROID_COLUMNS
+
+    def train_frames(self, region: int) -> list[int]:
+        f = self.frames
+        return f.loc[(f.region == region) & (f.role == "train"), "frame"].tolist()
+
+    def eval_frames(self, region: int) -> list[int]:
+        f = self.frames
+        return f.loc[(f.region == region) & (f.role == "eval"), "frame"].tolist()
+
+
+def _write_tsv(df: pd.DataFrame, path: PathLike) -> None:
+    with atomic_path(path) as tmp:
+        df.to_csv(tmp, sep="\t", index=False, float_format="%.9g", lineterminator="\n")
+
+
+def write_regions(frames_path: PathLike, centroids_path: PathLike, table: RegionTable) -> None:
+    """Write both tables atomically."""
+    _write_tsv(table.frames[FRAME_COLUMNS], frames_path)
+    _write_tsv(table.centroids[CENTROID_COLUMNS], centroids_path)
+
+
+def _read_tsv(path: PathLike, columns: list[str]) -> pd.DataFrame:
+    path = Path(path)
+    try:
+        df = pd.read_csv(path, sep="\t")
+    except FileNotFoundError:
+        raise DataError(f"region table not found: {path}") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise DataError(f"{path}: not a region table: {exc}") from None
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise DataError(f"{path}: missing column(s) {', '.join(missing)}")
+    return df[columns]
+
+
+def read_regions(frames_path: PathLike, centroids_path: PathLike) -> RegionTable:
+    """Read a region table; :class:`DataError` naming the file if it is malformed."""
+    frames = _read_tsv(frames_path, FRAME_COLUMNS)
+    bad = ~frames.role.isin(ROLES)
+    if bad.any():
+        line = int(bad.to_numpy().nonzero()[0][0]) + 2
+        raise DataError(f"{frames_path}:{line}: role must be one of {ROLES}")
+    centroids = _read_tsv(centroids_path, CENTROID_COLUMNS)
+    unknown = set(frames.region) - set(centroids.region)
+    if unknown:
+        raise DataError(
+            f"{frames_path}: regions {sorted(unknown)} have no centroid in {centroids_path}"
+        )
+    return RegionTable(frames=frames.reset_index(drop=True), centroids=centroids)

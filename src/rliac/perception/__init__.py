@@ -1,0 +1,1 @@
+"""Perception: camera poses, depth segmentation, colour features, regions."""

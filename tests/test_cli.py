@@ -1,0 +1,141 @@
+"""The ``rliac`` command: subcommands run steps on their own; bad input exits 2 with a
+message naming the file or key."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+from rliac.cli import main
+from rliac.formats.frames import Box, frame_paths, labels_path, write_boxes, write_depth, write_rgb
+
+
+def _tiny_dataset(root, frames=3, size=(12, 16)):
+    h, w = size
+    for i in range(1, frames + 1):
+        rgb_p, depth_p = frame_paths(root, "desk", "desk_1", i)
+        write_rgb(rgb_p, np.full((h, w, 3), i, np.uint8))
+        write_depth(depth_p, np.full((h, w), 1000 + i, np.uint16))
+    write_boxes(
+        labels_path(root, "desk", "desk_1"),
+        [[Box("bowl", 1, 2, 5, 3, 7)]] + [[] for _ in range(frames - 1)],
+    )
+
+
+def test_config_check(capsys, repo):
+    assert main(["config", "check", str(repo / "config/ci.yaml"), "--show"]) == 0
+    out = capsys.readouterr().out
+    assert "valid" in out and "frames_per_room" in out
+
+
+def test_config_check_names_the_key(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("experiment: x\nsynthetic:\n  rooms: -1\n")
+    assert main(["config", "check", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "'synthetic.rooms'" in err and "bad.yaml" in err
+
+
+def test_dataset_index_and_check(tmp_path, capsys):
+    _tiny_dataset(tmp_path / "ds")
+    assert main(["dataset", "index", str(tmp_path / "ds"), "--json"]) == 0
+    rows = yaml.safe_load(capsys.readouterr().out)
+    assert rows == [
+        {
+            "scene": "desk",
+            "sequence": "desk_1",
+            "frames": 3,
+            "labels": str(labels_path(tmp_path / "ds", "desk", "desk_1")),
+        }
+    ]
+    assert main(["dataset", "check", str(tmp_path / "ds")]) == 0
+    assert "desk_1: 3 frames, 1 boxes: ok" in capsys.readouterr().out
+
+
+def test_dataset_check_names_a_corrupt_frame(tmp_path, capsys):
+    _tiny_dataset(tmp_path / "ds")
+    _, depth_p = frame_paths(tmp_path / "ds", "desk", "desk_1", 2)
+    depth_p.write_bytes(b"\x89PNG\r\n\x1a\n not really")
+    assert main(["dataset", "check", str(tmp_path / "ds")]) == 2
+    assert str(depth_p) in capsys.readouterr().err
+
+
+def test_missing_root_is_a_clear_error(tmp_path, capsys):
+    assert main(["dataset", "index", str(tmp_path / "nope")]) == 2
+    assert "nope" in capsys.readouterr().err
+
+
+def test_prepare_on_a_real_layout_folder(tmp_path, capsys):
+    _tiny_dataset(tmp_path / "ds", size=(480, 640))
+    cfg = {
+        "experiment": "tiny",
+        "dataset": {
+            "source": "rgbd-scenes",
+            "root": str(tmp_path / "ds"),
+            "room_sequences": ["desk_1"],
+        },
+    }
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "dataset.json"
+    assert main(["prepare", "--config", str(path), "--out", str(out), "--all-frames"]) == 0
+    from rliac.formats.manifest import read_manifest
+
+    m = read_manifest(out)
+    assert [s.sequence for s in m.sequences] == ["desk_1"]
+    assert m.sequences[0].frames == 3 and m.groundtruth_root is None
+
+
+def test_prepare_refuses_a_missing_sequence(tmp_path, capsys):
+    _tiny_dataset(tmp_path / "ds", size=(480, 640))
+    cfg = {
+        "experiment": "tiny",
+        "dataset": {
+            "source": "rgbd-scenes",
+            "root": str(tmp_path / "ds"),
+            "room_sequences": ["desk_1", "table_1"],
+        },
+    }
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    assert main(["prepare", "--config", str(path), "--out", str(tmp_path / "m.json")]) == 2
+    err = capsys.readouterr().err
+    assert "table_1" in err and "desk_1" in err
+    assert not (tmp_path / "m.json").exists()
+
+
+def test_prepare_refuses_frames_that_do_not_match_the_camera(tmp_path, capsys):
+    _tiny_dataset(tmp_path / "ds", size=(12, 16))
+    cfg = {
+        "experiment": "tiny",
+        "dataset": {"source": "rgbd-scenes", "root": str(tmp_path / "ds"),
+                    "room_sequences": ["desk_1"]},
+    }
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    assert main(["prepare", "--config", str(path), "--out", str(tmp_path / "m.json")]) == 2
+    assert "camera" in capsys.readouterr().err
+
+
+def test_download_offline_says_what_to_do(tmp_path, capsys):
+    import socket
+
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    code = main([
+        "download", "--url", f"http://127.0.0.1:{port}/rgbd-scenes.tar",
+        "--out", str(tmp_path / "out"), "--cache-dir", str(tmp_path / "cache"), "--timeout", "5",
+    ])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "rgbd-scenes.tar" in err and "dataset.root" in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_unknown_subcommand_exits_nonzero():
+    with pytest.raises(SystemExit) as e:
+        main(["frobnicate"])
+    assert e.value.code != 0
