@@ -42,14 +42,17 @@ wildcard_constraints:
 
 
 def synthetic_sequence_outputs(scene, sequence):
-    """Files and folders that make up one rendered synthetic sequence."""
-    return {
+    """Files and folders that make up one rendered synthetic sequence (corridor
+    sequences have no .mat labels, like the dataset's `background` scene)."""
+    out = {
         "frames": f"{SYN_ROOT}/{scene}/{sequence}",
-        "labels": f"{SYN_ROOT}/{scene}/{sequence}.mat",
         "masks": f"{SYN_GT}/{scene}/{sequence}",
         "poses": f"{SYN_GT}/{scene}/{sequence}_poses.txt",
         "info": f"{SYN_GT}/{scene}/{sequence}_info.json",
     }
+    if scene != "background":
+        out["labels"] = f"{SYN_ROOT}/{scene}/{sequence}.mat"
+    return out
 
 
 def dataset_inputs(wildcards=None):
@@ -57,8 +60,7 @@ def dataset_inputs(wildcards=None):
     if SOURCE == "synthetic":
         out = []
         for scene, seq, _ in SEQUENCES:
-            o = synthetic_sequence_outputs(scene, seq)
-            out += [o["frames"], o["labels"], o["masks"], o["poses"], o["info"]]
+            out += list(synthetic_sequence_outputs(scene, seq).values())
         return out
     if config["dataset"]["root"]:
         return []  # an extracted copy given by the user: nothing to make

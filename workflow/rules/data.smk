@@ -3,8 +3,6 @@
 
 
 rule synthesize_sequence:
-    """Render one sequence of the synthetic building in the RGB-D Scenes v1 layout,
-    with its exact object masks, camera poses and scene description."""
     output:
         frames=directory(f"{SYN_ROOT}/{{scene}}/{{sequence}}"),
         labels=f"{SYN_ROOT}/{{scene}}/{{sequence}}.mat",
@@ -15,6 +13,11 @@ rule synthesize_sequence:
         f"{LOGS}/synthesize/{{scene}}/{{sequence}}.log",
     benchmark:
         f"{BENCH}/synthesize/{{scene}}/{{sequence}}.tsv"
+    """Render one room sequence of the synthetic building in the RGB-D Scenes v1
+    layout (frames and .mat boxes), with its exact object masks, camera poses and
+    scene description."""
+    wildcard_constraints:
+        scene=r"room[0-9]+",
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -28,6 +31,22 @@ rule synthesize_sequence:
         groundtruth_root=lambda w, output: str(Path(output.masks).parents[1]),
     script:
         "../scripts/synthesize_sequence.py"
+
+
+use rule synthesize_sequence as synthesize_corridor_sequence with:
+    output:
+        frames=directory(f"{SYN_ROOT}/{{scene}}/{{sequence}}"),
+        masks=directory(f"{SYN_GT}/{{scene}}/{{sequence}}"),
+        poses=f"{SYN_GT}/{{scene}}/{{sequence}}_poses.txt",
+        info=f"{SYN_GT}/{{scene}}/{{sequence}}_info.json",
+    log:
+        f"{LOGS}/synthesize/{{scene}}/{{sequence}}.log",
+    benchmark:
+        f"{BENCH}/synthesize/{{scene}}/{{sequence}}.tsv"
+    # Corridor sequences have nothing salient and, like the dataset's own
+    # `background` scene, no .mat labels file.
+    wildcard_constraints:
+        scene="background",
 
 
 rule download_rgbd_scenes:

@@ -130,3 +130,96 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 5.0
+  features:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: The 39 Make3D-like colour features (rliac.perception.features).
+    properties:
+      width:
+        type: integer
+        minimum: 16
+        maximum: 1280
+        default: 320
+        description: Feature-map width in pixels (height keeps the aspect); also the mask resolution.
+      superpixels:
+        type: integer
+        minimum: 4
+        maximum: 10000
+        default: 350
+      offsets_px:
+        type: array
+        items: {type: integer, minimum: 1}
+        minItems: 1
+        default: [25, 50, 100]
+        description: Neighbour offsets at 320 px width, scaled with the width.
+      colour_space:
+        type: string
+        enum: [lab, rgb, ycrcb]
+        default: lab
+      method:
+        type: string
+        enum: [seeds, grid]
+        default: seeds
+      seeds_iterations:
+        type: integer
+        minimum: 1
+        maximum: 50
+        default: 4
+      seeds_levels:
+        type: integer
+        minimum: 1
+        maximum: 8
+        default: 3
+      seeds_prior:
+        type: integer
+        minimum: 0
+        maximum: 5
+        default: 2
+      seeds_histogram_bins:
+        type: integer
+        minimum: 2
+        maximum: 32
+        default: 5
+  segmentation:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Three-state depth segmentation (rliac.perception.segmentation).
+    properties:
+      max_depth_m: {type: number, exclusiveMinimum: 0, default: 3.5}
+      min_depth_m: {type: number, minimum: 0, default: 0.4}
+      processing_width: {type: integer, minimum: 16, maximum: 1280, default: 160}
+      ransac_iterations: {type: integer, minimum: 1, default: 150}
+      plane_distance_m: {type: number, exclusiveMinimum: 0, default: 0.012}
+      normal_angle_deg: {type: number, exclusiveMinimum: 0, maximum: 90, default: 25.0}
+      max_planes: {type: integer, minimum: 1, maximum: 20, default: 4}
+      cluster_distance_m: {type: number, exclusiveMinimum: 0, default: 0.02}
+      min_diagonal_m: {type: number, minimum: 0, default: 0.05}
+      max_diagonal_m: {type: number, exclusiveMinimum: 0, default: 0.6}
+      min_height_m: {type: number, minimum: 0, default: 0.025}
+      max_height_m: {type: number, exclusiveMinimum: 0, default: 0.38}
+      border_margin: {type: integer, minimum: 0, default: 1}
+      floor_supports_objects: {type: boolean, default: false}
+  regions:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Regions from the ground-plane poses (rliac.perception.regions).
+    properties:
+      per_room: {type: integer, minimum: 1, maximum: 50, default: 6}
+      per_corridor: {type: integer, minimum: 1, maximum: 50, default: 4}
+      eval_frames: {type: integer, minimum: 1, maximum: 100, default: 10}
+      min_train_frames: {type: integer, minimum: 1, default: 3}
+      heading_weight_m: {type: number, minimum: 0, default: 0.75}
+      seed: {type: integer, minimum: 0, default: 0}
+  cache:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Per-sequence caches of frames, masks, poses and features (rliac.formats.cache).
+    properties:
+      format:
+        type: string
+        enum: [mcap, npz]
+        default: mcap

@@ -63,6 +63,11 @@ __all__ = [
     "write_rgb",
 ]
 
+#: zlib level of written PNGs: fast, and any level reads back identically.
+PNG_COMPRESS_LEVEL = 1
+#: The text part of the MAT v5 header of written label files (116 bytes).
+MAT_HEADER = b"MATLAB 5.0 MAT-file, Platform: posix, written by rliac".ljust(116, b" ")
+
 _BOX_FIELDS = ("category", "instance", "top", "bottom", "left", "right")
 _SEQUENCE_RE = re.compile(r"^(?P<scene>.+)_(?P<k>\d+)$")
 
@@ -529,7 +534,7 @@ def write_rgb(path: PathLike, rgb: np.ndarray) -> None:
         raise ValueError(f"write_rgb: expected (H, W, 3) uint8, got {rgb.shape} {rgb.dtype}")
     image = Image.fromarray(np.ascontiguousarray(rgb))
     with atomic_path(path) as tmp:
-        image.save(tmp, format="PNG")
+        image.save(tmp, format="PNG", compress_level=PNG_COMPRESS_LEVEL)
 
 
 def write_depth(path: PathLike, depth_mm: np.ndarray) -> None:
@@ -559,7 +564,7 @@ def write_depth(path: PathLike, depth_mm: np.ndarray) -> None:
     if image.mode != "I;16":
         raise AssertionError(f"Pillow made mode {image.mode} from uint16")
     with atomic_path(path) as tmp:
-        image.save(tmp, format="PNG")
+        image.save(tmp, format="PNG", compress_level=PNG_COMPRESS_LEVEL)
 
 
 # --------------------------------------------------------------------------- boxes
@@ -696,3 +701,7 @@ def write_boxes(mat_path: PathLike, boxes: list[list[Box]]) -> None:
         cells[0, i] = struct
     with atomic_path(mat_path) as tmp:
         scipy.io.savemat(tmp, {"bboxes": cells}, format="5", do_compression=True, oned_as="row")
+        # SciPy writes the creation time into the 116-byte text header; a fixed header
+        # makes the file depend on its content only (byte-identical reruns).
+        with open(tmp, "r+b") as fh:
+            fh.write(MAT_HEADER)

@@ -1,0 +1,163 @@
+"""The Snakemake workflow: lint, dry runs of every configuration, refusal of bad
+configurations before any job, and the data stage of the CI configuration executed."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from rliac.formats.frames import index_dataset, read_frame
+from rliac.formats.groundtruth import mask_path, read_mask
+from rliac.formats.manifest import read_manifest
+
+from .conftest import REPO, run_snakemake
+
+CONFIGS = ["config.yaml", "ci.yaml", "rgbd-scenes.yaml"]
+
+
+def test_lint_is_clean(tmp_path):
+    proc = run_snakemake(tmp_path, "--lint")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize(
+    ("name", "jobs"),
+    [
+        (
+            "config.yaml",
+            {"synthesize_sequence": 5, "synthesize_corridor_sequence": 2, "dataset_manifest": 1},
+        ),
+        (
+            "ci.yaml",
+            {"synthesize_sequence": 3, "synthesize_corridor_sequence": 1, "dataset_manifest": 1},
+        ),
+        ("rgbd-scenes.yaml", {"download_rgbd_scenes": 1, "dataset_manifest": 1}),
+    ],
+)
+def test_dry_run_lists_the_data_jobs(tmp_path, name, jobs):
+    proc = run_snakemake(
+        tmp_path, "-n", "--cores", "2", "--configfile", str(REPO / "config" / name)
+    )
+    assert proc.returncode == 0, proc.stderr
+    out = proc.stdout + proc.stderr
+    for rule, count in jobs.items():
+        assert any(
+            line.split() == [rule, str(count)] for line in out.splitlines()
+        ), f"{rule} x{count} not in the job stats:\n{out[-3000:]}"
+    assert not (tmp_path / "results").exists()
+
+
+def test_real_dataset_with_root_skips_the_download(tmp_path):
+    cfg = yaml.safe_load((REPO / "config" / "rgbd-scenes.yaml").read_text())
+    cfg["dataset"]["root"] = str(tmp_path / "extracted")
+    path = tmp_path / "real.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    proc = run_snakemake(tmp_path, "-n", "--cores", "1", "--configfile", str(path))
+    assert proc.returncode == 0, proc.stderr
+    assert "download_rgbd_scenes" not in proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ("experiment: bad\nsynthetic:\n  romos: 3\n", "synthetic.romos"),
+        ("experiment: bad\nsynthetic:\n  rooms: 0\n", "synthetic.rooms"),
+        ("experiment: bad\nsynthetic:\n  width: wide\n", "synthetic.width"),
+        ("experiment: bad\ndataset:\n  sourc: synthetic\n", "dataset.sourc"),
+    ],
+)
+def test_bad_config_stops_before_any_job(tmp_path, text, key):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    proc = run_snakemake(tmp_path, "--cores", "1", "--configfile", str(path))
+    assert proc.returncode != 0
+    assert f"'{key}'" in proc.stdout + proc.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def _tree_digest(root: Path) -> dict[str, str]:
+    return {
+        str(p.relative_to(root)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(root.rglob("*"))
+        if p.is_file()
+    }
+
+
+@pytest.fixture(scope="module")
+def ci_data(tmp_path_factory):
+    """The data stage of config/ci.yaml, executed with 2 cores."""
+    work = tmp_path_factory.mktemp("ci-data")
+    run_snakemake(
+        work, "--cores", "2", "--configfile", str(REPO / "config" / "ci.yaml"), check=True
+    )
+    return work
+
+
+def test_ci_data_stage_reads_back(ci_data):
+    manifest = read_manifest(ci_data / "results/ci/data/dataset.json")
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())["synthetic"]
+    names = [s.sequence for s in manifest.sequences]
+    assert names == [f"room{r}_1" for r in range(1, cfg["rooms"] + 1)] + [
+        f"background_{k}" for k in range(1, cfg["corridor_sequences"] + 1)
+    ]
+    assert manifest.intrinsics.width == cfg["width"]
+    index = index_dataset(ci_data / manifest.dataset_root)
+    gt_root = ci_data / manifest.groundtruth_root
+    for entry in manifest.sequences:
+        seq = index[entry.sequence]
+        want = cfg["frames_per_room"] if entry.role == "room" else cfg["frames_per_corridor"]
+        assert len(seq) == entry.frames == want
+        boxes = seq.boxes()
+        for frame, frame_boxes in zip(seq.frames, boxes, strict=True):
+            rgb, depth = read_frame(frame)
+            assert rgb.shape == (cfg["height"], cfg["width"], 3) and rgb.dtype == np.uint8
+            assert depth.dtype == np.uint16
+            assert depth.max() <= cfg["max_depth_m"] * 1000
+            mask = read_mask(mask_path(gt_root, entry.scene, entry.sequence, frame.index))
+            # every box is the bounding box of its object's exact mask
+            for box in frame_boxes:
+                rows, cols = np.nonzero(mask == box.instance)
+                assert (box.top, box.bottom) == (rows.min() + 1, rows.max() + 1)
+                assert (box.left, box.right) == (cols.min() + 1, cols.max() + 1)
+            if entry.role == "corridor":
+                assert not frame_boxes and not mask.any()
+    logs = list((ci_data / "results/ci/logs/synthesize").rglob("*.log"))
+    assert len(logs) == len(names)
+    assert all("frame" in p.read_text() for p in logs), "the generator logs its progress"
+
+
+def test_ci_data_stage_is_deterministic_across_cores(ci_data, tmp_path):
+    run_snakemake(
+        tmp_path, "--cores", "1", "--configfile", str(REPO / "config" / "ci.yaml"), check=True
+    )
+    a = _tree_digest(ci_data / "results/ci/data")
+    b = _tree_digest(tmp_path / "results/ci/data")
+    assert a == b
+
+
+def test_rerun_one_sequence_by_its_output_path(ci_data, tmp_path):
+    work = tmp_path / "w"
+    shutil.copytree(ci_data / "results", work / "results")
+    target = work / "results/ci/data/rgbd-scenes/room2/room2_1"
+    before = _tree_digest(target)
+    shutil.rmtree(target)
+    proc = run_snakemake(
+        work,
+        "results/ci/data/rgbd-scenes/room2/room2_1",
+        "--cores", "1", "--configfile", str(REPO / "config" / "ci.yaml"),
+        check=True,
+    )
+    assert "synthesize_sequence" in proc.stdout + proc.stderr
+    assert _tree_digest(target) == before
+
+
+def test_manifest_is_valid_json_with_relative_paths(ci_data):
+    d = json.loads((ci_data / "results/ci/data/dataset.json").read_text())
+    assert not Path(d["dataset_root"]).is_absolute()
+    assert d["source"] == "synthetic"
