@@ -15,9 +15,11 @@ configfile: Path(workflow.basedir) / "config" / "config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/data.smk"
+include: "workflow/rules/perception.smk"
 
 
 rule all:
     default_target: True
     input:
         MANIFEST,
+        perception_targets(),

@@ -15,3 +15,20 @@ synthetic:
   height: 120
   max_depth_m: 4.0
   fps: 5.0
+
+# Perception at the CI resolution (160x120 frames).
+features:
+  width: 160
+  superpixels: 150
+
+odometry:
+  scale: 1.0
+
+regions:
+  per_room: 3
+  per_corridor: 2
+  eval_frames: 3
+  min_train_frames: 3
+
+cache:
+  format: mcap

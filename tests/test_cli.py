@@ -109,8 +109,11 @@ def test_prepare_refuses_frames_that_do_not_match_the_camera(tmp_path, capsys):
     _tiny_dataset(tmp_path / "ds", size=(12, 16))
     cfg = {
         "experiment": "tiny",
-        "dataset": {"source": "rgbd-scenes", "root": str(tmp_path / "ds"),
-                    "room_sequences": ["desk_1"]},
+        "dataset": {
+            "source": "rgbd-scenes",
+            "root": str(tmp_path / "ds"),
+            "room_sequences": ["desk_1"],
+        },
     }
     path = tmp_path / "tiny.yaml"
     path.write_text(yaml.safe_dump(cfg))
@@ -125,10 +128,19 @@ def test_download_offline_says_what_to_do(tmp_path, capsys):
     s.bind(("127.0.0.1", 0))
     port = s.getsockname()[1]
     s.close()
-    code = main([
-        "download", "--url", f"http://127.0.0.1:{port}/rgbd-scenes.tar",
-        "--out", str(tmp_path / "out"), "--cache-dir", str(tmp_path / "cache"), "--timeout", "5",
-    ])
+    code = main(
+        [
+            "download",
+            "--url",
+            f"http://127.0.0.1:{port}/rgbd-scenes.tar",
+            "--out",
+            str(tmp_path / "out"),
+            "--cache-dir",
+            str(tmp_path / "cache"),
+            "--timeout",
+            "5",
+        ]
+    )
     assert code == 2
     err = capsys.readouterr().err
     assert "rgbd-scenes.tar" in err and "dataset.root" in err

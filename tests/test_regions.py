@@ -10,7 +10,7 @@ from rliac.formats.regions import read_regions, write_regions
 from rliac.perception.regions import RegionParams, split_regions
 
 
-def _arc(n=120, radius=1.5, span=np.deg2rad(270)):
+def _arc(n=120, radius=1.5, span=1.5 * np.pi):
     """A camera on an arc around a table at the origin, looking at it."""
     a = np.linspace(0, span, n)
     x, y = radius * np.cos(a), radius * np.sin(a)
@@ -45,7 +45,7 @@ def test_heading_separates_places_seen_in_opposite_directions():
     n = 60
     xyt = np.zeros((n, 3))
     xyt[:, 0] = np.linspace(0, 0.2, n)  # almost the same place
-    xyt[n // 2 :, 2] = np.pi            # turned around halfway
+    xyt[n // 2 :, 2] = np.pi  # turned around halfway
     t = split_regions("s_1", np.arange(1, n + 1), xyt, 2, RegionParams(eval_frames=5))
     f = t.frames
     assert set(f.region[: n // 2]) == {0} and set(f.region[n // 2 :]) == {1}

@@ -47,9 +47,9 @@ def test_dry_run_lists_the_data_jobs(tmp_path, name, jobs):
     assert proc.returncode == 0, proc.stderr
     out = proc.stdout + proc.stderr
     for rule, count in jobs.items():
-        assert any(
-            line.split() == [rule, str(count)] for line in out.splitlines()
-        ), f"{rule} x{count} not in the job stats:\n{out[-3000:]}"
+        assert any(line.split() == [rule, str(count)] for line in out.splitlines()), (
+            f"{rule} x{count} not in the job stats:\n{out[-3000:]}"
+        )
     assert not (tmp_path / "results").exists()
 
 
@@ -81,17 +81,17 @@ def test_bad_config_stops_before_any_job(tmp_path, text, key):
     assert not (tmp_path / "results").exists()
 
 
-def _tree_digest(root: Path) -> dict[str, str]:
+def _tree_digest(root: Path, skip: tuple[str, ...] = ()) -> dict[str, str]:
     return {
         str(p.relative_to(root)): hashlib.sha256(p.read_bytes()).hexdigest()
         for p in sorted(root.rglob("*"))
-        if p.is_file()
+        if p.is_file() and not any(str(p.relative_to(root)).startswith(s) for s in skip)
     }
 
 
 @pytest.fixture(scope="module")
 def ci_data(tmp_path_factory):
-    """The data stage of config/ci.yaml, executed with 2 cores."""
+    """The whole DAG of config/ci.yaml (data and perception), executed with 2 cores."""
     work = tmp_path_factory.mktemp("ci-data")
     run_snakemake(
         work, "--cores", "2", "--configfile", str(REPO / "config" / "ci.yaml"), check=True
@@ -136,9 +136,11 @@ def test_ci_data_stage_is_deterministic_across_cores(ci_data, tmp_path):
     run_snakemake(
         tmp_path, "--cores", "1", "--configfile", str(REPO / "config" / "ci.yaml"), check=True
     )
-    a = _tree_digest(ci_data / "results/ci/data")
-    b = _tree_digest(tmp_path / "results/ci/data")
-    assert a == b
+    skip = ("logs/", "benchmarks/")
+    a = _tree_digest(ci_data / "results/ci", skip)
+    b = _tree_digest(tmp_path / "results/ci", skip)
+    assert a.keys() == b.keys()
+    assert [k for k in a if a[k] != b[k]] == []
 
 
 def test_rerun_one_sequence_by_its_output_path(ci_data, tmp_path):
@@ -150,7 +152,10 @@ def test_rerun_one_sequence_by_its_output_path(ci_data, tmp_path):
     proc = run_snakemake(
         work,
         "results/ci/data/rgbd-scenes/room2/room2_1",
-        "--cores", "1", "--configfile", str(REPO / "config" / "ci.yaml"),
+        "--cores",
+        "1",
+        "--configfile",
+        str(REPO / "config" / "ci.yaml"),
         check=True,
     )
     assert "synthesize_sequence" in proc.stdout + proc.stderr
@@ -161,3 +166,67 @@ def test_manifest_is_valid_json_with_relative_paths(ci_data):
     d = json.loads((ci_data / "results/ci/data/dataset.json").read_text())
     assert not Path(d["dataset_root"]).is_absolute()
     assert d["source"] == "synthetic"
+
+
+def test_ci_perception_outputs(ci_data):
+    from rliac.formats.cache import read_cache
+    from rliac.formats.regions import read_regions
+
+    res = ci_data / "results/ci"
+    manifest = read_manifest(res / "data/dataset.json")
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    for entry in manifest.sequences:
+        s = entry.sequence
+        cache = read_cache(res / f"cache/{s}.mcap", fields=["segmentation", "features"])
+        assert len(cache.index) == entry.frames
+        assert cache.features.shape[-1] == 39
+        assert cache.meta["role"] == entry.role
+        t = read_regions(
+            res / f"perception/regions/{s}_regions.tsv",
+            res / f"perception/regions/{s}_centroids.tsv",
+        )
+        k = cfg["regions"]["per_room" if entry.role == "room" else "per_corridor"]
+        assert t.frames.region.nunique() == k
+        assert (res / f"qc/masks/{s}.png").stat().st_size > 0
+        for stage in ("odometry", "segmentation", "features", "cache"):
+            assert (res / f"logs/{stage}/{s}.log").exists()
+            assert (res / f"benchmarks/{stage}/{s}.tsv").exists()
+    import pandas as pd
+
+    odo = pd.read_csv(res / "qc/odometry.tsv", sep="\t")
+    assert (odo.ate_rmse_m < 0.15).all(), odo
+    seg = pd.read_csv(res / "qc/segmentation.tsv", sep="\t")
+    rooms = seg[seg.sequence.str.startswith("room")]
+    assert (rooms.salient_precision > 0.8).all(), seg
+
+
+def test_rerun_one_cache_by_its_output_path(ci_data, tmp_path):
+    work = tmp_path / "w"
+    shutil.copytree(ci_data / "results", work / "results")
+    shutil.copytree(
+        ci_data / ".snakemake",
+        work / ".snakemake",
+        ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
+    )
+    target = work / "results/ci/cache/room1_1.mcap"
+    before = target.read_bytes()
+    target.write_bytes(before[: len(before) // 3])  # a truncated cache...
+    from rliac.errors import DataError
+    from rliac.formats.cache import read_cache
+
+    with pytest.raises(DataError, match="room1_1.mcap"):
+        read_cache(target)
+    target.unlink()  # ...is remade by its own rule alone
+    proc = run_snakemake(
+        work,
+        "results/ci/cache/room1_1.mcap",
+        "--cores",
+        "1",
+        "--configfile",
+        str(REPO / "config" / "ci.yaml"),
+        check=True,
+    )
+    out = proc.stdout + proc.stderr
+    assert "rule cache:" in out or "localrule cache:" in out
+    assert "rule features:" not in out and "localrule features:" not in out
+    assert target.read_bytes() == before

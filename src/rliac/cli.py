@@ -6,6 +6,12 @@
     rliac dataset index results/ci/data/rgbd-scenes
     rliac dataset check results/ci/data/rgbd-scenes
     rliac prepare --config config/ci.yaml
+    rliac odometry --dataset-root DIR --sequence desk_1 --out desk_1.tum
+    rliac segment --dataset-root DIR --sequence desk_1 --out desk_1_masks.npz
+    rliac features --dataset-root DIR --sequence desk_1 --out desk_1_features.npz
+    rliac groundtruth --dataset-root DIR --sequence desk_1 --out desk_1_truth.npz
+    rliac regions --ground desk_1_ground.tsv --sequence desk_1 --out-dir DIR
+    rliac cache build ... / rliac cache show FILE
 
 Errors caused by the input (a missing file, a corrupt image, a bad configuration key)
 print one line naming the file or key and exit with status 2.
@@ -55,8 +61,7 @@ def _cmd_synthesize(args: argparse.Namespace) -> int:
         unknown = [s for s in args.sequence if s not in known]
         if unknown:
             raise RliacError(
-                f"unknown sequence(s) {', '.join(unknown)}; this building has "
-                f"{', '.join(known)}"
+                f"unknown sequence(s) {', '.join(unknown)}; this building has {', '.join(known)}"
             )
         names = [(known[s], s) for s in args.sequence]
     for scene, seq in names:
@@ -71,9 +76,7 @@ def _cmd_download(args: argparse.Namespace) -> int:
     sums = args.sha256 or []
     if sums and len(sums) != len(args.url):
         raise RliacError("give one --sha256 per --url (or none)")
-    archives = [
-        Archive(u, sums[i] if sums else None) for i, u in enumerate(args.url)
-    ]
+    archives = [Archive(u, sums[i] if sums else None) for i, u in enumerate(args.url)]
     root = fetch_dataset(
         archives, Path(args.out), Path(args.cache_dir), timeout_s=args.timeout, logger=log
     )
@@ -140,14 +143,189 @@ def _cmd_prepare(args: argparse.Namespace) -> int:
         root = locate_dataset_root(layout.real_dataset_search_root(config))
         gt_root = None
     manifest = build_manifest(
-        config["dataset"]["source"], root, gt_root,
-        rliac.config.intrinsics(config), rliac.config.sequences(config),
+        config["dataset"]["source"],
+        root,
+        gt_root,
+        rliac.config.intrinsics(config),
+        rliac.config.sequences(config),
         check_all_frames=args.all_frames,
     )
     out = Path(args.out or layout.manifest_path(config))
     write_manifest(out, manifest)
     print(out)
     return 0
+
+
+def _section(args: argparse.Namespace, name: str) -> dict:
+    """The ``name`` section of ``--config`` (validated, with defaults), or {}."""
+    if getattr(args, "config", None) is None:
+        return {}
+    from rliac.config import load_config
+
+    return load_config(args.config)[name]
+
+
+def _intrinsics(args: argparse.Namespace, dataset_root: Path, sequence: str):
+    """Intrinsics from --fx/--fy/--cx/--cy, or the dataset's scaled to the frames' size."""
+    from rliac.formats.frames import Intrinsics, read_rgb
+    from rliac.perception.jobs import open_sequence
+
+    seq = open_sequence(dataset_root, sequence)
+    h, w = read_rgb(seq.frames[0].rgb_path).shape[:2]
+    given = [args.fx, args.fy, args.cx, args.cy]
+    if all(v is None for v in given):
+        return Intrinsics.rgbd_scenes().scaled(w, h)
+    if any(v is None for v in given):
+        raise RliacError("give all of --fx --fy --cx --cy, or none")
+    return Intrinsics(args.fx, args.fy, args.cx, args.cy, width=w, height=h)
+
+
+def _cmd_odometry(args: argparse.Namespace) -> int:
+    from rliac.perception.jobs import odometry_job
+    from rliac.perception.odometry import OdometryParams
+
+    params = OdometryParams.from_config(_section(args, "odometry"))
+    k = _intrinsics(args, args.dataset_root, args.sequence)
+    ground = args.ground or args.out.with_name(args.out.stem + "_ground.tsv")
+    odometry_job(
+        args.dataset_root, args.sequence, k, params, args.out, ground, fps=args.fps, logger=log
+    )
+    print(args.out)
+    print(ground)
+    return 0
+
+
+def _cmd_segment(args: argparse.Namespace) -> int:
+    from rliac.perception.features import FeatureParams
+    from rliac.perception.jobs import segmentation_job
+    from rliac.perception.segmentation import SegmentationParams
+
+    segmentation_job(
+        args.dataset_root,
+        args.sequence,
+        _intrinsics(args, args.dataset_root, args.sequence),
+        SegmentationParams.from_config(_section(args, "segmentation")),
+        FeatureParams.from_config(_section(args, "features")),
+        args.out,
+        seed=args.seed,
+        logger=log,
+    )
+    print(args.out)
+    return 0
+
+
+def _cmd_features(args: argparse.Namespace) -> int:
+    from rliac.perception.features import FeatureParams
+    from rliac.perception.jobs import features_job
+
+    features_job(
+        args.dataset_root,
+        args.sequence,
+        FeatureParams.from_config(_section(args, "features")),
+        args.out,
+        logger=log,
+    )
+    print(args.out)
+    return 0
+
+
+def _cmd_groundtruth(args: argparse.Namespace) -> int:
+    from rliac.perception.features import FeatureParams
+    from rliac.perception.jobs import groundtruth_job
+    from rliac.perception.segmentation import SegmentationParams
+
+    groundtruth_job(
+        args.dataset_root,
+        args.groundtruth_root,
+        args.sequence,
+        _intrinsics(args, args.dataset_root, args.sequence),
+        SegmentationParams.from_config(_section(args, "segmentation")),
+        FeatureParams.from_config(_section(args, "features")),
+        args.out,
+        seed=args.seed,
+        logger=log,
+    )
+    print(args.out)
+    return 0
+
+
+def _cmd_regions(args: argparse.Namespace) -> int:
+    from rliac.formats.ground_poses import read_ground_poses
+    from rliac.perception.jobs import regions_job
+    from rliac.perception.regions import RegionParams
+
+    poses = read_ground_poses(args.ground)
+    out = Path(args.out_dir)
+    frames_p = out / f"{args.sequence}_regions.tsv"
+    cent_p = out / f"{args.sequence}_centroids.tsv"
+    regions_job(
+        args.sequence,
+        args.role,
+        (poses.frame, poses.xy_theta),
+        RegionParams.from_config(_section(args, "regions")),
+        frames_p,
+        cent_p,
+        logger=log,
+    )
+    print(frames_p)
+    print(cent_p)
+    return 0
+
+
+def _cmd_cache_build(args: argparse.Namespace) -> int:
+    from rliac.perception.jobs import cache_job
+
+    cache_job(
+        args.dataset_root,
+        args.sequence,
+        args.role,
+        _intrinsics(args, args.dataset_root, args.sequence),
+        args.trajectory,
+        args.segmentation,
+        args.groundtruth,
+        args.features,
+        args.out,
+        logger=log,
+    )
+    print(args.out)
+    return 0
+
+
+def _cmd_cache_show(args: argparse.Namespace) -> int:
+    from rliac.formats.cache import read_cache
+
+    c = read_cache(args.file, fields=["segmentation"])
+    meta = c.meta
+    print(
+        f"{args.file}: {meta.get('cache_format')} cache of {meta.get('sequence')} "
+        f"({meta.get('role')}), {len(c.index)} frames"
+    )
+    print(
+        f"  image {meta.get('image_size')}, features {meta.get('feature_size')} x "
+        f"{meta.get('feature_channels')}"
+    )
+    print(
+        f"  ground truth: {int(c.has_groundtruth.sum())} frames ({meta.get('groundtruth_source')})"
+    )
+    return 0
+
+
+def _add_sequence_args(p: argparse.ArgumentParser, *, camera: bool = True) -> None:
+    p.add_argument(
+        "--dataset-root", required=True, type=Path, help="a folder in the RGB-D Scenes v1 layout"
+    )
+    p.add_argument("--sequence", required=True, help="e.g. desk_1")
+    p.add_argument("--out", required=True, type=Path)
+    p.add_argument(
+        "--config", type=Path, help="take the stage's parameters from this configuration file"
+    )
+    if camera:
+        for name in ("fx", "fy", "cx", "cy"):
+            p.add_argument(
+                f"--{name}",
+                type=float,
+                help="intrinsics in pixels (default: the dataset's, scaled)",
+            )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -163,14 +341,22 @@ def build_parser() -> argparse.ArgumentParser:
     chk.add_argument("--show", action="store_true", help="print the config with defaults")
     chk.set_defaults(func=_cmd_config_check)
 
-    syn = sub.add_parser("synthesize", help="render the synthetic building (rule synthesize_sequence)")
+    syn = sub.add_parser(
+        "synthesize", help="render the synthetic building (rule synthesize_sequence)"
+    )
     syn.add_argument("--config", required=True, type=Path)
     syn.add_argument("--sequence", action="append", help="only this sequence (repeatable)")
-    syn.add_argument("--dataset-root", type=Path, help="default: results/<experiment>/data/rgbd-scenes")
-    syn.add_argument("--groundtruth-root", type=Path, help="default: results/<experiment>/data/groundtruth")
+    syn.add_argument(
+        "--dataset-root", type=Path, help="default: results/<experiment>/data/rgbd-scenes"
+    )
+    syn.add_argument(
+        "--groundtruth-root", type=Path, help="default: results/<experiment>/data/groundtruth"
+    )
     syn.set_defaults(func=_cmd_synthesize)
 
-    dl = sub.add_parser("download", help="download and extract RGB-D Scenes v1 (rule download_rgbd_scenes)")
+    dl = sub.add_parser(
+        "download", help="download and extract RGB-D Scenes v1 (rule download_rgbd_scenes)"
+    )
     dl.add_argument("--url", action="append", required=True, help="archive URL (repeatable)")
     dl.add_argument("--sha256", action="append", help="expected checksum, one per --url")
     dl.add_argument("--out", required=True, type=Path, help="folder to extract into")
@@ -189,11 +375,62 @@ def build_parser() -> argparse.ArgumentParser:
     dchk.add_argument("--sequence", action="append")
     dchk.set_defaults(func=_cmd_dataset_check)
 
-    prep = sub.add_parser("prepare", help="check the sequences, write the manifest (rule dataset_manifest)")
+    prep = sub.add_parser(
+        "prepare", help="check the sequences, write the manifest (rule dataset_manifest)"
+    )
     prep.add_argument("--config", required=True, type=Path)
     prep.add_argument("--out", type=Path, help="default: results/<experiment>/data/dataset.json")
-    prep.add_argument("--all-frames", action="store_true", help="read every frame, not only the first")
+    prep.add_argument(
+        "--all-frames", action="store_true", help="read every frame, not only the first"
+    )
     prep.set_defaults(func=_cmd_prepare)
+
+    odo = sub.add_parser("odometry", help="camera trajectory of a sequence (rule odometry)")
+    _add_sequence_args(odo)
+    odo.add_argument("--ground", type=Path, help="ground-plane poses (default: <out>_ground.tsv)")
+    odo.add_argument("--fps", type=float, help="frame rate for the timestamps")
+    odo.set_defaults(func=_cmd_odometry)
+
+    seg = sub.add_parser("segment", help="three-state depth segmentation (rule segmentation)")
+    _add_sequence_args(seg)
+    seg.add_argument("--seed", type=int, default=0)
+    seg.set_defaults(func=_cmd_segment)
+
+    feat = sub.add_parser("features", help="the 39 colour features (rule features)")
+    _add_sequence_args(feat, camera=False)
+    feat.set_defaults(func=_cmd_features)
+
+    gt = sub.add_parser("groundtruth", help="evaluation masks (rule groundtruth)")
+    _add_sequence_args(gt)
+    gt.add_argument(
+        "--groundtruth-root",
+        type=Path,
+        help="exact masks of a synthetic building (else: boxes and depth)",
+    )
+    gt.add_argument("--seed", type=int, default=0)
+    gt.set_defaults(func=_cmd_groundtruth)
+
+    reg = sub.add_parser("regions", help="regions from ground-plane poses (rule regions)")
+    reg.add_argument("--ground", required=True, type=Path, help="<sequence>_ground.tsv")
+    reg.add_argument("--sequence", required=True)
+    reg.add_argument("--role", choices=["room", "corridor"], default="room")
+    reg.add_argument("--out-dir", required=True, type=Path)
+    reg.add_argument("--config", type=Path)
+    reg.set_defaults(func=_cmd_regions)
+
+    cache = sub.add_parser("cache", help="per-sequence caches (rule cache)")
+    cache_sub = cache.add_subparsers(dest="cache_command", required=True, metavar="ACTION")
+    cb = cache_sub.add_parser("build", help="gather frames, poses, masks and features")
+    _add_sequence_args(cb)
+    cb.add_argument("--role", choices=["room", "corridor"], default="room")
+    cb.add_argument("--trajectory", required=True, type=Path)
+    cb.add_argument("--segmentation", required=True, type=Path)
+    cb.add_argument("--groundtruth", required=True, type=Path)
+    cb.add_argument("--features", required=True, type=Path)
+    cb.set_defaults(func=_cmd_cache_build)
+    cs = cache_sub.add_parser("show", help="summarise a cache file")
+    cs.add_argument("file", type=Path)
+    cs.set_defaults(func=_cmd_cache_show)
     return p
 
 

@@ -144,8 +144,12 @@ def intrinsics(config: dict[str, Any]) -> Intrinsics:
     cam = config.get("camera")
     if cam:
         return Intrinsics(
-            fx=cam["fx"], fy=cam["fy"], cx=cam["cx"], cy=cam["cy"],
-            width=base.width, height=base.height,
+            fx=cam["fx"],
+            fy=cam["fy"],
+            cx=cam["cx"],
+            cy=cam["cy"],
+            width=base.width,
+            height=base.height,
         )
     return base
 

@@ -58,7 +58,14 @@ class Progress:
         pct = 100.0 * self.done / self.total if self.total else 100.0
         self.logger.info(
             "%s: %d/%d %ss (%.0f%%), %.1f %ss/s, %.1f s elapsed",
-            self.desc, self.done, self.total, self.unit, pct, rate, self.unit, elapsed,
+            self.desc,
+            self.done,
+            self.total,
+            self.unit,
+            pct,
+            rate,
+            self.unit,
+            elapsed,
         )
 
     def close(self) -> None:

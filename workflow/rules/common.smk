@@ -32,13 +32,19 @@ MANIFEST = str(layout.manifest_path(config))
 SOURCE = config["dataset"]["source"]
 SEQUENCES = rliac.config.sequences(config)  # [(scene, sequence, role)]
 SCENE_OF = {seq: scene for scene, seq, _ in SEQUENCES}
+SEQUENCE_NAMES = [seq for _, seq, _ in SEQUENCES]
+ROLE_OF = {seq: role for _, seq, role in SEQUENCES}
+PERC = f"{RESULTS}/perception"
+CACHE = f"{RESULTS}/cache"
+QC = f"{RESULTS}/qc"
+CACHE_FORMAT = config["cache"]["format"]
 SYN_ROOT = str(layout.synthetic_dataset_root(config))
 SYN_GT = str(layout.synthetic_groundtruth_root(config))
 
 
 wildcard_constraints:
     scene=r"[A-Za-z0-9_]+",
-    sequence=r"[A-Za-z0-9_]+_[0-9]+",
+    sequence="|".join(SEQUENCE_NAMES) if SEQUENCE_NAMES else r"[A-Za-z0-9_]+_[0-9]+",
 
 
 def synthetic_sequence_outputs(scene, sequence):
@@ -65,3 +71,29 @@ def dataset_inputs(wildcards=None):
     if config["dataset"]["root"]:
         return []  # an extracted copy given by the user: nothing to make
     return [config["dataset"]["download_dir"]]
+
+
+def sequence_inputs(wildcards):
+    """Inputs of a per-sequence job: the manifest and, for the synthetic building, the
+    sequence's own rendered files (so that rerendering one sequence reruns only its
+    jobs)."""
+    out = {"manifest": MANIFEST}
+    if SOURCE == "synthetic":
+        scene = SCENE_OF[wildcards.sequence]
+        files = synthetic_sequence_outputs(scene, wildcards.sequence)
+        out["frames"] = files["frames"]
+        out["masks"] = files["masks"]
+    return out
+
+
+def perception_targets():
+    """Everything the perception stage makes for every sequence of the experiment."""
+    targets = [f"{QC}/odometry.tsv", f"{QC}/trajectories.png", f"{QC}/segmentation.tsv"]
+    for seq in SEQUENCE_NAMES:
+        targets += [
+            f"{CACHE}/{seq}.{CACHE_FORMAT}",
+            f"{PERC}/regions/{seq}_regions.tsv",
+            f"{PERC}/regions/{seq}_centroids.tsv",
+            f"{QC}/masks/{seq}.png",
+        ]
+    return targets

@@ -3,6 +3,9 @@
 
 
 rule synthesize_sequence:
+    """Render one room sequence of the synthetic building in the RGB-D Scenes v1
+    layout (frames and .mat boxes), with its exact object masks, camera poses and
+    scene description."""
     output:
         frames=directory(f"{SYN_ROOT}/{{scene}}/{{sequence}}"),
         labels=f"{SYN_ROOT}/{{scene}}/{{sequence}}.mat",
@@ -13,9 +16,6 @@ rule synthesize_sequence:
         f"{LOGS}/synthesize/{{scene}}/{{sequence}}.log",
     benchmark:
         f"{BENCH}/synthesize/{{scene}}/{{sequence}}.tsv"
-    """Render one room sequence of the synthetic building in the RGB-D Scenes v1
-    layout (frames and .mat boxes), with its exact object masks, camera poses and
-    scene description."""
     wildcard_constraints:
         scene=r"room[0-9]+",
     conda:

@@ -223,3 +223,33 @@ properties:
         type: string
         enum: [mcap, npz]
         default: mcap
+  odometry:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Frame-to-frame RGB-D odometry (rliac.perception.odometry).
+    properties:
+      method:
+        type: string
+        enum: [hybrid, point_to_plane, intensity]
+        default: hybrid
+      iterations:
+        type: array
+        items: {type: integer, minimum: 1}
+        minItems: 1
+        default: [10, 5, 3]
+      scale: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+      depth_max_m: {type: number, exclusiveMinimum: 0, default: 4.0}
+      depth_diff_max_m: {type: number, exclusiveMinimum: 0, default: 0.07}
+      depth_huber_delta_m: {type: number, exclusiveMinimum: 0, default: 0.05}
+      intensity_huber_delta: {type: number, exclusiveMinimum: 0, default: 0.1}
+      max_translation_m: {type: number, exclusiveMinimum: 0, default: 0.15}
+      max_rotation_deg: {type: number, exclusiveMinimum: 0, default: 10.0}
+      min_fitness: {type: number, minimum: 0, maximum: 1, default: 0.5}
+      max_inlier_rmse_m: {type: number, exclusiveMinimum: 0, default: 0.03}
+      recovery_methods:
+        type: array
+        items: {type: string, enum: [hybrid, point_to_plane, intensity]}
+        default: [point_to_plane, intensity]
+      max_skipped_frames: {type: integer, minimum: 0, default: 2}
+      threads: {type: integer, minimum: 1, default: 1}

@@ -52,14 +52,23 @@ def build_manifest(
         n_boxes = len(seq.boxes())  # parses the .mat: a malformed label file fails here
         log.info(
             "%s (%s): %d frames %dx%d, labels: %s",
-            name, role, len(seq), width, height,
+            name,
+            role,
+            len(seq),
+            width,
+            height,
             seq.labels_path if seq.labels_path else "none",
         )
         del n_boxes
         entries.append(
             SequenceEntry(
-                scene=scene, sequence=name, role=role, frames=len(seq),
-                width=width, height=height, labels=seq.labels_path is not None,
+                scene=scene,
+                sequence=name,
+                role=role,
+                frames=len(seq),
+                width=width,
+                height=height,
+                labels=seq.labels_path is not None,
             )
         )
     return Manifest(

@@ -145,6 +145,7 @@ from mcap_protobuf.schema import build_file_descriptor_set
 from rliac import __version__
 from rliac.atomic import atomic_path
 from rliac.errors import DataError
+from rliac.formats.npz import savez_compressed
 from rliac.formats.trajectory import poses_to_tum_rows
 
 __all__ = [
@@ -732,7 +733,7 @@ def _write_npz(path: Path, meta: dict, frames: Iterable[FrameRecord]) -> None:
     }
     stacks.clear()
     with open(path, "wb") as fh:
-        np.savez_compressed(fh, meta=np.array(json.dumps(full_meta)), **arrays)
+        savez_compressed(fh, meta=np.array(json.dumps(full_meta)), **arrays)
 
 
 class _McapOut:

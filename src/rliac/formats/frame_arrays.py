@@ -22,14 +22,15 @@ import numpy as np
 
 from rliac.atomic import atomic_path
 from rliac.errors import DataError
+from rliac.formats.npz import savez_compressed
 
 PathLike = str | os.PathLike[str]
 
 
 @dataclass
 class FrameArrays:
-    frames: np.ndarray                 # (N,) int64
-    arrays: dict[str, np.ndarray]      # name -> (N, ...) array
+    frames: np.ndarray  # (N,) int64
+    arrays: dict[str, np.ndarray]  # name -> (N, ...) array
     meta: dict[str, Any]
 
     def __len__(self) -> int:
@@ -49,7 +50,7 @@ def write_frame_arrays(
         if len(arr) != len(frames):
             raise ValueError(f"{name}: {len(arr)} entries for {len(frames)} frames")
     with atomic_path(path) as tmp, open(tmp, "wb") as fh:
-        np.savez_compressed(
+        savez_compressed(
             fh, frames=frames, meta=np.array(json.dumps(meta, sort_keys=True)), **arrays
         )
 

@@ -34,7 +34,14 @@ from rliac.errors import DataError
 
 FRAME_COLUMNS = ["sequence", "frame", "region", "role"]
 CENTROID_COLUMNS = [
-    "sequence", "region", "x_m", "y_m", "theta_rad", "frames", "train_frames", "eval_frames",
+    "sequence",
+    "region",
+    "x_m",
+    "y_m",
+    "theta_rad",
+    "frames",
+    "train_frames",
+    "eval_frames",
 ]
 ROLES = ("train", "eval")
 
@@ -45,7 +52,7 @@ PathLike = str | os.PathLike[str]
 class RegionTable:
     """Frames -> regions of one sequence, and the regions' centroids."""
 
-    frames: pd.DataFrame     # FRAME_COLUMNS
+    frames: pd.DataFrame  # FRAME_COLUMNS
     centroids: pd.DataFrame  # CENTROID_COLUMNS
 
     def train_frames(self, region: int) -> list[int]:

@@ -29,12 +29,12 @@ from rliac.formats.regions import RegionTable
 class RegionParams:
     """How sequences are split into regions."""
 
-    per_room: int = 6                 # regions per room sequence (the paper: 5-6)
-    per_corridor: int = 4             # regions per corridor sequence
-    eval_frames: int = 10             # held-out frames per region (the paper: 10)
-    min_train_frames: int = 3         # a region needs at least this many training frames
-    heading_weight_m: float = 0.75    # metres a full turn of heading counts for
-    seed: int = 0                     # k-means initialisation
+    per_room: int = 6  # regions per room sequence (the paper: 5-6)
+    per_corridor: int = 4  # regions per corridor sequence
+    eval_frames: int = 10  # held-out frames per region (the paper: 10)
+    min_train_frames: int = 3  # a region needs at least this many training frames
+    heading_weight_m: float = 0.75  # metres a full turn of heading counts for
+    seed: int = 0  # k-means initialisation
 
     @classmethod
     def from_config(cls, d: dict) -> RegionParams:
@@ -49,9 +49,7 @@ class RegionParams:
 
 def _embed(xytheta: np.ndarray, heading_weight_m: float) -> np.ndarray:
     x, y, th = xytheta[:, 0], xytheta[:, 1], xytheta[:, 2]
-    return np.column_stack(
-        [x, y, heading_weight_m * np.cos(th), heading_weight_m * np.sin(th)]
-    )
+    return np.column_stack([x, y, heading_weight_m * np.cos(th), heading_weight_m * np.sin(th)])
 
 
 def cluster_poses(xytheta: np.ndarray, k: int, *, heading_weight_m: float, seed: int) -> np.ndarray:

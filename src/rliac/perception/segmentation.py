@@ -421,8 +421,10 @@ def nearest_indices(n_in: int, n_out: int) -> np.ndarray:
 
 
 def _grid_shape(height: int, width: int, target_width: int) -> tuple[int, int]:
+    # round half up in integers, as rliac.perception.features.feature_shape does, so the
+    # masks and the feature maps of a frame always have the same shape
     w = int(target_width)
-    return max(1, int(round(height * w / width))), w
+    return max(1, (2 * int(height) * w + int(width)) // (2 * int(width))), w
 
 
 def output_shape(height: int, width: int, params: SegmentationParams | None = None

@@ -1,0 +1,936 @@
+"""Camera trajectory of an RGB-D sequence by frame-to-frame odometry; ground-plane poses.
+
+RL-IAC defines the regions of the building from the robot's ground-plane pose
+``(x, y, theta)`` at every frame.  The RGB-D Scenes data has no poses, so they are
+estimated here from the frames themselves.
+
+Conventions
+-----------
+* Poses are camera-to-world rigid transforms, (4, 4) float64, ``x_world = R @ x_cam + t``
+  in metres, with OpenCV camera axes (x right, y down, z forward), as in
+  :mod:`rliac.formats.trajectory`.  The world frame is the first camera: ``poses[0]``
+  is the identity.
+* Step ``k`` (``k = 1 .. N-1``) registers frame ``k`` (Open3D's *source*) against its
+  reference frame ``r`` (the *target*; ``r = k - 1`` unless frames were skipped, see
+  below).  Open3D returns ``T_r_k``, which maps points of camera ``k`` into camera
+  ``r``, so ``poses[k] = poses[r] @ T_r_k``.
+* Log messages number frames from 1 (frame ``k`` of the input is "frame k + 1"), as in
+  the dataset's file names.
+
+Algorithm
+---------
+1. Each frame is reduced by the integer factor ``f = 1 / params.scale`` (default 2:
+   640x480 is processed at 320x240).  Depth is clipped to ``depth_max_m`` and reduced
+   by 2x2 (``f`` x ``f``) block means; a block with a missing pixel, or whose depths
+   span more than ``depth_diff_max_m``, becomes missing.  This keeps the sample at the
+   block centre (where the scaled intrinsics put it) and averages the Kinect's depth
+   quantisation; sub-sampling or nearest-neighbour resizing shifts the depth map by
+   half a pixel and drifts several times more on the synthetic rooms.  Colour is
+   block-averaged too (kept as uint8; Open3D converts it to grey intensities in [0, 1]).
+2. Each frame gets a pyramid of ``len(params.iterations)`` levels, each half the size
+   of the next, by the same block means (built once per frame; it serves as source and
+   then as target).  ``open3d.t.pipelines.odometry.rgbd_odometry_multi_scale`` refines
+   ``T_r_k`` with ``params.method`` (Hybrid = photometric + geometric terms) one level
+   at a time, coarse to fine, with ``params.iterations[level]`` Gauss-Newton steps,
+   starting from the constant-motion prediction (the previous frame-to-frame
+   motion).  Open3D's own pyramid is not used: its grey-image reduction reads memory
+   that depends on where the buffers lie, so its coarse levels, and the result, vary
+   from run to run; for the same reason colour is passed as uint8.
+3. The estimate is checked, independently of Open3D's own numbers: the valid depth
+   pixels of frame ``k`` are moved by ``T_r_k``, projected into frame ``r`` and
+   compared with its depth at the nearest pixel.  *fitness* is the fraction of
+   frame ``k``'s valid pixels whose depth agrees within ``depth_diff_max_m``, *inlier
+   RMSE* the RMS depth difference of those pixels (m).  A step is accepted if
+   ``fitness >= min_fitness``, ``inlier RMSE <= max_inlier_rmse_m`` and the motion per
+   frame is within ``max_translation_m`` and ``max_rotation_deg``.  (Open3D's own
+   fitness is divided by all pixels, and its ``inlier_rmse`` is a mean Huber loss
+   mixing depth and intensity, not a distance; its legacy pipeline's ``success`` flag
+   is true even for steps that are centimetres off.)
+4. If the check fails, the step is re-run with ``params.method`` from the identity,
+   then with each of ``params.recovery_methods`` from the prediction; the first
+   estimate that passes makes the step ``"recovered"``.  If none passes the step is
+   ``"failed"``: the pose is the constant-motion prediction, and the frame is not
+   used as a reference, so the next frame is registered against the last accepted
+   frame (at most ``max_skipped_frames`` frames back; after that the current frame
+   becomes the reference, unless it has almost no depth).
+
+Determinism
+-----------
+Open3D's CPU kernels sum their normal equations with TBB parallel reductions whose
+order depends on thread scheduling, so with several threads two runs on the same
+frames differ in the last bits (and then more, through the chaining).  With
+``params.threads = 1`` (the default) :func:`estimate_trajectory` limits Open3D to one
+thread (``open3d.utility.set_max_threads``, restored afterwards) and its output is
+bit-identical for the same input in the same environment.  On two cores the second
+thread brought no measurable speed-up; ``threads = 0`` lifts the limit.
+
+Ground plane
+------------
+:func:`ground_plane_poses` turns camera poses into the robot's pose on the floor.  The
+up direction (in the world frame of the poses) is, in order of preference: the ``up``
+argument; the normal of the largest plane found by RANSAC in the depth of the given
+``frames`` whose normal is within 35 degrees of the cameras' up axis (-y: the floor or
+a table top, parallel to it); the normal of the plane of the camera centres, when
+they span two directions (a robot driving on a floor keeps its camera at a constant
+height); when they span a line, the cameras' mean -y axis made orthogonal to it; else
+the cameras' mean -y axis.  It is always oriented to agree with the cameras' -y axis.
+
+The ground frame has its z axis up, its origin below the first camera centre and its
+x axis along the first camera's heading (optical axis projected on the plane); y is
+z cross x (to the left).  ``x_m, y_m`` are the camera centre's coordinates in it and
+``theta_rad`` the heading of the camera's optical axis projected on the plane,
+counter-clockwise from x when seen from above, wrapped to [-pi, pi).  The first frame
+is therefore at ``(0, 0, 0)``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import math
+import time
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+import cv2
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from rliac._open3d import import_open3d
+from rliac.errors import ConfigError, DataError
+from rliac.formats.frames import Intrinsics, index_dataset, read_frame
+from rliac.formats.trajectory import write_tum
+from rliac.progress import Progress
+
+__all__ = [
+    "METHODS",
+    "OdometryParams",
+    "OdometryResult",
+    "estimate_trajectory",
+    "estimate_up",
+    "ground_plane_poses",
+    "run_odometry",
+]
+
+METHODS = ("hybrid", "point_to_plane", "intensity")
+"""Odometry methods of the Open3D tensor pipeline, by their configuration names."""
+
+STATUSES = ("ok", "recovered", "failed")
+
+_MIN_REFERENCE_VALID = 0.05  # a frame with fewer valid depth pixels never becomes a reference
+_UP_MAX_ANGLE_DEG = 35.0
+_PLANE_INLIER_M = 0.02
+_PLANE_ITERATIONS = 256
+_PLANE_MIN_POINTS = 300
+_PLANE_MIN_FRACTION = 0.05
+
+
+# --------------------------------------------------------------------------- parameters
+
+
+@dataclass(frozen=True)
+class OdometryParams:
+    """Parameters of :func:`estimate_trajectory` (configuration section ``odometry``).
+
+    Attributes
+    ----------
+    method : str
+        Open3D tensor odometry method: ``"hybrid"`` (photometric and geometric terms,
+        the default), ``"point_to_plane"`` (geometry only) or ``"intensity"``.
+    iterations : tuple of int
+        Gauss-Newton iterations per pyramid level, coarse to fine (one level each, the
+        last at the processing size); default ``(10, 5, 3)``, Open3D's default.
+    scale : float
+        Processing scale, ``1 / f`` for an integer ``f`` (1.0, 0.5, 0.25, ...).  The
+        default 0.5 runs 640x480 frames at 320x240, about 40 frames/s on one core
+        against 10-14 at full resolution; on synthetic 60-frame sequences (3 m of path)
+        the trajectory error is 0.4-2.8 cm against 0.3-1.2 cm at full resolution.
+    depth_max_m : float
+        Depth beyond this is ignored (m); default 4.0, the Kinect's useful range.
+    depth_diff_max_m : float
+        Depth difference above which a correspondence is an outlier (Open3D's
+        ``depth_outlier_trunc``), also the inlier threshold of the check and the
+        largest depth range within a reduced block (m); default 0.07.
+    depth_huber_delta_m : float
+        Huber threshold of the depth residuals (m), below ``depth_diff_max_m``;
+        default 0.05.
+    intensity_huber_delta : float
+        Huber threshold of the intensity residuals (intensities in [0, 1]); default 0.1.
+    max_translation_m : float
+        Largest plausible camera translation per frame (m); default 0.15.
+    max_rotation_deg : float
+        Largest plausible camera rotation per frame (degrees); default 10.
+    min_fitness : float
+        Smallest accepted fraction of the source frame's valid depth pixels that
+        agree with the reference frame after alignment; default 0.5.
+    max_inlier_rmse_m : float
+        Largest accepted RMS depth difference of those pixels (m); default 0.03.  The
+        Kinect's own noise gives 0.01-0.02 m on correct steps; residuals of a wrong
+        alignment spread over the whole +-``depth_diff_max_m`` band (RMS about 0.04).
+    recovery_methods : tuple of str
+        Methods tried, from the constant-motion prediction, when a step fails the
+        check (after ``method`` from the identity); default
+        ``("point_to_plane", "intensity")``.
+    max_skipped_frames : int
+        At most this many consecutive failed frames are skipped as references;
+        default 2.
+    threads : int
+        Open3D CPU threads during the estimate; 1 (default) gives bit-reproducible
+        results, 0 lets Open3D use every core (faster at full resolution, but not
+        reproducible in the last bits).
+    """
+
+    method: str = "hybrid"
+    iterations: tuple[int, ...] = (10, 5, 3)
+    scale: float = 0.5
+    depth_max_m: float = 4.0
+    depth_diff_max_m: float = 0.07
+    depth_huber_delta_m: float = 0.05
+    intensity_huber_delta: float = 0.1
+    max_translation_m: float = 0.15
+    max_rotation_deg: float = 10.0
+    min_fitness: float = 0.5
+    max_inlier_rmse_m: float = 0.03
+    recovery_methods: tuple[str, ...] = ("point_to_plane", "intensity")
+    max_skipped_frames: int = 2
+    threads: int = 1
+
+    def __post_init__(self) -> None:
+        def fail(key: str, message: str) -> None:
+            raise ConfigError(f"odometry.{key}: {message}")
+
+        for key in ("method",):
+            if self.method not in METHODS:
+                fail(key, f"expected one of {', '.join(METHODS)}, got {self.method!r}")
+        methods = self.recovery_methods
+        if isinstance(methods, str) or not isinstance(methods, tuple | list):
+            fail("recovery_methods", f"expected a list of methods, got {methods!r}")
+        for m in methods:
+            if m not in METHODS:
+                fail("recovery_methods", f"expected methods among {', '.join(METHODS)}, "
+                                         f"got {m!r}")
+        object.__setattr__(self, "recovery_methods", tuple(methods))
+        its = self.iterations
+        if isinstance(its, str) or not isinstance(its, tuple | list) or not its:
+            fail("iterations", f"expected a non-empty list of integers, got {its!r}")
+        for n in its:
+            if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+                fail("iterations", f"expected integers >= 1, got {its!r}")
+        object.__setattr__(self, "iterations", tuple(int(n) for n in its))
+        positive = ("scale", "depth_max_m", "depth_diff_max_m", "depth_huber_delta_m",
+                    "intensity_huber_delta", "max_translation_m", "max_rotation_deg",
+                    "max_inlier_rmse_m")
+        for key in (*positive, "min_fitness"):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, int | float | np.number):
+                fail(key, f"expected a number, got {value!r}")
+            if not math.isfinite(value):
+                fail(key, f"must be finite, got {value!r}")
+            object.__setattr__(self, key, float(value))
+        for key in positive:
+            if getattr(self, key) <= 0:
+                fail(key, f"must be > 0, got {getattr(self, key)}")
+        if not 0.0 <= self.min_fitness <= 1.0:
+            fail("min_fitness", f"must be in [0, 1], got {self.min_fitness}")
+        if self.scale > 1.0 or abs(1.0 / self.scale - round(1.0 / self.scale)) > 1e-6:
+            fail("scale", f"must be 1/f for an integer f >= 1 (1.0, 0.5, 0.25, ...), "
+                          f"got {self.scale}")
+        if self.depth_huber_delta_m > self.depth_diff_max_m:
+            fail("depth_huber_delta_m", f"must be <= depth_diff_max_m "
+                                        f"({self.depth_diff_max_m}), got "
+                                        f"{self.depth_huber_delta_m}")
+        for key, minimum in (("max_skipped_frames", 0), ("threads", 0)):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, int | np.integer):
+                fail(key, f"expected an integer, got {value!r}")
+            if value < minimum:
+                fail(key, f"must be >= {minimum}, got {value}")
+            object.__setattr__(self, key, int(value))
+
+    @property
+    def factor(self) -> int:
+        """Integer reduction factor ``f = 1 / scale``."""
+        return int(round(1.0 / self.scale))
+
+    @classmethod
+    def from_config(cls, d: Mapping[str, Any] | None) -> OdometryParams:
+        """Parameters from the ``odometry`` configuration section (same key names).
+
+        Missing keys take their defaults; lists are accepted for the tuple fields.
+
+        Raises
+        ------
+        ConfigError
+            If a key is unknown (naming ``odometry.<key>``) or a value has the wrong
+            type or range.
+        """
+        if d is None:
+            return cls()
+        if not isinstance(d, Mapping):
+            raise ConfigError(f"odometry: expected a mapping, got {type(d).__name__}")
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(str(k) for k in d if k not in known)
+        if unknown:
+            raise ConfigError(f"odometry.{unknown[0]}: unknown key (known: "
+                              f"{', '.join(sorted(known))})")
+        return cls(**dict(d))
+
+
+# --------------------------------------------------------------------------- results
+
+
+@dataclass(frozen=True, eq=False)
+class OdometryResult:
+    """Trajectory of a sequence and the outcome of every odometry step.
+
+    Attributes
+    ----------
+    poses : np.ndarray
+        (N, 4, 4) float64 camera-to-world transforms, ``poses[0]`` = identity.
+    status : tuple of str
+        (N-1,) outcome of step ``k`` (the pose of frame ``k + 1``): ``"ok"``,
+        ``"recovered"`` or ``"failed"``.
+    fitness : np.ndarray
+        (N-1,) float64 fraction of the frame's valid depth pixels that agree with its
+        reference after alignment (of the accepted estimate; of the first attempt for
+        failed steps; NaN if Open3D raised).
+    inlier_rmse_m : np.ndarray
+        (N-1,) float64 RMS depth difference of those pixels (m), same rules.
+    reference : np.ndarray
+        (N-1,) int64 index of the frame each step was registered against.
+    method : tuple of str
+        (N-1,) method of the accepted estimate, ``"constant_velocity"`` for failed steps.
+    seconds : float
+        Wall-clock time of the estimate, frame preparation included.
+    """
+
+    poses: np.ndarray
+    status: tuple[str, ...]
+    fitness: np.ndarray
+    inlier_rmse_m: np.ndarray
+    reference: np.ndarray
+    method: tuple[str, ...]
+    seconds: float
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.poses)
+
+    @property
+    def n_ok(self) -> int:
+        return self.status.count("ok")
+
+    @property
+    def n_recovered(self) -> int:
+        return self.status.count("recovered")
+
+    @property
+    def n_failed(self) -> int:
+        return self.status.count("failed")
+
+    @property
+    def frames_per_s(self) -> float:
+        return self.n_frames / self.seconds if self.seconds > 0 else float("inf")
+
+    def counts(self) -> dict[str, int]:
+        """``{"ok": .., "recovered": .., "failed": ..}`` over the N-1 steps."""
+        return {"ok": self.n_ok, "recovered": self.n_recovered, "failed": self.n_failed}
+
+
+# --------------------------------------------------------------------------- frames
+
+
+@dataclass
+class _Prepared:
+    """One frame at the processing resolution and its pyramid."""
+
+    levels: list[Any]       # open3d.t.geometry.RGBDImage per level, coarse to fine
+    depth_m: np.ndarray     # (h, w) float32 metres at the processing size, 0 = missing
+    valid_fraction: float
+    keep: list[np.ndarray]  # arrays the Open3D images may share memory with
+
+
+def _reduce_depth(depth_m: np.ndarray, f: int, diff_max_m: float) -> np.ndarray:
+    """Block means (h, w) float32 of an (h*f, w*f) float32 depth map (m, 0 = missing).
+
+    A block with a missing pixel, or whose depths span more than ``diff_max_m``, is
+    missing.
+    """
+    if f == 1:
+        return depth_m
+    views = [depth_m[i::f, j::f] for i in range(f) for j in range(f)]
+    lo = views[0].copy()
+    hi = views[0].copy()
+    total = views[0].copy()
+    for view in views[1:]:
+        np.minimum(lo, view, out=lo)
+        np.maximum(hi, view, out=hi)
+        total += view
+    total *= np.float32(1.0 / (f * f))
+    total[(lo <= 0) | (hi - lo > diff_max_m)] = 0.0
+    return total
+
+
+def _reduce(intr: Intrinsics, f: int) -> Intrinsics:
+    """Intrinsics after cropping to a multiple of ``f`` and reducing by ``f``."""
+    w, h = intr.width // f, intr.height // f
+    # Cropping the last rows/columns keeps cx, cy; then scale by exactly 1/f.
+    return Intrinsics(intr.fx, intr.fy, intr.cx, intr.cy, w * f, h * f).scaled(w, h)
+
+
+class _Preparer:
+    """Checks frames and converts them to Open3D image pyramids.
+
+    The pyramid is built here (2x2 block means of colour and depth, see
+    :func:`_reduce_depth`) rather than by Open3D: its grey-image pyramid reads memory
+    that depends on where the buffers lie, which makes the coarse levels, and so the
+    result, vary from run to run.  Each frame's pyramid is built once and serves as
+    source and then as target.
+    """
+
+    def __init__(self, intrinsics: Intrinsics, params: OdometryParams, o3d: Any) -> None:
+        self.o3d = o3d
+        self.params = params
+        self.given = intrinsics
+        self.size: tuple[int, int] | None = None
+
+    def _setup(self, height: int, width: int) -> None:
+        intr = self.given
+        if (width, height) != (intr.width, intr.height):
+            if abs(width * intr.height - height * intr.width) > 0.01 * width * intr.height:
+                raise ValueError(f"frames are {width}x{height} but the intrinsics describe "
+                                 f"{intr.width}x{intr.height} images (other aspect ratio)")
+            intr = intr.scaled(width, height)
+        n_levels = len(self.params.iterations)
+        f = self.params.factor
+        if height // (f << (n_levels - 1)) < 4 or width // (f << (n_levels - 1)) < 4:
+            raise ValueError(f"frames of {width}x{height} are too small for scale "
+                             f"{self.params.scale} and {n_levels} pyramid levels")
+        self.size = (height, width)
+        self.proc = _reduce(intr, f)
+        fine_to_coarse = [self.proc]
+        for _ in range(n_levels - 1):
+            fine_to_coarse.append(_reduce(fine_to_coarse[-1], 2))
+        self.level_intrinsics = fine_to_coarse[::-1]
+        self.level_K = [self.o3d.core.Tensor(k.matrix()) for k in self.level_intrinsics]
+        self.K = self.proc.matrix()
+        w, h = self.proc.width, self.proc.height
+        u = (np.arange(w, dtype=np.float32) - np.float32(self.proc.cx)) / np.float32(self.proc.fx)
+        v = (np.arange(h, dtype=np.float32) - np.float32(self.proc.cy)) / np.float32(self.proc.fy)
+        self.ray_x = np.broadcast_to(u[None, :], (h, w))
+        self.ray_y = np.broadcast_to(v[:, None], (h, w))
+        # The check uses every pixel up to 320x240, a regular subsample beyond.
+        self.check_step = max(1, round(math.sqrt(w * h / (320 * 240))))
+
+    def __call__(self, rgb: np.ndarray, depth_mm: np.ndarray, k: int) -> _Prepared:
+        rgb = np.asarray(rgb)
+        depth_mm = np.asarray(depth_mm)
+        if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+            raise ValueError(f"frame {k + 1}: RGB must be (H, W, 3) uint8, got "
+                             f"{rgb.shape} {rgb.dtype}")
+        if depth_mm.ndim != 2 or depth_mm.dtype != np.uint16:
+            raise ValueError(f"frame {k + 1}: depth must be (H, W) uint16 millimetres, got "
+                             f"{depth_mm.shape} {depth_mm.dtype}")
+        if rgb.shape[:2] != depth_mm.shape:
+            raise ValueError(f"frame {k + 1}: RGB is {rgb.shape[:2]} but depth is "
+                             f"{depth_mm.shape}")
+        if self.size is None:
+            self._setup(*depth_mm.shape)
+        elif depth_mm.shape != self.size:
+            raise ValueError(f"frame {k + 1}: size {depth_mm.shape} differs from the first "
+                             f"frame's {self.size}")
+        diff_max = self.params.depth_diff_max_m
+        geo = self.o3d.t.geometry
+        levels: list[Any] = []
+        keep: list[np.ndarray] = []
+        depth_m = colour = None
+        for i, intr in enumerate(reversed(self.level_intrinsics)):  # fine to coarse
+            f = self.params.factor if i == 0 else 2
+            h, w = intr.height, intr.width
+            if i == 0:
+                d = depth_mm[: h * f, : w * f].astype(np.float32) * np.float32(0.001)
+                d[d > self.params.depth_max_m] = 0.0
+                c = rgb[: h * f, : w * f]
+            else:
+                d, c = depth_m[: h * f, : w * f], colour[: h * f, : w * f]
+            depth_m = np.ascontiguousarray(_reduce_depth(d, f, diff_max))
+            # Colour stays uint8: Open3D's grey conversion of float32 colour also varies
+            # with the buffer's placement.
+            colour = np.ascontiguousarray(
+                c if f == 1 else cv2.resize(c, (w, h), interpolation=cv2.INTER_AREA))
+            levels.append(geo.RGBDImage(geo.Image(colour), geo.Image(depth_m)))
+            keep += [colour, depth_m]
+            if i == 0:
+                fine = depth_m
+        valid = float(np.count_nonzero(fine)) / fine.size
+        return _Prepared(levels[::-1], fine, valid, keep)
+
+    def check(self, src: _Prepared, tgt: _Prepared, T: np.ndarray) -> tuple[float, float]:
+        """(fitness, inlier RMSE m) of ``T`` (source-to-target) on two frames."""
+        step = self.check_step
+        depth = src.depth_m[::step, ::step]
+        valid = depth > 0
+        n = int(np.count_nonzero(valid))
+        if n == 0 or not np.all(np.isfinite(T)):
+            return 0.0, math.inf
+        z = depth[valid]
+        pts = np.stack([self.ray_x[::step, ::step][valid] * z,
+                        self.ray_y[::step, ::step][valid] * z, z])
+        q = T[:3, :3].astype(np.float32) @ pts + T[:3, 3:4].astype(np.float32)
+        front = q[2] > 1e-3
+        qz = np.where(front, q[2], np.float32(1.0))
+        u = np.float32(self.K[0, 0]) * q[0] / qz + np.float32(self.K[0, 2])
+        v = np.float32(self.K[1, 1]) * q[1] / qz + np.float32(self.K[1, 2])
+        h, w = tgt.depth_m.shape
+        inside = front & (u >= 0) & (u <= w - 1) & (v >= 0) & (v <= h - 1)
+        u, v, qz = u[inside], v[inside], qz[inside]
+        # Bilinear target depth where the four neighbours agree, else the nearest pixel.
+        u0 = np.minimum(u.astype(np.intp), w - 2)
+        v0 = np.minimum(v.astype(np.intp), h - 2)
+        a, b = u - u0, v - v0
+        d = tgt.depth_m
+        z00, z01, z10, z11 = d[v0, u0], d[v0, u0 + 1], d[v0 + 1, u0], d[v0 + 1, u0 + 1]
+        lo = np.minimum(np.minimum(z00, z01), np.minimum(z10, z11))
+        hi = np.maximum(np.maximum(z00, z01), np.maximum(z10, z11))
+        smooth = (lo > 0) & (hi - lo <= self.params.depth_diff_max_m)
+        zt = np.where(
+            smooth,
+            (1 - b) * ((1 - a) * z00 + a * z01) + b * ((1 - a) * z10 + a * z11),
+            d[np.rint(v).astype(np.intp), np.rint(u).astype(np.intp)],
+        )
+        diff = np.abs(qz - zt)
+        inl = (zt > 0) & (diff <= self.params.depth_diff_max_m)
+        n_in = int(np.count_nonzero(inl))
+        if n_in == 0:
+            return 0.0, math.inf
+        rmse = float(np.sqrt(np.mean(np.square(diff[inl], dtype=np.float64))))
+        return n_in / n, rmse
+
+
+# --------------------------------------------------------------------------- odometry
+
+
+def _rotation_deg(R: np.ndarray) -> float:
+    return math.degrees(math.acos(max(-1.0, min(1.0, (float(np.trace(R)) - 1.0) / 2.0))))
+
+
+def _fraction(T: np.ndarray, a: float) -> np.ndarray:
+    """Approximately ``T ** a`` (rotation vector and translation scaled by ``a``)."""
+    out = np.eye(4)
+    out[:3, :3] = Rotation.from_rotvec(Rotation.from_matrix(T[:3, :3]).as_rotvec() * a).as_matrix()
+    out[:3, 3] = T[:3, 3] * a
+    return out
+
+
+@contextlib.contextmanager
+def _open3d_threads(o3d: Any, threads: int) -> Iterator[None]:
+    previous = o3d.utility.get_max_threads()
+    o3d.utility.set_max_threads(int(threads))
+    try:
+        yield
+    finally:
+        o3d.utility.set_max_threads(int(previous))
+
+
+def estimate_trajectory(
+    frames: Iterable[tuple[np.ndarray, np.ndarray]],
+    intrinsics: Intrinsics,
+    params: OdometryParams | None = None,
+    *,
+    logger: logging.Logger | None = None,
+) -> OdometryResult:
+    """Chain frame-to-frame RGB-D odometry over a sequence (see the module docstring).
+
+    Parameters
+    ----------
+    frames : iterable of (rgb, depth_mm)
+        The sequence in order: ``rgb`` (H, W, 3) uint8, ``depth_mm`` (H, W) uint16
+        millimetres (0 = no measurement).  Consumed once, one frame at a time.
+    intrinsics : Intrinsics
+        Camera intrinsics; if they describe another image size with the same aspect
+        ratio they are scaled to the frames' size.
+    params : OdometryParams, optional
+        Defaults to ``OdometryParams()``.
+    logger : logging.Logger, optional
+        Receives one line per recovered or failed step and a summary.
+
+    Returns
+    -------
+    OdometryResult
+        ``poses`` (N, 4, 4) camera-to-world with ``poses[0]`` = identity, and per-step
+        status, fitness and inlier RMSE.
+
+    Raises
+    ------
+    ValueError
+        If ``frames`` is empty or a frame has the wrong shape or dtype.
+    """
+    params = params or OdometryParams()
+    logger = logger or logging.getLogger("rliac.odometry")
+    o3d = import_open3d()
+    od = o3d.t.pipelines.odometry
+    o3d_method = {"hybrid": od.Method.Hybrid, "point_to_plane": od.Method.PointToPlane,
+                  "intensity": od.Method.Intensity}
+    criteria = [od.OdometryConvergenceCriteria(n) for n in params.iterations]
+    loss = od.OdometryLossParams(params.depth_diff_max_m, params.depth_huber_delta_m,
+                                 params.intensity_huber_delta)
+    prepare = _Preparer(intrinsics, params, o3d)
+
+    def register(src: _Prepared, tgt: _Prepared, method: str,
+                 init: np.ndarray) -> np.ndarray | None:
+        T = o3d.core.Tensor(init)
+        finest = len(src.levels) - 1
+        for level, (s_img, t_img) in enumerate(zip(src.levels, tgt.levels, strict=True)):
+            try:
+                T = od.rgbd_odometry_multi_scale(
+                    s_img, t_img, prepare.level_K[level], T, 1.0, params.depth_max_m,
+                    criteria[level:level + 1], o3d_method[method], loss).transformation
+            except RuntimeError:
+                # Open3D raises when the normal equations are singular (no or too few
+                # correspondences); a coarse level is then skipped, the finest is fatal.
+                if level == finest:
+                    return None
+        out = T.numpy().astype(np.float64)
+        return out if np.all(np.isfinite(out)) else None
+
+    def judge(src: _Prepared, tgt: _Prepared, T: np.ndarray | None,
+              gap: int) -> tuple[bool, float, float, str]:
+        if T is None:
+            return False, math.nan, math.nan, "Open3D found no solution"
+        fitness, rmse = prepare.check(src, tgt, T)
+        trans = float(np.linalg.norm(T[:3, 3])) / gap
+        rot = _rotation_deg(T[:3, :3]) / gap
+        reasons = []
+        if fitness < params.min_fitness:
+            reasons.append(f"fitness {fitness:.2f} < {params.min_fitness:g}")
+        if rmse > params.max_inlier_rmse_m:
+            reasons.append(f"inlier RMSE {rmse:.3f} m > {params.max_inlier_rmse_m:g}")
+        if trans > params.max_translation_m:
+            reasons.append(f"translation {trans:.3f} m/frame > {params.max_translation_m:g}")
+        if rot > params.max_rotation_deg:
+            reasons.append(f"rotation {rot:.1f} deg/frame > {params.max_rotation_deg:g}")
+        return not reasons, fitness, rmse, "; ".join(reasons)
+
+    t0 = time.perf_counter()
+    poses: list[np.ndarray] = []
+    status: list[str] = []
+    fit_list: list[float] = []
+    rmse_list: list[float] = []
+    refs: list[int] = []
+    used: list[str] = []
+    velocity = np.eye(4)  # motion per frame, T_{k-1,k}
+    ref: _Prepared | None = None
+    ref_idx = 0
+    with _open3d_threads(o3d, params.threads) if params.threads else contextlib.nullcontext():
+        for k, (rgb, depth_mm) in enumerate(frames):
+            cur = prepare(rgb, depth_mm, k)
+            if ref is None:
+                poses.append(np.eye(4))
+                ref, ref_idx = cur, 0
+                continue
+            gap = k - ref_idx
+            predicted = np.linalg.inv(poses[ref_idx]) @ poses[k - 1] @ velocity
+            attempts = [(params.method, predicted)]
+            if not np.allclose(predicted, np.eye(4), rtol=0.0, atol=1e-9):
+                attempts.append((params.method, np.eye(4)))
+            attempts += [(m, predicted) for m in params.recovery_methods]
+            accepted = None
+            first = (math.nan, math.nan, "")
+            for i, (method, init) in enumerate(attempts):
+                T = register(cur, ref, method, init)
+                ok, fitness, rmse, reason = judge(cur, ref, T, gap)
+                if i == 0:
+                    first = (fitness, rmse, reason)
+                if ok:
+                    accepted = (i, method, T, fitness, rmse)
+                    break
+            refs.append(ref_idx)
+            if accepted is not None:
+                i, method, T, fitness, rmse = accepted
+                status.append("ok" if i == 0 else "recovered")
+                if i:
+                    logger.info("odometry: frame %d against frame %d: %s; recovered with %s "
+                                "from %s", k + 1, ref_idx + 1, first[2], method,
+                                "the prediction" if attempts[i][1] is predicted
+                                else "the identity")
+                poses.append(poses[ref_idx] @ T)
+                velocity = T if gap == 1 else _fraction(T, 1.0 / gap)
+                ref, ref_idx = cur, k
+            else:
+                fitness, rmse = first[0], first[1]
+                status.append("failed")
+                method = "constant_velocity"
+                poses.append(poses[ref_idx] @ predicted)
+                switch = (k - ref_idx > params.max_skipped_frames
+                          and cur.valid_fraction >= _MIN_REFERENCE_VALID)
+                logger.warning("odometry: frame %d against frame %d failed (%s); pose "
+                               "predicted from the previous motion%s", k + 1, ref_idx + 1,
+                               first[2], "; it becomes the reference" if switch else "")
+                if switch:
+                    ref, ref_idx = cur, k
+            fit_list.append(fitness)
+            rmse_list.append(rmse)
+            used.append(method)
+    if not poses:
+        raise ValueError("estimate_trajectory: no frame")
+    seconds = time.perf_counter() - t0
+    pose_arr = np.array(poses, dtype=np.float64)
+    pose_arr[:, 3] = (0.0, 0.0, 0.0, 1.0)
+    u, _, vt = np.linalg.svd(pose_arr[:, :3, :3])
+    pose_arr[:, :3, :3] = u @ vt
+    result = OdometryResult(
+        poses=pose_arr,
+        status=tuple(status),
+        fitness=np.array(fit_list, dtype=np.float64),
+        inlier_rmse_m=np.array(rmse_list, dtype=np.float64),
+        reference=np.array(refs, dtype=np.int64),
+        method=tuple(used),
+        seconds=seconds,
+    )
+    logger.info("odometry: %d frames in %.1f s (%.1f frames/s): %d ok, %d recovered, "
+                "%d failed", result.n_frames, seconds, result.frames_per_s, result.n_ok,
+                result.n_recovered, result.n_failed)
+    return result
+
+
+def run_odometry(
+    dataset_root: str | Path,
+    sequence: str,
+    out_tum: str | Path,
+    intrinsics: Intrinsics,
+    params: OdometryParams | None = None,
+    *,
+    fps: float | None = None,
+    logger: logging.Logger | None = None,
+) -> OdometryResult:
+    """Estimate the trajectory of one dataset sequence and write it as a TUM file.
+
+    Frame ``i`` (the 1-based index of its file name) gets the timestamp
+    ``(i - 1) / fps`` seconds, or ``i - 1`` seconds without ``fps`` (as the synthetic
+    ground truth does for its own frame rate).
+
+    Parameters
+    ----------
+    dataset_root : path
+        Root of an RGB-D Scenes v1 tree (:func:`rliac.formats.frames.index_dataset`).
+    sequence : str
+        Sequence name, e.g. ``"kitchen_small_1"``.
+    out_tum : path
+        Trajectory written atomically (:func:`rliac.formats.trajectory.write_tum`).
+    intrinsics : Intrinsics
+    params : OdometryParams, optional
+    fps : float, optional
+        Frame rate of the timestamps (frames/s).
+    logger : logging.Logger, optional
+        Receives progress lines and the outcome of the steps.
+
+    Raises
+    ------
+    DataError
+        If the sequence does not exist or a frame cannot be read.
+    """
+    logger = logger or logging.getLogger("rliac.odometry")
+    if fps is not None and not (math.isfinite(fps) and fps > 0):
+        raise ValueError(f"fps must be a positive number, got {fps!r}")
+    sequences = index_dataset(dataset_root)
+    if sequence not in sequences:
+        raise DataError(f"{dataset_root}: no sequence {sequence!r} (found: "
+                        f"{', '.join(sequences)})")
+    seq = sequences[sequence]
+    logger.info("odometry of %s: %d frames", sequence, len(seq))
+    with Progress(len(seq), f"odometry {sequence}", logger) as progress:
+
+        def frames() -> Iterator[tuple[np.ndarray, np.ndarray]]:
+            for ref in seq.frames:
+                yield read_frame(ref)
+                progress.update()
+
+        try:
+            result = estimate_trajectory(frames(), intrinsics, params, logger=logger)
+        except ValueError as exc:
+            raise DataError(f"{seq.directory}: {exc}") from None
+    index = np.array([f.index for f in seq.frames], dtype=np.float64)
+    timestamps_s = (index - 1.0) / (fps if fps is not None else 1.0)
+    write_tum(out_tum, timestamps_s, result.poses)
+    return result
+
+
+# --------------------------------------------------------------------------- ground plane
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    if not n > 1e-12:
+        raise ValueError("cannot normalise a zero vector")
+    return v / n
+
+
+def _check_poses(poses: np.ndarray) -> np.ndarray:
+    poses = np.asarray(poses, dtype=np.float64)
+    if poses.ndim != 3 or poses.shape[1:] != (4, 4) or len(poses) == 0:
+        raise ValueError(f"poses must have shape (N, 4, 4) with N >= 1, got {poses.shape}")
+    if not np.all(np.isfinite(poses)):
+        raise ValueError("poses contain non-finite values")
+    return poses
+
+
+def _plane_up(points: np.ndarray, up_guess: np.ndarray) -> np.ndarray | None:
+    """Normal (3,) of the largest plane within 35 deg of ``up_guess``, or None."""
+    n = len(points)
+    if n < _PLANE_MIN_POINTS:
+        return None
+    rng = np.random.default_rng(0)
+    idx = rng.integers(0, n, size=(_PLANE_ITERATIONS, 3))
+    a, b, c = points[idx[:, 0]], points[idx[:, 1]], points[idx[:, 2]]
+    normals = np.cross(b - a, c - a)
+    norms = np.linalg.norm(normals, axis=1)
+    good = norms > 1e-9
+    normals = normals[good] / norms[good, None]
+    a = a[good]
+    normals *= np.sign(normals @ up_guess)[:, None]
+    cos_max = math.cos(math.radians(_UP_MAX_ANGLE_DEG))
+    keep = normals @ up_guess >= cos_max
+    if not np.any(keep):
+        return None
+    normals, a = normals[keep], a[keep]
+    offsets = -np.einsum("ij,ij->i", normals, a)
+    counts = (np.abs(points @ normals.T + offsets) <= _PLANE_INLIER_M).sum(axis=0)
+    best = int(np.argmax(counts))
+    normal, offset = normals[best], offsets[best]
+    for _ in range(3):  # least-squares refinement on the inliers
+        inliers = points[np.abs(points @ normal + offset) <= _PLANE_INLIER_M]
+        if len(inliers) < max(_PLANE_MIN_POINTS, _PLANE_MIN_FRACTION * n):
+            return None
+        centre = inliers.mean(axis=0)
+        normal = np.linalg.svd(inliers - centre, full_matrices=False)[2][2]
+        normal = normal * (1.0 if normal @ up_guess >= 0 else -1.0)
+        offset = -float(normal @ centre)
+    if normal @ up_guess < cos_max:
+        return None
+    return normal
+
+
+def estimate_up(
+    poses: np.ndarray,
+    *,
+    frames: Iterable[Any] | None = None,
+    intrinsics: Intrinsics | None = None,
+    depth_max_m: float = 4.0,
+) -> tuple[np.ndarray, str]:
+    """Up direction in the world frame of ``poses`` (see the module docstring).
+
+    Parameters
+    ----------
+    poses : np.ndarray
+        (N, 4, 4) float64 camera-to-world transforms.
+    frames : iterable, optional
+        Frames taken at ``poses[0], poses[1], ...`` (usually the first few): items are
+        ``(rgb, depth_mm)`` pairs or bare ``depth_mm`` (H, W) uint16 arrays.
+    intrinsics : Intrinsics, optional
+        Needed with ``frames``; scaled to the frames' size if it differs.
+    depth_max_m : float
+        Depth beyond this is ignored (m).
+
+    Returns
+    -------
+    up : np.ndarray
+        (3,) float64 unit vector.
+    source : str
+        ``"plane"``, ``"trajectory_plane"``, ``"trajectory_line"`` or ``"camera_axes"``.
+    """
+    poses = _check_poses(poses)
+    axes_up = -poses[:, :3, 1]
+    mean_up = _unit(axes_up.mean(axis=0))
+    if frames is not None:
+        if intrinsics is None:
+            raise ValueError("estimate_up: frames need intrinsics")
+        clouds = []
+        guesses = []
+        for i, item in enumerate(frames):
+            if i >= len(poses):
+                break
+            depth = item[1] if isinstance(item, tuple | list) else item
+            depth = np.asarray(depth)
+            h, w = depth.shape
+            intr = intrinsics if (w, h) == (intrinsics.width, intrinsics.height) \
+                else intrinsics.scaled(w, h)
+            step = max(1, round(w / 160))
+            vv, uu = np.mgrid[0:h:step, 0:w:step]
+            z = depth[vv, uu].astype(np.float64) * 0.001
+            ok = (z > 0) & (z <= depth_max_m)
+            z, uu, vv = z[ok], uu[ok], vv[ok]
+            cam = np.stack([(uu - intr.cx) / intr.fx * z, (vv - intr.cy) / intr.fy * z, z], 1)
+            clouds.append(cam @ poses[i, :3, :3].T + poses[i, :3, 3])
+            guesses.append(axes_up[i])
+        if clouds:
+            normal = _plane_up(np.concatenate(clouds), _unit(np.mean(guesses, axis=0)))
+            if normal is not None:
+                return normal, "plane"
+    centres = poses[:, :3, 3]
+    if len(centres) >= 3:
+        centred = centres - centres.mean(axis=0)
+        _, s, vt = np.linalg.svd(centred, full_matrices=False)
+        s = s / math.sqrt(len(centres))  # standard deviations (m)
+        if s[1] >= 0.05 and s[2] <= 0.3 * s[1]:
+            normal = vt[2]
+            return normal * (1.0 if normal @ mean_up >= 0 else -1.0), "trajectory_plane"
+        if s[0] >= 0.05:
+            line = vt[0]
+            up = mean_up - (mean_up @ line) * line
+            if np.linalg.norm(up) > 0.5:
+                return _unit(up), "trajectory_line"
+    return mean_up, "camera_axes"
+
+
+def ground_plane_poses(
+    poses: np.ndarray,
+    *,
+    up: np.ndarray | Sequence[float] | None = None,
+    frames: Iterable[Any] | None = None,
+    intrinsics: Intrinsics | None = None,
+) -> np.ndarray:
+    """The robot's poses on the floor (convention in the module docstring).
+
+    Parameters
+    ----------
+    poses : np.ndarray
+        (N, 4, 4) float64 camera-to-world transforms.
+    up : array-like, optional
+        (3,) up direction in the world frame of ``poses``; estimated by
+        :func:`estimate_up` (with ``frames`` and ``intrinsics``) if omitted.
+    frames, intrinsics : optional
+        See :func:`estimate_up`.
+
+    Returns
+    -------
+    np.ndarray
+        (N, 3) float64 ``(x_m, y_m, theta_rad)``; the first row is ``(0, 0, 0)``.
+    """
+    poses = _check_poses(poses)
+    if up is None:
+        up_v, _ = estimate_up(poses, frames=frames, intrinsics=intrinsics)
+    else:
+        up_v = np.asarray(up, dtype=np.float64)
+        if up_v.shape != (3,) or not np.all(np.isfinite(up_v)):
+            raise ValueError(f"up must be a finite (3,) vector, got {up!r}")
+        up_v = _unit(up_v)
+
+    def flat(v: np.ndarray) -> np.ndarray:
+        return v - np.outer(v @ up_v, up_v)
+
+    forward = flat(poses[:, :3, 2])
+    # A camera looking straight down or up has no heading: use its -y axis instead.
+    weak = np.linalg.norm(forward, axis=1) < 1e-3
+    forward[weak] = flat(-poses[weak, :3, 1])
+    ex = _unit(forward[0])
+    ey = np.cross(up_v, ex)
+    rel = poses[:, :3, 3] - poses[0, :3, 3]
+    out = np.empty((len(poses), 3), dtype=np.float64)
+    out[:, 0] = rel @ ex
+    out[:, 1] = rel @ ey
+    theta = np.arctan2(forward @ ey, forward @ ex)
+    out[:, 2] = (theta + np.pi) % (2 * np.pi) - np.pi
+    out[0] = 0.0
+    return out

@@ -1,0 +1,175 @@
+"""Perception jobs on a tiny synthetic building: outputs, invariants, corrupt inputs."""
+
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+
+from rliac.data.synthetic import SyntheticSpec, render_sequence, sequence_names
+from rliac.errors import DataError
+from rliac.formats.cache import SALIENT, UNKNOWN, read_cache
+from rliac.formats.frame_arrays import read_frame_arrays, write_frame_arrays
+from rliac.formats.frames import Intrinsics, frame_paths
+from rliac.formats.ground_poses import read_ground_poses
+from rliac.formats.npz import savez_compressed
+from rliac.formats.regions import read_regions
+from rliac.formats.trajectory import read_tum
+from rliac.perception import jobs
+from rliac.perception.features import FeatureParams
+from rliac.perception.odometry import OdometryParams
+from rliac.perception.regions import RegionParams
+from rliac.perception.segmentation import SegmentationParams
+
+SPEC = SyntheticSpec(
+    seed=1, rooms=1, frames_per_room=12, corridor_sequences=1, frames_per_corridor=6,
+    width=160, height=120,
+)
+FEAT = FeatureParams(width=160, superpixels=150)
+
+
+@pytest.fixture(scope="module")
+def building(tmp_path_factory):
+    root = tmp_path_factory.mktemp("building")
+    for scene, seq in sequence_names(SPEC):
+        render_sequence(SPEC, scene, seq, root / "ds", root / "gt")
+    return root
+
+
+@pytest.fixture(scope="module")
+def outputs(building):
+    """Every perception job run once on room1_1."""
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    ds, gt, out = building / "ds", building / "gt", building / "out"
+    jobs.odometry_job(
+        ds, "room1_1", k, OdometryParams(scale=1.0), out / "r.tum", out / "r_ground.tsv", fps=5
+    )
+    jobs.segmentation_job(ds, "room1_1", k, SegmentationParams(), FEAT, out / "seg.npz")
+    jobs.features_job(ds, "room1_1", FEAT, out / "feat.npz")
+    jobs.groundtruth_job(ds, gt, "room1_1", k, SegmentationParams(), FEAT, out / "gt.npz")
+    poses = read_ground_poses(out / "r_ground.tsv")
+    jobs.regions_job(
+        "room1_1", "room", (poses.frame, poses.xy_theta),
+        RegionParams(per_room=2, eval_frames=2), out / "reg.tsv", out / "cen.tsv",
+    )
+    jobs.cache_job(
+        ds, "room1_1", "room", k, out / "r.tum", out / "seg.npz", out / "gt.npz",
+        out / "feat.npz", out / "room1_1.mcap",
+    )
+    return out
+
+
+def test_outputs_agree_frame_by_frame(outputs):
+    ts, poses = read_tum(outputs / "r.tum")
+    assert len(poses) == 12 and np.allclose(poses[0], np.eye(4))
+    assert np.allclose(np.diff(ts), 0.2)
+    seg = read_frame_arrays(outputs / "seg.npz")
+    feat = read_frame_arrays(outputs / "feat.npz")
+    gt = read_frame_arrays(outputs / "gt.npz")
+    assert list(seg.frames) == list(feat.frames) == list(gt.frames) == list(range(1, 13))
+    assert seg.arrays["segmentation"].shape == (12, 120, 160)
+    assert feat.arrays["features"].shape == (12, 120, 160, 39)
+    assert set(np.unique(seg.arrays["segmentation"])) <= {0, 128, 255}
+    assert set(np.unique(gt.arrays["groundtruth"])) <= {0, 255}
+    assert len(feat.meta["feature_names"]) == 39
+    # the segmentation says salient only where there really is an object (high precision)
+    s, g = seg.arrays["segmentation"], gt.arrays["groundtruth"]
+    said = s == SALIENT
+    assert said.sum() > 0
+    assert (g[said] == SALIENT).mean() > 0.8
+
+
+def test_regions_cover_every_frame(outputs):
+    t = read_regions(outputs / "reg.tsv", outputs / "cen.tsv")
+    assert sorted(t.frames.frame) == list(range(1, 13))
+    assert (t.centroids.eval_frames == 2).all()
+
+
+def test_cache_holds_everything_bit_exactly(outputs, building):
+    c = read_cache(outputs / "room1_1.mcap")
+    seg = read_frame_arrays(outputs / "seg.npz").arrays["segmentation"]
+    feat = read_frame_arrays(outputs / "feat.npz").arrays["features"]
+    _, poses = read_tum(outputs / "r.tum")
+    assert np.array_equal(c.segmentation, seg)
+    assert np.array_equal(c.features, feat)
+    assert np.array_equal(c.poses, poses)
+    assert c.meta["sequence"] == "room1_1" and c.meta["role"] == "room"
+    assert c.has_groundtruth.all()
+
+
+def test_corridor_groundtruth_has_nothing_salient(building, tmp_path):
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    jobs.groundtruth_job(
+        building / "ds", None, "background_1", k, SegmentationParams(), FEAT, tmp_path / "g.npz"
+    )
+    g = read_frame_arrays(tmp_path / "g.npz").arrays["groundtruth"]
+    assert not (g == SALIENT).any() and not (g == UNKNOWN).any()
+
+
+def test_deterministic_outputs(building, outputs, tmp_path):
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    jobs.segmentation_job(building / "ds", "room1_1", k, SegmentationParams(), FEAT, tmp_path / "s")
+    assert (tmp_path / "s").read_bytes() == (outputs / "seg.npz").read_bytes()
+
+
+def _copy(building, tmp_path):
+    shutil.copytree(building / "ds", tmp_path / "ds")
+    return tmp_path / "ds"
+
+
+@pytest.mark.parametrize("stage", ["odometry", "segmentation", "features", "groundtruth"])
+def test_a_corrupt_frame_is_named(building, tmp_path, stage):
+    ds = _copy(building, tmp_path)
+    rgb_p, depth_p = frame_paths(ds, "room1", "room1_1", 5)
+    bad = rgb_p if stage == "features" else depth_p
+    bad.write_bytes(b"\x89PNG\r\n\x1a\n" + b"\0" * 40)
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    out = tmp_path / "out"
+    with pytest.raises(DataError, match=bad.name):
+        if stage == "odometry":
+            jobs.odometry_job(ds, "room1_1", k, OdometryParams(), out / "t.tum", out / "g.tsv")
+        elif stage == "segmentation":
+            jobs.segmentation_job(ds, "room1_1", k, SegmentationParams(), FEAT, out / "s.npz")
+        elif stage == "features":
+            jobs.features_job(ds, "room1_1", FEAT, out / "f.npz")
+        else:
+            jobs.groundtruth_job(ds, None, "room1_1", k, SegmentationParams(), FEAT, out / "g.npz")
+    assert not out.exists() or not any(out.iterdir()), "no half-written output"
+
+
+def test_cache_refuses_inputs_of_another_length(outputs, building, tmp_path):
+    seg = read_frame_arrays(outputs / "seg.npz")
+    write_frame_arrays(
+        tmp_path / "short.npz", seg.frames[:5], {"segmentation": seg.arrays["segmentation"][:5]},
+        seg.meta,
+    )
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    with pytest.raises(DataError, match="short.npz"):
+        jobs.cache_job(
+            building / "ds", "room1_1", "room", k, outputs / "r.tum", tmp_path / "short.npz",
+            outputs / "gt.npz", outputs / "feat.npz", tmp_path / "c.mcap",
+        )
+    assert not (tmp_path / "c.mcap").exists()
+
+
+def test_truncated_array_file_is_named(outputs, tmp_path):
+    data = (outputs / "feat.npz").read_bytes()
+    (tmp_path / "cut.npz").write_bytes(data[: len(data) // 2])
+    with pytest.raises(DataError, match="cut.npz"):
+        read_frame_arrays(tmp_path / "cut.npz")
+
+
+def test_npz_writer_is_reproducible(tmp_path):
+    a = np.arange(12).reshape(3, 4)
+    for name in ("x.npz", "y.npz"):
+        with open(tmp_path / name, "wb") as fh:
+            savez_compressed(fh, a=a, b=a.astype(np.uint8))
+    assert (tmp_path / "x.npz").read_bytes() == (tmp_path / "y.npz").read_bytes()
+    with np.load(tmp_path / "x.npz") as z:
+        assert np.array_equal(z["a"], a) and z["b"].dtype == np.uint8
+
+
+def test_missing_sequence_is_named(building):
+    with pytest.raises(DataError, match="room9_1"):
+        jobs.open_sequence(building / "ds", "room9_1")

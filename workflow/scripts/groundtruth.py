@@ -1,0 +1,31 @@
+"""Snakemake adapter: evaluation masks of one sequence."""
+
+import sys
+from pathlib import Path
+
+# Use the rliac package of this checkout (also when run in a conda environment).
+sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))
+
+from rliac.formats.manifest import read_manifest
+from rliac.logs import run_script
+from rliac.perception.features import FeatureParams
+from rliac.perception.jobs import groundtruth_job
+from rliac.perception.segmentation import SegmentationParams
+
+
+def main(snakemake, logger):
+    manifest = read_manifest(snakemake.input.manifest)
+    groundtruth_job(
+        manifest.dataset_root,
+        manifest.groundtruth_root,
+        snakemake.wildcards.sequence,
+        manifest.intrinsics,
+        SegmentationParams.from_config(snakemake.params.segmentation),
+        FeatureParams.from_config(snakemake.params.features),
+        snakemake.output[0],
+        seed=snakemake.params.seed,
+        logger=logger,
+    )
+
+
+run_script(snakemake, main)
