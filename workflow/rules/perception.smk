@@ -158,6 +158,7 @@ rule qc_odometry:
         manifest=MANIFEST,
         tum=expand(f"{PERC}/poses/{{sequence}}.tum", sequence=SEQUENCE_NAMES),
         ground=expand(f"{PERC}/poses/{{sequence}}_ground.tsv", sequence=SEQUENCE_NAMES),
+        steps=expand(f"{PERC}/poses/{{sequence}}_steps.json", sequence=SEQUENCE_NAMES),
     output:
         table=f"{QC}/odometry.tsv",
         figure=f"{QC}/trajectories.png",

@@ -22,6 +22,7 @@ def main(snakemake, logger):
         OdometryParams.from_config(snakemake.params.odometry),
         snakemake.output.tum,
         snakemake.output.ground,
+        snakemake.output.steps,
         fps=fps,
         logger=logger,
     )

@@ -20,6 +20,7 @@ def main(snakemake, logger):
         snakemake.input.ground,
         snakemake.output.table,
         snakemake.output.figure,
+        steps=snakemake.input.steps,
     )
     logger.info("wrote %s and %s", snakemake.output.table, snakemake.output.figure)
 

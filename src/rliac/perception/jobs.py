@@ -318,12 +318,17 @@ def odometry_job(
     params: OdometryParams,
     out_tum: str | Path,
     out_ground: str | Path,
+    out_steps: str | Path | None = None,
     *,
     fps: float | None = None,
     up_frames: int = 3,
     logger: logging.Logger | None = None,
 ) -> None:
-    """Camera trajectory (TUM) and the robot's ground-plane poses (TSV) of a sequence."""
+    """Camera trajectory (TUM) and the robot's ground-plane poses (TSV) of a sequence.
+
+    ``out_steps`` (optional) gets a JSON record of every odometry step: its status
+    (``ok`` / ``recovered`` / ``failed``), fitness and inlier RMSE, and the counts.
+    """
     logger = logger or log
     result = run_odometry(
         dataset_root, sequence, out_tum, intrinsics, params, fps=fps, logger=logger
@@ -334,6 +339,19 @@ def odometry_job(
     xytheta = ground_plane_poses(poses, frames=first, intrinsics=intrinsics)
     write_ground_poses(out_ground, [f.index for f in seq.frames], timestamps_s, xytheta)
     counts = {s: result.status.count(s) for s in ("ok", "recovered", "failed")}
+    if out_steps is not None:
+        import json
+
+        from rliac.atomic import write_text
+
+        record = {
+            "sequence": sequence,
+            "counts": counts,
+            "status": list(result.status),
+            "fitness": [round(float(v), 6) for v in result.fitness],
+            "inlier_rmse_m": [round(float(v), 6) for v in result.inlier_rmse_m],
+        }
+        write_text(out_steps, json.dumps(record, indent=1) + "\n")
     logger.info(
         "%s: %d frames, steps ok %d, recovered %d, failed %d; path length %.2f m",
         sequence,
@@ -352,6 +370,7 @@ def odometry_qc_job(
     ground_poses: list[str | Path],
     out_table: str | Path,
     out_figure: str | Path,
+    steps: list[str | Path] | None = None,
 ) -> None:
     """ATE / RPE per sequence against the true poses (synthetic data) and a top view.
 
@@ -372,8 +391,15 @@ def odometry_qc_job(
     fig, axes = plt.subplots(nrows, cols, figsize=(4 * cols, 4 * nrows), squeeze=False)
     for ax in axes.flat[n:]:
         ax.set_visible(False)
-    for ax, (scene, sequence), tum, gp in zip(
-        axes.flat, sequences, trajectories, ground_poses, strict=False
+    import json
+    from types import SimpleNamespace
+
+    counts = []
+    for p in steps or [None] * n:
+        c = json.loads(Path(p).read_text())["counts"] if p else {"failed": 0, "recovered": 0}
+        counts.append(SimpleNamespace(n_failed=c["failed"], n_recovered=c["recovered"]))
+    for ax, (scene, sequence), tum, gp, count in zip(
+        axes.flat, sequences, trajectories, ground_poses, counts, strict=False
     ):
         _, est = read_tum(tum)
         est_xyt = read_ground_poses(gp).xy_theta
@@ -384,9 +410,16 @@ def odometry_qc_job(
             truth_xyt = trajectory_quality.truth_ground_plane(
                 truth, np.asarray(info["world_from_first_camera"], float)
             )
-            rows.append(trajectory_quality.qc_row(sequence, est, truth))
+            rows.append(trajectory_quality.qc_row(sequence, est, truth, count))
         else:
-            rows.append({"sequence": sequence, "frames": len(est)})
+            rows.append(
+                {
+                    "sequence": sequence,
+                    "frames": len(est),
+                    "failed": count.n_failed,
+                    "recovered": count.n_recovered,
+                }
+            )
         ax.plot(est_xyt[:, 0], est_xyt[:, 1], "-", color="C0", label="odometry")
         if truth_xyt is not None:
             ax.plot(truth_xyt[:, 0], truth_xyt[:, 1], "--", color="k", lw=1, label="truth")

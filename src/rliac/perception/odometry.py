@@ -37,15 +37,15 @@ Algorithm
    that depends on where the buffers lie, so its coarse levels, and the result, vary
    from run to run; for the same reason colour is passed as uint8.
 3. The estimate is checked, independently of Open3D's own numbers: the valid depth
-   pixels of frame ``k`` are moved by ``T_r_k``, projected into frame ``r`` and
-   compared with its depth at the nearest pixel.  *fitness* is the fraction of
-   frame ``k``'s valid pixels whose depth agrees within ``depth_diff_max_m``, *inlier
-   RMSE* the RMS depth difference of those pixels (m).  A step is accepted if
-   ``fitness >= min_fitness``, ``inlier RMSE <= max_inlier_rmse_m`` and the motion per
-   frame is within ``max_translation_m`` and ``max_rotation_deg``.  (Open3D's own
-   fitness is divided by all pixels, and its ``inlier_rmse`` is a mean Huber loss
-   mixing depth and intensity, not a distance; its legacy pipeline's ``success`` flag
-   is true even for steps that are centimetres off.)
+   pixels of frame ``k`` (all of them up to 320x240, a regular subsample beyond) are
+   moved by ``T_r_k``, projected into frame ``r`` and compared with its depth there
+   (bilinear where the four neighbours agree, else the nearest pixel).  *fitness* is
+   the fraction of frame ``k``'s valid pixels whose depth agrees within
+   ``depth_diff_max_m``, *inlier RMSE* the RMS depth difference of those pixels (m).
+   A step is accepted if ``fitness >= min_fitness``, ``inlier RMSE <=
+   max_inlier_rmse_m`` and the motion per frame is within ``max_translation_m`` and
+   ``max_rotation_deg``.  (Open3D's own fitness is divided by all pixels, and its
+   ``inlier_rmse`` is a mean Huber loss mixing depth and intensity, not a distance.)
 4. If the check fails, the step is re-run with ``params.method`` from the identity,
    then with each of ``params.recovery_methods`` from the prediction; the first
    estimate that passes makes the step ``"recovered"``.  If none passes the step is
@@ -68,9 +68,10 @@ Ground plane
 ------------
 :func:`ground_plane_poses` turns camera poses into the robot's pose on the floor.  The
 up direction (in the world frame of the poses) is, in order of preference: the ``up``
-argument; the normal of the largest plane found by RANSAC in the depth of the given
-``frames`` whose normal is within 35 degrees of the cameras' up axis (-y: the floor or
-a table top, parallel to it); the normal of the plane of the camera centres, when
+argument; the normal of the largest plane found by RANSAC (seeded, so deterministic;
+2 cm inlier band, least-squares refit) in the depth of the given ``frames`` whose normal
+is within 35 degrees of the cameras' mean up axis (-y: the floor or a table top,
+parallel to it); the normal of the plane of the camera centres, when
 they span two directions (a robot driving on a floor keeps its camera at a constant
 height); when they span a line, the cameras' mean -y axis made orthogonal to it; else
 the cameras' mean -y axis.  It is always oriented to agree with the cameras' -y axis.
@@ -106,6 +107,7 @@ from rliac.progress import Progress
 
 __all__ = [
     "METHODS",
+    "STATUSES",
     "OdometryParams",
     "OdometryResult",
     "estimate_trajectory",
@@ -118,11 +120,13 @@ METHODS = ("hybrid", "point_to_plane", "intensity")
 """Odometry methods of the Open3D tensor pipeline, by their configuration names."""
 
 STATUSES = ("ok", "recovered", "failed")
+"""Outcomes of an odometry step."""
 
 _MIN_REFERENCE_VALID = 0.05  # a frame with fewer valid depth pixels never becomes a reference
 _UP_MAX_ANGLE_DEG = 35.0
 _PLANE_INLIER_M = 0.02
-_PLANE_ITERATIONS = 256
+_PLANE_ITERATIONS = 2000
+_PLANE_SAMPLE = 4000
 _PLANE_MIN_POINTS = 300
 _PLANE_MIN_FRACTION = 0.05
 
@@ -145,7 +149,7 @@ class OdometryParams:
     scale : float
         Processing scale, ``1 / f`` for an integer ``f`` (1.0, 0.5, 0.25, ...).  The
         default 0.5 runs 640x480 frames at 320x240, about 40 frames/s on one core
-        against 10-14 at full resolution; on synthetic 60-frame sequences (3 m of path)
+        against 8-14 at full resolution; on synthetic 60-frame sequences (3 m of path)
         the trajectory error is 0.4-2.8 cm against 0.3-1.2 cm at full resolution.
     depth_max_m : float
         Depth beyond this is ignored (m); default 4.0, the Kinect's useful range.
@@ -178,8 +182,8 @@ class OdometryParams:
         default 2.
     threads : int
         Open3D CPU threads during the estimate; 1 (default) gives bit-reproducible
-        results, 0 lets Open3D use every core (faster at full resolution, but not
-        reproducible in the last bits).
+        results, 0 lets Open3D use every core (not reproducible in the last bits, and
+        no faster on two cores).
     """
 
     method: str = "hybrid"
@@ -201,9 +205,8 @@ class OdometryParams:
         def fail(key: str, message: str) -> None:
             raise ConfigError(f"odometry.{key}: {message}")
 
-        for key in ("method",):
-            if self.method not in METHODS:
-                fail(key, f"expected one of {', '.join(METHODS)}, got {self.method!r}")
+        if self.method not in METHODS:
+            fail("method", f"expected one of {', '.join(METHODS)}, got {self.method!r}")
         methods = self.recovery_methods
         if isinstance(methods, str) or not isinstance(methods, tuple | list):
             fail("recovery_methods", f"expected a list of methods, got {methods!r}")
@@ -678,8 +681,9 @@ def estimate_trajectory(
     seconds = time.perf_counter() - t0
     pose_arr = np.array(poses, dtype=np.float64)
     pose_arr[:, 3] = (0.0, 0.0, 0.0, 1.0)
-    u, _, vt = np.linalg.svd(pose_arr[:, :3, :3])
+    u, _, vt = np.linalg.svd(pose_arr[:, :3, :3])  # remove the chain's rounding drift
     pose_arr[:, :3, :3] = u @ vt
+    pose_arr[0] = np.eye(4)
     result = OdometryResult(
         poses=pose_arr,
         status=tuple(status),
@@ -777,29 +781,35 @@ def _check_poses(poses: np.ndarray) -> np.ndarray:
 
 
 def _plane_up(points: np.ndarray, up_guess: np.ndarray) -> np.ndarray | None:
-    """Normal (3,) of the largest plane within 35 deg of ``up_guess``, or None."""
+    """Normal (3,) of the largest plane within 35 deg of ``up_guess``, or None.
+
+    RANSAC with a fixed seed: plane hypotheses from random point triples, scored on a
+    subsample of at most ``_PLANE_SAMPLE`` points, the best refitted by least squares
+    on all its inliers.
+    """
     n = len(points)
     if n < _PLANE_MIN_POINTS:
         return None
     rng = np.random.default_rng(0)
-    idx = rng.integers(0, n, size=(_PLANE_ITERATIONS, 3))
-    a, b, c = points[idx[:, 0]], points[idx[:, 1]], points[idx[:, 2]]
+    sample = points[rng.choice(n, size=min(n, _PLANE_SAMPLE), replace=False)]
+    idx = rng.integers(0, len(sample), size=(_PLANE_ITERATIONS, 3))
+    a, b, c = sample[idx[:, 0]], sample[idx[:, 1]], sample[idx[:, 2]]
     normals = np.cross(b - a, c - a)
     norms = np.linalg.norm(normals, axis=1)
     good = norms > 1e-9
     normals = normals[good] / norms[good, None]
     a = a[good]
-    normals *= np.sign(normals @ up_guess)[:, None]
+    normals *= np.where(normals @ up_guess >= 0, 1.0, -1.0)[:, None]
     cos_max = math.cos(math.radians(_UP_MAX_ANGLE_DEG))
     keep = normals @ up_guess >= cos_max
     if not np.any(keep):
         return None
     normals, a = normals[keep], a[keep]
     offsets = -np.einsum("ij,ij->i", normals, a)
-    counts = (np.abs(points @ normals.T + offsets) <= _PLANE_INLIER_M).sum(axis=0)
+    counts = (np.abs(sample @ normals.T + offsets) <= _PLANE_INLIER_M).sum(axis=0)
     best = int(np.argmax(counts))
-    normal, offset = normals[best], offsets[best]
-    for _ in range(3):  # least-squares refinement on the inliers
+    normal, offset = normals[best], float(offsets[best])
+    for _ in range(3):  # least-squares refit on the inliers among all points
         inliers = points[np.abs(points @ normal + offset) <= _PLANE_INLIER_M]
         if len(inliers) < max(_PLANE_MIN_POINTS, _PLANE_MIN_FRACTION * n):
             return None
