@@ -1,0 +1,1 @@
+"""Exploration: choosing where the robot goes and when it learns."""

@@ -1,0 +1,419 @@
+"""Tests of the action-selection planner (paper Section III-E, Eqs. 5-7)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import shortest_path
+
+from rliac.errors import ConfigError
+from rliac.explore.planner import (
+    ACTIONS,
+    LEARN,
+    Planner,
+    PlannerParams,
+    exact_q,
+    greedy_action,
+    time_aware_q,
+)
+
+UP, DOWN, LEFT, RIGHT, STAY = range(5)
+STEPS = {UP: (-1, 0), DOWN: (1, 0), LEFT: (0, -1), RIGHT: (0, 1)}
+
+
+def random_graph(rng: np.random.Generator, n: int, p_extra: float = 0.5):
+    """A connected navigation graph on ``n`` grid cells: ``(neighbours, travel_time_s)``.
+
+    A random polyomino grown cell by cell (its growth edges form a spanning tree), plus
+    each other pair of adjacent cells with probability ``p_extra``; moves are symmetric
+    with the same travel time (4-16 s) both ways; moves that are not allowed and stay
+    point to the region itself and cost 4-16 s.
+    """
+    cells = [(0, 0)]
+    index = {(0, 0): 0}
+    edges = set()
+    while len(cells) < n:
+        r, c = cells[rng.integers(len(cells))]
+        dr, dc = STEPS[int(rng.integers(4))]
+        cell = (r + dr, c + dc)
+        if cell not in index:
+            index[cell] = len(cells)
+            cells.append(cell)
+            edges.add(frozenset((index[(r, c)], index[cell])))
+    for (r, c), i in index.items():
+        for dr, dc in ((1, 0), (0, 1)):
+            j = index.get((r + dr, c + dc))
+            if j is not None and rng.random() < p_extra:
+                edges.add(frozenset((i, j)))
+    nb = np.tile(np.arange(n)[:, None], (1, 5))
+    tt = rng.uniform(4.0, 16.0, size=(n, 5))
+    times = {e: rng.uniform(4.0, 16.0) for e in sorted(edges, key=sorted)}
+    for (r, c), i in index.items():
+        for m, (dr, dc) in STEPS.items():
+            j = index.get((r + dr, c + dc))
+            if j is not None and frozenset((i, j)) in edges:
+                nb[i, m] = j
+                tt[i, m] = times[frozenset((i, j))]
+    return nb, tt
+
+
+def random_reward(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Learning progress: mostly small (some negative), some R-MAX-like (about 100)."""
+    lp = rng.uniform(-0.2, 1.0, n)
+    rmax = rng.random(n) < 0.15
+    lp[rmax] = 100.0 + rng.random(rmax.sum())
+    return lp
+
+
+def chain(n: int):
+    """Regions ``0..n-1`` in a row (left/right), every move and stay 8 s."""
+    nb = np.tile(np.arange(n)[:, None], (1, 5))
+    nb[1:, LEFT] = np.arange(n - 1)
+    nb[:-1, RIGHT] = np.arange(1, n)
+    tt = np.full((n, 5), 8.0)
+    return nb, tt
+
+
+def distinct_gap(q_row: np.ndarray) -> float:
+    """Gap between the best and the second-best distinct value, relative to the row."""
+    scale = max(np.abs(q_row).max(), 1e-300)
+    top = q_row.max()
+    below = q_row[q_row < top - 1e-12 * scale]
+    return np.inf if below.size == 0 else (top - below.max()) / scale
+
+
+# ---------------------------------------------------------------------------------------
+# Paper mode against the exact fixed point
+
+
+def test_paper_agrees_with_exact_on_random_graphs():
+    rng = np.random.default_rng(20160601)
+    agree = total = excluded = 0
+    for _ in range(220):
+        n = int(rng.integers(5, 41))
+        nb, tt = random_graph(rng, n)
+        lp = random_reward(rng, n)
+        paper = Planner(nb, tt, PlannerParams(), seed=int(rng.integers(2**31)))
+        q_exact = exact_q(nb, lp, 0.1)
+        states = rng.choice(n, size=min(n, 8), replace=False)
+        for s in states:
+            if distinct_gap(q_exact[s]) < 1e-6:
+                excluded += 1
+                continue
+            total += 1
+            agree += paper.act(int(s), lp) == greedy_action(q_exact[s])
+    assert total >= 1000
+    assert agree / total >= 0.99, f"paper/exact agreement {agree}/{total} ({excluded} excluded)"
+
+
+def test_paper_q_converges_to_exact_on_visited_pairs():
+    rng = np.random.default_rng(3)
+    nb, tt = random_graph(rng, 30)
+    lp = random_reward(rng, 30)
+    q_paper = Planner(nb, tt, seed=1).q_values(0, lp)
+    q_exact = exact_q(nb, lp, 0.1)
+    np.testing.assert_allclose(q_paper, q_exact, rtol=1e-9, atol=1e-12)
+
+
+def test_exact_matches_shortest_path_closed_form():
+    # With constant rewards the optimal plan is: walk a shortest path to a region j and
+    # learn there forever, V(s) = max(0, max_j gamma^hops(s, j) * r_j / (1 - gamma)); the
+    # time-aware extension is the same with gamma_per_s^(travel time).
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        n = int(rng.integers(5, 41))
+        nb, tt = random_graph(rng, n)
+        lp = random_reward(rng, n)
+        rows = np.repeat(np.arange(n), 4)
+        cols = nb[:, :4].ravel()
+        keep = rows != cols
+        hops = shortest_path(
+            csr_matrix((np.ones(keep.sum()), (rows[keep], cols[keep])), shape=(n, n))
+        )
+        secs = shortest_path(
+            csr_matrix((tt[:, :4].ravel()[keep], (rows[keep], cols[keep])), shape=(n, n))
+        )
+        v = np.maximum(0.0, (0.1**hops * lp / 0.9).max(axis=1))
+        q = exact_q(nb, lp, 0.1)
+        atol = 1e-10 * np.abs(lp).max()
+        np.testing.assert_allclose(q.max(axis=1), v, rtol=1e-10, atol=atol)
+        np.testing.assert_allclose(q[:, LEARN], lp + 0.1 * v, rtol=1e-10, atol=atol)
+        g = 0.9
+        v_t = np.maximum(0.0, (g**secs * lp / (1 - g)).max(axis=1))
+        q_t = time_aware_q(nb, tt, lp, g, 1.0)
+        atol = 1e-9 * np.abs(lp).max()
+        np.testing.assert_allclose(q_t.max(axis=1), v_t, rtol=1e-9, atol=atol)
+        np.testing.assert_allclose(q_t[:, :5], g**tt * v_t[nb], rtol=1e-9, atol=atol)
+
+
+# ---------------------------------------------------------------------------------------
+# Hand-made cases
+
+
+@pytest.mark.parametrize("mode", ["paper", "exact", "time_aware"])
+def test_single_high_progress_region(mode):
+    nb, tt = chain(5)
+    lp = np.full(5, 0.01)
+    lp[3] = 10.0
+    planner = Planner(nb, tt, PlannerParams(mode=mode), seed=0)
+    assert planner.act(2, lp) == RIGHT
+    assert planner.act(4, lp) == LEFT
+    assert planner.act(3, lp) == LEARN
+
+
+@pytest.mark.parametrize("mode", ["paper", "exact", "time_aware"])
+def test_all_rewards_zero_learns(mode):
+    # Every Q is 0: the tie-break prefers learn (then the lowest index).
+    nb, tt = chain(4)
+    planner = Planner(nb, tt, PlannerParams(mode=mode), seed=0)
+    q = planner.q_values(1, np.zeros(4))
+    assert np.all(q == 0.0)
+    assert all(planner.act(s, np.zeros(4)) == LEARN for s in range(4))
+
+
+def test_tie_break():
+    assert greedy_action(np.zeros(6)) == LEARN
+    assert greedy_action([1.0, 2.0, 2.0, 0.0, 2.0, 1.0]) == DOWN
+    assert greedy_action([1.0, 2.0, 2.0, 0.0, 2.0, 2.0 - 1e-12]) == LEARN  # within 1e-9
+    assert greedy_action([1.0, 2.0, 2.0, 0.0, 2.0, 2.0 - 1e-6]) == DOWN
+    assert greedy_action([-3.0, -1.0, -2.0, -1.0, -1.0, -5.0]) == DOWN
+    assert ACTIONS[LEARN] == "learn"
+
+
+@pytest.mark.parametrize("mode", ["paper", "exact"])
+def test_gamma_effect_by_hand(mode):
+    # Regions 0 - 1 - 2 in a row; the robot is in 0 (LP 0.5), region 2 is two moves away.
+    # gamma = 0.1:  V2 = r2 / 0.9,  V1 = 0.1 V2,  V0 = max(0.5 / 0.9, 0.1 V1)
+    #   r2 = 10:  V2 = 11.11, V1 = 1.111, V0 = 0.5556
+    #             Q(0, learn) = 0.5 + 0.1 V0 = 0.5556 > Q(0, right) = 0.1 V1 = 0.1111
+    #   r2 = 100: V2 = 111.1, V1 = 11.11, V0 = 0.1 V1 = 1.111
+    #             Q(0, right) = 1.111 > Q(0, learn) = 0.5 + 0.1 V0 = 0.6111
+    nb, tt = chain(3)
+    planner = Planner(nb, tt, PlannerParams(mode=mode), seed=0)
+    lp = np.array([0.5, 0.0, 10.0])
+    q = planner.q_values(0, lp)
+    v0 = 0.5 / 0.9
+    np.testing.assert_allclose(q[0, LEARN], 0.5 + 0.1 * v0, rtol=1e-9)
+    np.testing.assert_allclose(q[0, RIGHT], 0.1 * 0.1 * 10.0 / 0.9, rtol=1e-9)
+    np.testing.assert_allclose(q[0, [UP, DOWN, LEFT, STAY]], 0.1 * v0, rtol=1e-9)
+    assert planner.act(0, lp) == LEARN
+    lp[2] = 100.0
+    q = planner.q_values(0, lp)
+    v0 = 0.1 * 0.1 * 100.0 / 0.9
+    np.testing.assert_allclose(q[0, RIGHT], v0, rtol=1e-9)
+    np.testing.assert_allclose(q[0, LEARN], 0.5 + 0.1 * v0, rtol=1e-9)
+    np.testing.assert_allclose(q[0, LEARN], 0.5 + 1 / 9, rtol=1e-9)
+    assert planner.act(0, lp) == RIGHT
+
+
+def star_graph():
+    """Region 0 between a far region 1 (left, 16 s) and a near region 2 (right, 4 s)."""
+    nb = np.tile(np.arange(3)[:, None], (1, 5))
+    tt = np.full((3, 5), 4.0)
+    nb[0, LEFT], nb[1, RIGHT] = 1, 0
+    tt[0, LEFT] = tt[1, RIGHT] = 16.0
+    nb[0, RIGHT], nb[2, LEFT] = 2, 0
+    tt[0, RIGHT] = tt[2, LEFT] = 4.0
+    return nb, tt
+
+
+def test_travel_time_matters_only_to_time_aware():
+    nb, tt = star_graph()
+    lp = np.array([0.0, 1.0, 1.0])
+    # time_aware (the extension): the near region wins.
+    ta = Planner(nb, tt, PlannerParams(mode="time_aware"))
+    q = ta.q_values(0, lp)
+    assert q[0, RIGHT] > q[0, LEFT] * 1.5
+    assert ta.act(0, lp) == RIGHT
+    # exact: gamma per action, travel time plays no role -> an exact tie, broken towards
+    # the lowest index (left, the far region).
+    ex = Planner(nb, tt, PlannerParams(mode="exact"))
+    q = ex.q_values(0, lp)
+    assert q[0, LEFT] == q[0, RIGHT]
+    assert ex.act(0, lp) == LEFT
+    # paper, horizon 3600 s: the same tie, up to the convergence of the episodes.
+    pa = Planner(nb, tt, PlannerParams(), seed=0)
+    q = pa.q_values(0, lp)
+    np.testing.assert_allclose(q[0, LEFT], q[0, RIGHT], rtol=1e-9)
+    assert pa.act(0, lp) == LEFT
+    # paper, horizon 10 s: the far region is never reached within the horizon, so no
+    # learn is ever simulated there and only the near region has value.  Travel time
+    # enters the paper's method through the horizon alone.
+    short = Planner(nb, tt, PlannerParams(horizon_s=10.0), seed=0)
+    q = short.q_values(0, lp)
+    assert q[1].max() == 0.0 and q[0, LEFT] == 0.0
+    assert q[0, RIGHT] > 0.0
+    assert short.act(0, lp) == RIGHT
+
+
+# ---------------------------------------------------------------------------------------
+# Determinism, behaviour policies, step cap
+
+
+def test_paper_mode_is_deterministic():
+    rng = np.random.default_rng(5)
+    nb, tt = random_graph(rng, 25)
+    lp = random_reward(rng, 25)
+    a = Planner(nb, tt, seed=42)
+    b = Planner(nb, tt, seed=42)
+    c = Planner(nb, tt, rng=np.random.default_rng(42))
+    for s in (0, 7, 3):
+        qa, qb, qc = a.q_values(s, lp), b.q_values(s, lp), c.q_values(s, lp)
+        assert np.array_equal(qa, qb) and np.array_equal(qa, qc)
+    assert a.act(4, lp) == b.act(4, lp)
+
+
+def test_different_seeds_differ_only_on_near_ties():
+    # With the paper's budget (1000 episodes x 3600 s, some 4 10^5 updates) the episodes
+    # drive every reachable pair to the floating-point fixed point, so different seeds
+    # give (in practice) the same Q; a decision may differ only where the exact Q values
+    # nearly tie.  With a tiny budget the seed visibly changes Q.
+    rng = np.random.default_rng(6)
+    for _ in range(30):
+        n = int(rng.integers(5, 41))
+        nb, tt = random_graph(rng, n)
+        lp = random_reward(rng, n)
+        p1, p2 = Planner(nb, tt, seed=1), Planner(nb, tt, seed=2)
+        q_exact = exact_q(nb, lp, 0.1)
+        for s in rng.choice(n, size=min(n, 4), replace=False):
+            q1, q2 = p1.q_values(int(s), lp), p2.q_values(int(s), lp)
+            np.testing.assert_allclose(q1, q2, rtol=1e-9, atol=1e-12)
+            if greedy_action(q1[s]) != greedy_action(q2[s]):
+                assert distinct_gap(q_exact[s]) < 1e-6
+    nb, tt = random_graph(rng, 30)
+    lp = random_reward(rng, 30)
+    tiny = PlannerParams(episodes=2, horizon_s=60.0)
+    q1 = Planner(nb, tt, tiny, seed=1).q_values(0, lp)
+    q2 = Planner(nb, tt, tiny, seed=2).q_values(0, lp)
+    assert not np.array_equal(q1, q2)
+
+
+def test_epsilon_greedy_behaviour():
+    rng = np.random.default_rng(8)
+    nb, tt = random_graph(rng, 20)
+    lp = random_reward(rng, 20)
+    params = PlannerParams(behaviour="epsilon_greedy", epsilon_behaviour=0.5)
+    planner = Planner(nb, tt, params, seed=3)
+    q_exact = exact_q(nb, lp, 0.1)
+    for s in range(20):
+        if distinct_gap(q_exact[s]) > 1e-6:
+            assert planner.act(s, lp) == greedy_action(q_exact[s])
+    assert planner.last_updates > 1000 * 100
+
+
+def test_step_cap_stops_zero_cost_loops():
+    # Greedy behaviour (epsilon 0), negative reward, free moves: after the first learn the
+    # greedy move 'up' (not allowed -> stay, 0 s) loops forever without the cap.
+    nb, tt = chain(2)
+    tt[:] = 0.0
+    params = PlannerParams(
+        behaviour="epsilon_greedy", epsilon_behaviour=0.0, episodes=3, horizon_s=100.0
+    )
+    planner = Planner(nb, tt, params, seed=0)
+    planner.q_values(0, np.array([-1.0, -1.0]))
+    assert planner.last_updates == 3 * 100  # default cap: horizon / learn time
+    capped = Planner(nb, tt, dataclasses.replace(params, max_steps_per_episode=7))
+    capped.q_values(0, np.array([-1.0, -1.0]))
+    assert capped.last_updates == 3 * 7
+
+
+def test_episode_length_follows_the_horizon():
+    nb, tt = chain(3)  # every move 8 s, learn 1 s: uniform actions average 41/6 s
+    planner = Planner(nb, tt, PlannerParams(episodes=200), seed=0)
+    planner.q_values(1, np.ones(3))
+    per_episode = planner.last_updates / 200
+    assert abs(per_episode - 3600 / (41 / 6)) < 10
+
+
+# ---------------------------------------------------------------------------------------
+# Bad inputs and configuration
+
+
+def test_bad_graphs():
+    nb, tt = chain(4)
+    bad = nb.copy()
+    bad[0, UP] = 4
+    with pytest.raises(ValueError, match=r"neighbours\[0, 0\] = 4 is not a region index"):
+        Planner(bad, tt)
+    bad[0, UP] = -1
+    with pytest.raises(ValueError, match="not a region index"):
+        Planner(bad, tt)
+    with pytest.raises(ValueError, match=r"neighbours must have shape \(S, 5\)"):
+        Planner(nb[:, :4], tt[:, :4])
+    with pytest.raises(ValueError, match="neighbours must have shape"):
+        Planner(nb.ravel(), tt)
+    with pytest.raises(ValueError, match="integer region indices"):
+        Planner(nb + 0.5, tt)
+    bad = nb.copy()
+    bad[2, STAY] = 1
+    with pytest.raises(ValueError, match="stay"):
+        Planner(bad, tt)
+    with pytest.raises(ValueError, match=r"travel_time_s must have shape \(4, 5\)"):
+        Planner(nb, tt[:3])
+    neg = tt.copy()
+    neg[1, RIGHT] = -2.0
+    with pytest.raises(ValueError, match=r"travel_time_s\[1, 3\] = -2.0"):
+        Planner(nb, neg)
+    neg[1, RIGHT] = np.nan
+    with pytest.raises(ValueError, match="finite"):
+        Planner(nb, neg)
+
+
+@pytest.mark.parametrize("mode", ["paper", "exact", "time_aware"])
+def test_bad_rewards_and_states(mode):
+    nb, tt = chain(4)
+    planner = Planner(nb, tt, PlannerParams(mode=mode), seed=0)
+    lp = np.ones(4)
+    lp[2] = np.nan
+    with pytest.raises(ValueError, match=r"reward\[2\] = nan"):
+        planner.act(0, lp)
+    with pytest.raises(ValueError, match=r"reward\[1\] = inf"):
+        planner.q_values(0, [0.0, np.inf, 0.0, 0.0])
+    with pytest.raises(ValueError, match=r"reward must have shape \(4,\)"):
+        planner.act(0, np.ones(5))
+    with pytest.raises(ValueError, match="state 4 is not a region index"):
+        planner.act(4, np.ones(4))
+    with pytest.raises(ValueError, match="state must be an integer"):
+        planner.act(1.0, np.ones(4))
+    with pytest.raises(ValueError, match="seed or rng"):
+        Planner(nb, tt, seed=1, rng=np.random.default_rng(1))
+
+
+def test_params_from_config():
+    assert PlannerParams.from_config({}) == PlannerParams()
+    assert PlannerParams.from_config(None) == PlannerParams()
+    p = PlannerParams()
+    assert (p.mode, p.episodes, p.horizon_s, p.gamma, p.learn_time_s) == (
+        "paper",
+        1000,
+        3600.0,
+        0.1,
+        1.0,
+    )
+    p = PlannerParams.from_config({"mode": "time_aware", "gamma_per_s": 0.8, "episodes": 10})
+    assert (p.mode, p.gamma_per_s, p.episodes) == ("time_aware", 0.8, 10)
+    with pytest.raises(ConfigError, match="planner.horizon"):
+        PlannerParams.from_config({"horizon": 100})
+    with pytest.raises(ConfigError, match="planner.mode"):
+        PlannerParams.from_config({"mode": "greedy"})
+    with pytest.raises(ConfigError, match="planner.gamma"):
+        PlannerParams.from_config({"gamma": 1.0})
+    with pytest.raises(ConfigError, match="planner.episodes"):
+        PlannerParams.from_config({"episodes": 0})
+    with pytest.raises(ConfigError, match="planner.episodes"):
+        PlannerParams.from_config({"episodes": 10.5})
+    with pytest.raises(ConfigError, match="planner.learn_time_s"):
+        PlannerParams.from_config({"learn_time_s": 0})
+    with pytest.raises(ConfigError, match="planner.epsilon_behaviour"):
+        PlannerParams.from_config({"epsilon_behaviour": 0.5})  # behaviour is uniform
+    with pytest.raises(ConfigError, match="planner.behaviour"):
+        PlannerParams.from_config({"behaviour": "softmax"})
+    with pytest.raises(ConfigError, match="planner.max_steps_per_episode"):
+        PlannerParams.from_config({"max_steps_per_episode": 0})
+    with pytest.raises(ConfigError, match="planner.gamma_per_s"):
+        PlannerParams.from_config({"gamma_per_s": 1.0})
+    with pytest.raises(ConfigError, match="planner: expected a mapping"):
+        PlannerParams.from_config([("mode", "paper")])
