@@ -11,6 +11,7 @@ rule odometry:
     output:
         tum=f"{PERC}/poses/{{sequence}}.tum",
         ground=f"{PERC}/poses/{{sequence}}_ground.tsv",
+        steps=f"{PERC}/poses/{{sequence}}_steps.json",
     log:
         f"{LOGS}/odometry/{{sequence}}.log",
     benchmark:
