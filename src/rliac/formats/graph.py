@@ -284,7 +284,8 @@ class NavigationGraph:
                 if n == i:
                     continue
                 cand = tt[i, m] + dist[n]
-                ok = (row < 0) & reach & (np.abs(cand - dist[i]) <= 1e-6)
+                with np.errstate(invalid="ignore"):
+                    ok = (row < 0) & reach & (np.abs(cand - dist[i]) <= 1e-6)
                 row[ok] = n
             row[i] = i
         return dist, nxt
@@ -327,8 +328,10 @@ class NavigationGraph:
                 fail(f"region {k}: learner {r.learner} out of range 0..{len(self.learners) - 1}")
             lc = self.learners[r.learner].corridor
             if r.corridor is not None and lc is not None and r.corridor != lc:
-                fail(f"region {k}: corridor={r.corridor} but its learner {r.learner} "
-                     f"has corridor={lc}")
+                fail(
+                    f"region {k}: corridor={r.corridor} but its learner {r.learner} "
+                    f"has corridor={lc}"
+                )
             extra = set(r.neighbours) - set(DIRECTIONS)
             if extra:
                 fail(f"region {k}: unknown move(s) {sorted(extra)} in neighbours")
@@ -347,8 +350,10 @@ class NavigationGraph:
                 if not 0 <= n < s:
                     fail(f"region {k}: neighbours.{d} = {n} out of range 0..{s - 1}")
                 if n == k:
-                    fail(f"region {k}: neighbours.{d} is the region itself "
-                         "(use null for a move that is not allowed)")
+                    fail(
+                        f"region {k}: neighbours.{d} is the region itself "
+                        "(use null for a move that is not allowed)"
+                    )
                 t = r.travel_time_s.get(d)
                 if t is None:
                     fail(f"region {k}: move {d} leads to region {n} but has no travel time")
@@ -443,8 +448,9 @@ def graph_to_dict(graph: NavigationGraph) -> dict[str, Any]:
         )
     return {
         "regions": regions,
-        "learners": [{"id": lr.id, "name": lr.name, "corridor": lr.corridor}
-                     for lr in graph.learners],
+        "learners": [
+            {"id": lr.id, "name": lr.name, "corridor": lr.corridor} for lr in graph.learners
+        ],
         "variant": graph.variant,
         "speed_m_s": graph.speed_m_s,
         "learn_time_s": graph.learn_time_s,
@@ -557,7 +563,7 @@ def graph_from_dict(obj: Any, source: str = "navigation graph") -> NavigationGra
                 and isinstance(fr["sequence"], str)
                 and _is_int(fr["region"])
             ):
-                fail(f"{at}: 'frames' must be {{\"sequence\": str, \"region\": int}} or null")
+                fail(f'{at}: \'frames\' must be {{"sequence": str, "region": int}} or null')
             fr = (fr["sequence"], fr["region"])
         regions.append(
             Region(
@@ -619,9 +625,7 @@ def read_graph(path: PathLike, *, require_frames: bool = True) -> NavigationGrap
 
 # -- region_map.dat --------------------------------------------------------------------
 _NUM = r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?"
-_LINE = re.compile(
-    r"^\s*(\d+)\s*=\s*\[([^\]]*)\]\s*,\s*\[([^\]]*)\]\s*,\s*\[([^\]]*)\]\s*;\s*$"
-)
+_LINE = re.compile(r"^\s*(\d+)\s*=\s*\[([^\]]*)\]\s*,\s*\[([^\]]*)\]\s*,\s*\[([^\]]*)\]\s*;\s*$")
 
 
 def _numbers(text: str, what: str, n: int, fail, integer: bool) -> list:
@@ -673,8 +677,10 @@ def import_region_map(path: PathLike) -> NavigationGraph:
 
         m = _LINE.match(line)
         if not m:
-            fail("expected 'k = [up,down,left,right,stay], [t_up,t_down,t_left,t_right,"
-                 f"t_stay], [model];', got {stripped!r}")
+            fail(
+                "expected 'k = [up,down,left,right,stay], [t_up,t_down,t_left,t_right,"
+                f"t_stay], [model];', got {stripped!r}"
+            )
         k = int(m.group(1))
         if k != len(rows):
             fail(f"region index {k} out of order (expected {len(rows)})")
@@ -693,16 +699,27 @@ def import_region_map(path: PathLike) -> NavigationGraph:
             if n >= s:
                 raise DataError(f"{path}:{lineno}: neighbour {d} = {n} out of range 0..{s - 1}")
         if nbs[4] != k:
-            notes.append(f"line {lineno}: the stay move of region {k} points to region "
-                         f"{nbs[4]}; stay is kept as staying in region {k}")
+            notes.append(
+                f"line {lineno}: the stay move of region {k} points to region "
+                f"{nbs[4]}; stay is kept as staying in region {k}"
+            )
         neighbours = {d: (None if n == k else n) for d, n in zip(DIRECTIONS, nbs, strict=False)}
         tt: dict[str, float | None] = {
             d: (None if neighbours[d] is None else t)
             for d, t in zip(DIRECTIONS, times, strict=False)
         }
         tt["stay"] = times[4]
-        regions.append(Region(id=k, learner=model, corridor=None, centroid=None,
-                              neighbours=neighbours, travel_time_s=tt, frames=None))
+        regions.append(
+            Region(
+                id=k,
+                learner=model,
+                corridor=None,
+                centroid=None,
+                neighbours=neighbours,
+                travel_time_s=tt,
+                frames=None,
+            )
+        )
     n_learners = max(r.learner for r in regions) + 1
     learners = [Learner(id=m, name=f"learner{m}", corridor=None) for m in range(n_learners)]
     meta: dict[str, Any] = {"source": path.name}
@@ -728,8 +745,10 @@ def export_region_map(graph: NavigationGraph, path: PathLike) -> None:
     graph.validate(require_frames=False)
     nb = graph.neighbour_array()
     tt = graph.travel_time_array()
-    out = ["# region = [up, down, left, right, stay], [t_up, t_down, t_left, t_right, t_stay], "
-           "[model];"]
+    out = [
+        "# region = [up, down, left, right, stay], [t_up, t_down, t_left, t_right, t_stay], "
+        "[model];"
+    ]
     if graph.variant:
         out.append(f"# variant: {graph.variant}")
     for lr in graph.learners:
