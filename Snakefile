@@ -16,6 +16,7 @@ configfile: Path(workflow.basedir) / "config" / "config.yaml"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/data.smk"
 include: "workflow/rules/perception.smk"
+include: "workflow/rules/explore.smk"
 
 
 rule all:
@@ -23,3 +24,4 @@ rule all:
     input:
         MANIFEST,
         perception_targets(),
+        run_targets(),

@@ -32,3 +32,13 @@ regions:
 
 cache:
   format: mcap
+
+# A short sweep: every strategy and motivation on both graphs, 2 seeds.
+simulation:
+  seeds: 2
+  grid: 12
+  time_budget_s: 300
+
+planner:
+  episodes: 200
+  horizon_s: 600

@@ -38,6 +38,16 @@ PERC = f"{RESULTS}/perception"
 CACHE = f"{RESULTS}/cache"
 QC = f"{RESULTS}/qc"
 CACHE_FORMAT = config["cache"]["format"]
+RUNS = f"{RESULTS}/runs"
+FIGURES = f"{RESULTS}/figures"
+ROOM_SEQUENCES = [seq for _, seq, role in SEQUENCES if role == "room"]
+CORRIDOR_SEQUENCES = [seq for _, seq, role in SEQUENCES if role == "corridor"]
+SIM = config["simulation"]
+# the sweep: every strategy with learning progress, and the motivation strategy
+# (RL-IAC backward) with every other intrinsic motivation
+RUN_COMBOS = [(s, "progress") for s in SIM["strategies"]] + [
+    (SIM["motivation_strategy"], m) for m in SIM["motivations"] if m != "progress"
+]
 SYN_ROOT = str(layout.synthetic_dataset_root(config))
 SYN_GT = str(layout.synthetic_groundtruth_root(config))
 
@@ -45,6 +55,10 @@ SYN_GT = str(layout.synthetic_groundtruth_root(config))
 wildcard_constraints:
     scene=r"[A-Za-z0-9_]+",
     sequence="|".join(SEQUENCE_NAMES) if SEQUENCE_NAMES else r"[A-Za-z0-9_]+_[0-9]+",
+    graph="short|long",
+    strategy=r"[a-z][a-z0-9_]*",
+    motivation=r"[a-z][a-z0-9_]*",
+    seed=r"[0-9]+",
 
 
 def synthetic_sequence_outputs(scene, sequence):
@@ -97,3 +111,18 @@ def perception_targets():
             f"{QC}/masks/{seq}.png",
         ]
     return targets
+
+
+def run_seed(wildcards):
+    """The seed of one run: the experiment's seed and the run's number together."""
+    return int(config["seed"]) * 100003 + int(wildcards.seed)
+
+
+def run_targets():
+    """Every run table of the sweep."""
+    return [
+        f"{RUNS}/{g}/{s}/{m}/seed{k}.tsv"
+        for g in SIM["graphs"]
+        for s, m in RUN_COMBOS
+        for k in range(SIM["seeds"])
+    ]

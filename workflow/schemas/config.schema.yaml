@@ -253,3 +253,71 @@ properties:
         default: [point_to_plane, intensity]
       max_skipped_frames: {type: integer, minimum: 0, default: 2}
       threads: {type: integer, minimum: 1, default: 1}
+  simulation:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: The sweep of exploration runs (rliac.explore.simulate).
+    properties:
+      graphs:
+        type: array
+        items: {type: string, enum: [short, long]}
+        minItems: 1
+        uniqueItems: true
+        default: [short, long]
+      seeds: {type: integer, minimum: 1, maximum: 1000, default: 10}
+      strategies:
+        type: array
+        items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
+        uniqueItems: true
+        default: [rnd, iac, rnd_learn, rliac_forward, rliac_backward, rliac_time_aware]
+      motivations:
+        type: array
+        items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
+        uniqueItems: true
+        default: [progress, error, novelty, uncertainty]
+      motivation_strategy: {type: string, default: rliac_backward}
+      grid: {type: integer, minimum: 2, maximum: 128, default: 16}
+      time_budget_s: {type: number, exclusiveMinimum: 0, default: 3000}
+      epsilon: {type: number, minimum: 0, maximum: 1, default: 0.1}
+      learn_time_s: {type: number, exclusiveMinimum: 0, default: 1.0}
+      max_actions: {type: integer, minimum: 1, default: 200000}
+  learner:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: The online random forest of each room (rliac.explore.learner).
+    properties:
+      n_estimators: {type: integer, minimum: 1, default: 30}
+      max_depth: {type: integer, minimum: 1, default: 10}
+      max_features: {type: integer, minimum: 1, default: 4}
+      min_samples_split: {type: integer, minimum: 2, default: 10}
+      trees_per_update: {type: integer, minimum: 1, default: 4}
+      subsample: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8}
+      buffer_size: {type: [integer, "null"], minimum: 1, default: null}
+      tree: {type: string, enum: [random, extra], default: extra}
+  progress:
+    type: object
+    additionalProperties: true
+    default: {}
+    description: Meta-learners and learning progress (rliac.explore.progress).
+  planner:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: The Q-learning planner of RL-IAC (rliac.explore.planner).
+    properties:
+      mode: {type: string, enum: [paper, exact, time_aware], default: paper}
+      episodes: {type: integer, minimum: 1, default: 1000}
+      horizon_s: {type: number, exclusiveMinimum: 0, default: 3600.0}
+      gamma: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.1}
+      gamma_per_s: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.9}
+      learn_time_s: {type: number, exclusiveMinimum: 0, default: 1.0}
+      behaviour: {type: string, enum: [uniform, epsilon_greedy], default: uniform}
+      epsilon_behaviour: {type: number, minimum: 0, maximum: 1, default: 1.0}
+      max_steps_per_episode: {type: [integer, "null"], minimum: 1, default: null}
+  building:
+    type: object
+    additionalProperties: true
+    default: {}
+    description: The building laid out from the sequences (rliac.building).

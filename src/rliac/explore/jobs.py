@@ -1,0 +1,219 @@
+"""One function per learning / exploration rule: read the inputs, compute, write.
+
+Called by the workflow scripts and by the ``rliac`` command alike.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rliac.atomic import atomic_path
+from rliac.building import build_graph, default_building, plot_graph
+from rliac.errors import ConfigError, DataError
+from rliac.explore.simulate import SimulationParams, prepare, simulate
+from rliac.formats.cache import read_cache
+from rliac.formats.graph import check_frames, export_region_map, read_graph, write_graph
+from rliac.formats.regions import read_regions
+from rliac.formats.runs import write_run_table
+from rliac.formats.samples import Samples, read_samples, to_grid, write_samples
+
+log = logging.getLogger(__name__)
+
+
+def samples_job(cache_path: str | Path, grid: int, out_path: str | Path, *, logger=None) -> None:
+    """Features and masks of a sequence's cache sampled on the ``grid`` x ``grid`` grid."""
+    logger = logger or log
+    c = read_cache(cache_path, fields=["segmentation", "groundtruth", "features"])
+    h, w = c.segmentation.shape[1:]
+    if grid > min(h, w):
+        raise ConfigError(
+            f"simulation.grid = {grid} is finer than the feature maps ({w}x{h}) of {cache_path}"
+        )
+    s = Samples(
+        frames=np.asarray(c.index, np.int64),
+        features=to_grid(c.features, grid),
+        segmentation=to_grid(c.segmentation, grid),
+        groundtruth=to_grid(c.groundtruth, grid),
+        meta={
+            "sequence": c.meta.get("sequence"),
+            "role": c.meta.get("role"),
+            "grid": grid,
+            "feature_names": c.meta.get("feature_names"),
+        },
+    )
+    write_samples(out_path, s)
+    lab = s.segmentation != 128
+    logger.info(
+        "%s: %d frames, %d cells each, %.0f%% labelled by the segmentation, %.1f%% salient",
+        s.meta["sequence"],
+        len(s.frames),
+        grid * grid,
+        100 * lab.mean(),
+        100 * (s.segmentation == 255).mean(),
+    )
+
+
+def _tables(frames_paths, centroids_paths) -> dict[str, Any]:
+    tables = {}
+    for fp, cp in zip(frames_paths, centroids_paths, strict=True):
+        t = read_regions(fp, cp)
+        seqs = t.frames.sequence.unique()
+        if len(seqs) != 1:
+            raise DataError(f"{fp}: a region table must hold one sequence, not {list(seqs)}")
+        tables[str(seqs[0])] = t
+    return tables
+
+
+def graph_job(
+    variant: str,
+    building: dict[str, Any],
+    rooms: list[str],
+    corridors: list[str],
+    frames_paths: list[str | Path],
+    centroids_paths: list[str | Path],
+    out_graph: str | Path,
+    out_region_map: str | Path,
+    out_figure: str | Path,
+    *,
+    logger=None,
+) -> None:
+    """Build, check, write and draw the navigation graph of one corridor variant."""
+    logger = logger or log
+    tables = _tables(frames_paths, centroids_paths)
+    spec = default_building(rooms, corridors)
+    spec.update({k: v for k, v in building.items()})
+    graph = build_graph(tables, spec, variant)
+    graph.validate()
+    check_frames(graph, tables)
+    write_graph(out_graph, graph)
+    export_region_map(graph, out_region_map)
+    plot_graph(graph, Path(out_figure).with_suffix(""), f"Navigation graph, {variant} corridor")
+    n_corr = sum(bool(r.corridor) for r in graph.regions)
+    logger.info(
+        "%s corridor: %d regions (%d in the corridor), %d learners",
+        variant,
+        graph.n_regions(),
+        n_corr,
+        len(graph.learners),
+    )
+
+
+def _write_log(path: str | Path, table, records, graph) -> None:
+    """The run as an MCAP file with JSON messages (opens in Foxglove)."""
+    from mcap.writer import CompressionType, Writer
+
+    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+        w = Writer(fh, compression=CompressionType.ZSTD)
+        w.start(profile="", library="rliac")
+        state_schema = w.register_schema(
+            name="rliac.RobotState",
+            encoding="jsonschema",
+            data=json.dumps(
+                {
+                    "type": "object",
+                    "properties": {
+                        "step": {"type": "integer"},
+                        "time_s": {"type": "number"},
+                        "frames": {"type": "integer"},
+                        "action": {"type": "string"},
+                        "region": {"type": "integer"},
+                        "learner": {"type": "integer"},
+                        "corridor": {"type": "integer"},
+                        "x": {"type": "number"},
+                        "y": {"type": "number"},
+                        "error": {"type": "number"},
+                    },
+                }
+            ).encode(),
+        )
+        lp_schema = w.register_schema(
+            name="rliac.RegionValues",
+            encoding="jsonschema",
+            data=json.dumps(
+                {
+                    "type": "object",
+                    "properties": {
+                        "time_s": {"type": "number"},
+                        "region": {"type": "integer"},
+                        "lp": {"type": "array", "items": {"type": "number"}},
+                        "motivation": {"type": "array", "items": {"type": "number"}},
+                    },
+                }
+            ).encode(),
+        )
+        ch_state = w.register_channel("/robot/state", "json", state_schema)
+        ch_lp = w.register_channel("/progress/regions", "json", lp_schema)
+        centroids = [r.centroid for r in graph.regions]
+        for seq, row in enumerate(table.itertuples(index=False)):
+            c = centroids[int(row.region)] or (0.0, 0.0)
+            msg = {
+                "step": int(row.step),
+                "time_s": float(row.time_s),
+                "frames": int(row.frames),
+                "action": str(row.action),
+                "region": int(row.region),
+                "learner": int(row.learner),
+                "corridor": int(row.corridor),
+                "x": float(c[0]),
+                "y": float(c[1]),
+                "error": float(row.error),
+            }
+            t = int(round(float(row.time_s) * 1e9))
+            w.add_message(
+                ch_state, log_time=t, publish_time=t, sequence=seq, data=json.dumps(msg).encode()
+            )
+        for seq, rec in enumerate(records):
+            t = int(round(rec["time_s"] * 1e9))
+            w.add_message(
+                ch_lp, log_time=t, publish_time=t, sequence=seq, data=json.dumps(rec).encode()
+            )
+        w.finish()
+
+
+def simulate_job(
+    graph_path: str | Path,
+    frames_paths: list[str | Path],
+    centroids_paths: list[str | Path],
+    samples_paths: list[str | Path],
+    strategy: str,
+    motivation: str,
+    seed: int,
+    simulation: dict[str, Any],
+    out_table: str | Path,
+    out_log: str | Path,
+    *,
+    learner: dict[str, Any] | None = None,
+    progress: dict[str, Any] | None = None,
+    planner: dict[str, Any] | None = None,
+    logger=None,
+) -> None:
+    """One exploration run -> its run table (TSV) and its log (MCAP)."""
+    logger = logger or log
+    graph = read_graph(graph_path)
+    tables = _tables(frames_paths, centroids_paths)
+    samples = {}
+    for p in samples_paths:
+        s = read_samples(p)
+        samples[str(s.meta["sequence"])] = s
+    regions, evaluation = prepare(graph, tables, samples)
+    params = SimulationParams.from_config(simulation)
+    table, records = simulate(
+        graph,
+        regions,
+        evaluation,
+        strategy,
+        motivation,
+        seed,
+        params,
+        learner_config=learner,
+        progress_config=progress,
+        planner_config=planner,
+        logger=logger,
+    )
+    write_run_table(out_table, table)
+    _write_log(out_log, table, records, graph)

@@ -1,0 +1,904 @@
+"""The online saliency classifier: a random forest retrained a few trees at a time.
+
+Section II of the paper learns saliency with "a modified version of a Random Forest,
+adapted to be re-trained online": every pixel labelled salient or not salient by the
+depth segmentation gives one sample (its colour-feature vector, 39 values in the
+paper's setup, and its label), and the forest maps a feature vector to a saliency
+score in [0, 1].  :class:`OnlineRandomForest` follows the authors' implementation:
+
+* every sample ever given to :meth:`OnlineRandomForest.partial_fit` is kept in a
+  sample buffer (optionally capped with reservoir sampling, see ``buffer_size``);
+* the **first** update trains all ``n_estimators`` trees, each on its own random
+  ``subsample`` fraction of the buffer drawn without replacement (as the authors'
+  code does; not a bootstrap);
+* every **later** update retrains ``trees_per_update`` randomly chosen trees (4 of 30
+  in the paper's setup), each on a fresh random ``subsample`` fraction (80 %) of the
+  whole buffer; the other trees are left untouched;
+* the saliency of a sample is the fraction of trees voting "salient"
+  (``predict_proba(X)[:, 1]``), as in the authors' code, not the mean of the leaves'
+  class frequencies.  A tree votes for the majority class of its leaf (class 0 on a
+  tie, scikit-learn's rule).
+
+Three kinds of trees are available (``tree``); all use ``max_depth``,
+``max_features`` candidate features per node and ``min_samples_split``:
+
+``"hist"``    (default) a random forest tree grown on 256-level features: at every
+              node, the best Gini split of each candidate feature over all 255
+              thresholds of a 256-bin histogram.  On the uint8 colour features of
+              the cache this is the same split search as ``"random"`` (every
+              threshold between two observed values), only faster: about 3 ms per
+              tree on 16 000 samples against about 65 ms for ``"random"`` and 13 ms
+              for ``"extra"`` (compiled with numba).  It is the default because one
+              learning step (one update plus the backward evaluation of the regions,
+              :mod:`rliac.explore.progress`) then takes about 25 ms, inside the 50 ms
+              budget of the simulation; neither scikit-learn tree kind meets it
+              (``benchmarks/bench_learn_step.py``).  Features that are not uint8 are
+              binned per feature at the first update (``bin_edges_``: up to 255 edges,
+              midpoints between distinct values or quantiles of the first batch).
+``"random"``  :class:`sklearn.tree.DecisionTreeClassifier`: the best threshold of
+              each candidate feature on the raw values, a classical random forest
+              (what the authors' forest does).
+``"extra"``   :class:`sklearn.tree.ExtraTreeClassifier`: one random threshold per
+              candidate feature (extremely randomised trees), about 5 times faster
+              than ``"random"`` to train, somewhat less accurate.
+
+Prediction walks all trees in compiled code, level by level over the samples (about
+3 ms for 30 trees x 4000 samples); for scikit-learn trees it gives exactly the votes of
+the trees' own ``predict``.  The per-tree votes on recently seen sample sets are
+cached (``vote_cache``, keyed by content), so predicting again on the same frames
+after an update, as the backward evaluation does for every region, only walks the
+``trees_per_update`` retrained trees.
+
+The class follows scikit-learn's estimator contract (parameters stored unchanged by
+``__init__``, fitted attributes ending in ``_``, a ``random_state``), so
+:func:`sklearn.base.clone` and ``get_params`` / ``set_params`` work.  All randomness
+(subsamples, the choice of retrained trees, the reservoir, every tree's own seed)
+comes from one :class:`numpy.random.Generator` built from ``random_state`` at the
+first update: the same data in the same order with the same integer ``random_state``
+gives identical predictions.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections import OrderedDict
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numba
+import numpy as np
+from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.exceptions import NotFittedError
+from sklearn.tree import DecisionTreeClassifier, ExtraTreeClassifier
+from sklearn.utils.validation import check_is_fitted, validate_data
+
+from rliac.errors import ConfigError
+
+TREE_KINDS = ("hist", "random", "extra")
+"""Values of ``tree``."""
+
+_SKLEARN_TREES = {"random": DecisionTreeClassifier, "extra": ExtraTreeClassifier}
+
+CLASSES = np.array([0, 1])
+"""Labels of the two classes: 0 = not salient, 1 = salient."""
+
+_SEED_HIGH = 2**31 - 1
+_CACHE_MAX_BYTES = 2**28
+
+
+# --------------------------------------------------------------------- kernels
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+_MIX2 = np.uint64(0x94D049BB133111EB)
+
+
+@numba.njit(cache=True, nogil=True)
+def _splitmix64(state):
+    """One step of the SplitMix64 generator: ``(new_state, value)``, both uint64."""
+    state = state + _GOLDEN
+    z = state
+    z = (z ^ (z >> np.uint64(30))) * _MIX1
+    z = (z ^ (z >> np.uint64(27))) * _MIX2
+    return state, z ^ (z >> np.uint64(31))
+
+
+@numba.njit(cache=True, nogil=True)
+def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, seed):
+    """Grow one tree on binned features (uint8) with best Gini splits.
+
+    ``idx`` (int64, the training rows) is reordered in place.  Returns
+    ``children`` (n_nodes, 2) int32 (a leaf points to itself), ``feature`` int32 (0 at
+    leaves), ``threshold`` uint8 (go right if bin > threshold; 255 at leaves),
+    ``salient`` uint8 (the leaf's vote, majority class, 0 on a tie) and the depth.
+    ``max_depth < 0`` means unlimited.
+    """
+    state = np.uint64(seed)
+    n = idx.shape[0]
+    d = Xb.shape[1]
+    cap = 2 * n - 1
+    if max_depth >= 0 and max_depth < 30:
+        cap = min(cap, 2 ** (max_depth + 1) - 1)
+    children = np.empty((cap, 2), np.int32)
+    feature = np.zeros(cap, np.int32)
+    threshold = np.full(cap, 255, np.uint8)
+    salient = np.zeros(cap, np.uint8)
+    st_node = np.empty(cap, np.int64)
+    st_start = np.empty(cap, np.int64)
+    st_end = np.empty(cap, np.int64)
+    st_depth = np.empty(cap, np.int64)
+    feats = np.arange(d)
+    hn = np.zeros(256, np.int64)
+    hp = np.zeros(256, np.int64)
+    sp = 1
+    st_node[0] = 0
+    st_start[0] = 0
+    st_end[0] = n
+    st_depth[0] = 0
+    n_nodes = 1
+    tree_depth = 0
+    while sp > 0:
+        sp -= 1
+        node = st_node[sp]
+        start = st_start[sp]
+        end = st_end[sp]
+        depth = st_depth[sp]
+        children[node, 0] = node
+        children[node, 1] = node
+        if depth > tree_depth:
+            tree_depth = depth
+        m = end - start
+        p = 0
+        for i in range(start, end):
+            p += y[idx[i]]
+        salient[node] = 1 if 2 * p > m else 0
+        if (max_depth >= 0 and depth >= max_depth) or m < min_samples_split or p == 0 or p == m:
+            continue
+        best = -1.0
+        bf = -1
+        bv = 0
+        evaluated = 0
+        for j in range(d):
+            if evaluated >= max_features:
+                break
+            state, z = _splitmix64(state)
+            r = j + np.int64(z % np.uint64(d - j))
+            t = feats[j]
+            feats[j] = feats[r]
+            feats[r] = t
+            f = feats[j]
+            hn[:] = 0
+            hp[:] = 0
+            for i in range(start, end):
+                s = idx[i]
+                b = Xb[s, f]
+                hn[b] += 1
+                hp[b] += y[s]
+            lo = 0
+            while hn[lo] == 0:
+                lo += 1
+            hi = 255
+            while hn[hi] == 0:
+                hi -= 1
+            if lo == hi:
+                continue  # constant here: does not count towards max_features
+            evaluated += 1
+            nl = 0
+            pl = 0
+            for v in range(lo, hi):
+                c = hn[v]
+                if c == 0:
+                    continue
+                nl += c
+                pl += hp[v]
+                nr = m - nl
+                pr = p - pl
+                ql = nl - pl
+                qr = nr - pr
+                score = (pl * pl + ql * ql) / nl + (pr * pr + qr * qr) / nr
+                if score > best:
+                    best = score
+                    bf = f
+                    bv = v
+        if bf < 0:
+            continue
+        i = start
+        k = end - 1
+        while i <= k:
+            if Xb[idx[i], bf] <= bv:
+                i += 1
+            else:
+                t = idx[i]
+                idx[i] = idx[k]
+                idx[k] = t
+                k -= 1
+        left = n_nodes
+        n_nodes += 2
+        children[node, 0] = left
+        children[node, 1] = left + 1
+        feature[node] = bf
+        threshold[node] = bv
+        st_node[sp] = left + 1
+        st_start[sp] = i
+        st_end[sp] = end
+        st_depth[sp] = depth + 1
+        sp += 1
+        st_node[sp] = left
+        st_start[sp] = start
+        st_end[sp] = i
+        st_depth[sp] = depth + 1
+        sp += 1
+    return (
+        children[:n_nodes].copy(),
+        feature[:n_nodes].copy(),
+        threshold[:n_nodes].copy(),
+        salient[:n_nodes].copy(),
+        tree_depth,
+    )
+
+
+@numba.njit(cache=True, nogil=True, boundscheck=False)
+def _add_votes(X, left, feature, threshold, salient, depth, votes, node):
+    """``votes += salient leaf of each row``, walking all rows one level at a time.
+
+    The children of an inner node ``k`` are ``left[k]`` and ``left[k] + 1``; a leaf is
+    its own left child and its threshold never sends a row right, so ``depth`` steps
+    reach every row's leaf.  The rows' walks are independent and branch-free, which
+    the CPU overlaps.
+    """
+    n = X.shape[0]
+    for i in range(n):
+        node[i] = 0
+    for _ in range(depth):
+        for i in range(n):
+            k = node[i]
+            node[i] = left[k] + (X[i, feature[k]] > threshold[k])
+    for i in range(n):
+        votes[i] += salient[node[i]]
+
+
+# ----------------------------------------------------------------------- trees
+@dataclass(frozen=True, eq=False)
+class HistTree:
+    """One tree of ``tree="hist"`` (fitted; compare trees by identity).
+
+    Attributes
+    ----------
+    children : ndarray of shape (n_nodes, 2), int32
+        Left and right child of each node; a leaf's children are itself.
+    feature : ndarray of shape (n_nodes,), int32
+        Feature tested at each node (0 at leaves).
+    threshold : ndarray of shape (n_nodes,), uint8
+        A sample goes right when its binned feature is greater (255 at leaves).
+    salient : ndarray of shape (n_nodes,), uint8
+        1 where the node's majority class is salient (the vote of a leaf).
+    depth : int
+        Depth of the deepest leaf (0 for a single leaf).
+    """
+
+    children: np.ndarray
+    feature: np.ndarray
+    threshold: np.ndarray
+    salient: np.ndarray
+    depth: int
+
+    @property
+    def node_count(self) -> int:
+        return int(self.children.shape[0])
+
+    @property
+    def is_leaf(self) -> np.ndarray:
+        """(n_nodes,) bool."""
+        return self.children[:, 0] == np.arange(self.node_count)
+
+
+def _compact_sklearn_tree(tree: Any) -> tuple:
+    """Arrays of a fitted scikit-learn tree in the layout of :func:`_add_votes`.
+
+    Nodes are renumbered breadth first so that siblings are adjacent; thresholds are
+    rounded down to float32 (exact for float32 features) and leaves get +inf (a
+    feature is never greater).
+    """
+    t = tree.tree_
+    cl, cr = t.children_left, t.children_right
+    n = t.node_count
+    order = np.empty(n, dtype=np.int64)
+    new_id = np.empty(n, dtype=np.int64)
+    order[0], new_id[0], filled = 0, 0, 1
+    for pos in range(n):
+        old = order[pos]
+        if cl[old] >= 0:
+            order[filled], order[filled + 1] = cl[old], cr[old]
+            new_id[cl[old]], new_id[cr[old]] = filled, filled + 1
+            filled += 2
+    leaf = cl[order] < 0
+    ids = np.arange(n)
+    left = np.where(leaf, ids, new_id[np.maximum(cl[order], 0)]).astype(np.int32)
+    feature = np.where(leaf, 0, t.feature[order]).astype(np.int32)
+    # For float32 x, x > t (t float64) iff x > t32, the largest float32 not above t.
+    thr64 = t.threshold[order]
+    thr32 = thr64.astype(np.float32)
+    above = thr32.astype(np.float64) > thr64
+    thr32[above] = np.nextafter(thr32[above], np.float32(-np.inf))
+    threshold = np.where(leaf, np.float32(np.inf), thr32).astype(np.float32)
+    value = t.value[order, 0, :]
+    salient = (tree.classes_[np.argmax(value, axis=1)] == 1).astype(np.uint8)
+    return left, feature, threshold, salient, int(t.max_depth)
+
+
+def _compact_hist_tree(tree: HistTree) -> tuple:
+    left = np.ascontiguousarray(tree.children[:, 0])
+    return left, tree.feature, tree.threshold, tree.salient, tree.depth
+
+
+# ----------------------------------------------------------------- parameters
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int | np.integer) and not isinstance(value, bool)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float | np.integer | np.floating) and not isinstance(value, bool)
+
+
+def _check_param(name: str, value: Any) -> None:
+    """Raise ValueError if ``value`` is not valid for parameter ``name``."""
+    if name in ("n_estimators", "trees_per_update"):
+        if not _is_int(value) or value < 1:
+            raise ValueError(f"expected an integer >= 1, got {value!r}")
+    elif name == "max_depth":
+        if value is not None and (not _is_int(value) or value < 1):
+            raise ValueError(f"expected an integer >= 1 or null, got {value!r}")
+    elif name == "max_features":
+        ok = (
+            value is None
+            or value in ("sqrt", "log2")
+            or (_is_int(value) and value >= 1)
+            or (isinstance(value, float | np.floating) and 0.0 < value <= 1.0)
+        )
+        if not ok:
+            raise ValueError(
+                "expected an integer >= 1, a fraction in (0, 1], 'sqrt', 'log2' or null, "
+                f"got {value!r}"
+            )
+    elif name == "min_samples_split":
+        if not _is_int(value) or value < 2:
+            raise ValueError(f"expected an integer >= 2, got {value!r}")
+    elif name == "subsample":
+        if not _is_number(value) or not 0.0 < float(value) <= 1.0:
+            raise ValueError(f"expected a fraction in (0, 1], got {value!r}")
+    elif name == "vote_cache":
+        if not _is_int(value) or value < 0:
+            raise ValueError(f"expected an integer >= 0, got {value!r}")
+    elif name == "buffer_size":
+        if value is not None and (not _is_int(value) or value < 1):
+            raise ValueError(f"expected an integer >= 1 or null, got {value!r}")
+    elif name == "tree":
+        if value not in TREE_KINDS:
+            raise ValueError(f"expected one of {', '.join(map(repr, TREE_KINDS))}, got {value!r}")
+    elif name == "random_state":
+        ok = (
+            value is None
+            or _is_int(value)
+            or isinstance(
+                value, np.random.Generator | np.random.SeedSequence | np.random.RandomState
+            )
+        )
+        if not ok:
+            raise ValueError(f"expected None, an integer or a numpy generator, got {value!r}")
+
+
+def _make_rng(random_state: Any) -> np.random.Generator:
+    if isinstance(random_state, np.random.RandomState):
+        return np.random.default_rng(int(random_state.randint(0, _SEED_HIGH)))
+    return np.random.default_rng(random_state)
+
+
+def _n_candidates(max_features: Any, d: int) -> int:
+    """Number of candidate features per node, scikit-learn's rule."""
+    if max_features is None:
+        return d
+    if max_features == "sqrt":
+        return max(1, int(np.sqrt(d)))
+    if max_features == "log2":
+        return max(1, int(np.log2(d)))
+    if _is_int(max_features):
+        return min(int(max_features), d)
+    return max(1, int(float(max_features) * d))
+
+
+def _bin_edges(X: np.ndarray) -> list[np.ndarray]:
+    """Per-feature edges (at most 255, increasing) for binning non-uint8 features."""
+    edges = []
+    for col in X.T.astype(np.float64):
+        u = np.unique(col)
+        if u.size <= 256:
+            e = (u[:-1] + u[1:]) / 2.0
+        else:
+            e = np.unique(np.quantile(col, np.linspace(0.0, 1.0, 257)[1:-1]))
+        edges.append(e)
+    return edges
+
+
+class OnlineRandomForest(ClassifierMixin, BaseEstimator):
+    """Binary random forest updated online by retraining a few trees per update.
+
+    Parameters
+    ----------
+    n_estimators : int, default 30
+        Number of trees.
+    max_depth : int or None, default 10
+        Maximum depth of every tree (None: unlimited).
+    max_features : int, float, "sqrt", "log2" or None, default 4
+        Candidate features drawn at each node (scikit-learn's meaning); an integer
+        larger than the number of features is clipped to it.
+    min_samples_split : int, default 10
+        A node with fewer samples is a leaf.
+    trees_per_update : int, default 4
+        Trees retrained by every update after the first (at most ``n_estimators``).
+    subsample : float, default 0.8
+        Fraction of the buffer, drawn without replacement (at least one sample), that
+        each (re)trained tree sees.
+    buffer_size : int or None, default None
+        None keeps every sample.  An integer caps the buffer: once it holds
+        ``buffer_size`` samples, the ``k``-th sample seen (0-based) replaces a uniformly
+        chosen stored one with probability ``buffer_size / (k + 1)`` (reservoir
+        sampling, "algorithm R"), so the buffer stays a uniform sample of everything
+        seen.  The draws use the estimator's generator.
+    tree : {"hist", "random", "extra"}, default "hist"
+        Kind of tree, see the module documentation: ``"hist"`` best splits on
+        256-level features (the default, for speed), ``"random"``
+        :class:`~sklearn.tree.DecisionTreeClassifier`, ``"extra"``
+        :class:`~sklearn.tree.ExtraTreeClassifier`.
+    vote_cache : int, default 64
+        Number of sample sets whose per-tree votes are remembered by
+        :meth:`tree_votes` (0 disables; at most 256 MiB in all, oldest dropped first).
+        Only speed depends on it.
+    random_state : int, numpy Generator, SeedSequence, RandomState or None
+        Seed of the estimator's :class:`numpy.random.Generator`, built at the first
+        update; every tree receives an integer seed drawn from it.
+
+    Attributes
+    ----------
+    estimators_ : list
+        The ``n_estimators`` fitted trees (:class:`HistTree` or scikit-learn trees); a
+        retrained tree is a new object.
+    classes_ : ndarray of shape (2,)
+        Always ``[0, 1]`` (0 = not salient, 1 = salient), even if only one class has
+        been seen: a tree trained on a single class predicts that class.
+    n_features_in_ : int
+        Number of features of the samples.
+    n_samples_seen_ : int
+        Samples given to :meth:`partial_fit` since the first update.
+    n_buffer_ : int
+        Samples currently in the buffer (``buffer_X_``, ``buffer_y_``).
+    n_updates_ : int
+        Number of updates so far: the forest changes exactly when it changes.
+    last_updated_ : ndarray of int
+        Indices into ``estimators_`` of the trees (re)trained by the last update.
+    bin_edges_ : list of ndarray or None
+        ``tree="hist"`` only: None when the features of the first update were uint8
+        (bins are the values), else the per-feature bin edges.
+    random_state_ : numpy.random.Generator
+        The generator in use.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(0)
+    >>> X = rng.integers(0, 256, size=(400, 39), dtype=np.uint8)
+    >>> y = (X[:, 0] > 128).astype(int)
+    >>> forest = OnlineRandomForest(random_state=0).partial_fit(X, y)
+    >>> forest.predict_proba(X[:3]).shape
+    (3, 2)
+    """
+
+    def __init__(
+        self,
+        n_estimators: int = 30,
+        max_depth: int | None = 10,
+        max_features: int | float | str | None = 4,
+        min_samples_split: int = 10,
+        trees_per_update: int = 4,
+        subsample: float = 0.8,
+        buffer_size: int | None = None,
+        tree: str = "hist",
+        vote_cache: int = 64,
+        random_state: Any = None,
+    ) -> None:
+        self.n_estimators = n_estimators
+        self.max_depth = max_depth
+        self.max_features = max_features
+        self.min_samples_split = min_samples_split
+        self.trees_per_update = trees_per_update
+        self.subsample = subsample
+        self.buffer_size = buffer_size
+        self.tree = tree
+        self.vote_cache = vote_cache
+        self.random_state = random_state
+
+    # ------------------------------------------------------------------ config
+    @classmethod
+    def from_config(
+        cls, d: Mapping[str, Any] | None, random_state: Any = None
+    ) -> OnlineRandomForest:
+        """Build a forest from the ``learner`` section of a configuration.
+
+        Parameters
+        ----------
+        d : mapping or None
+            Keys among the constructor's parameters except ``random_state``; missing
+            keys take the defaults.
+        random_state : int, Generator or None
+            The forest's ``random_state``.
+
+        Raises
+        ------
+        ConfigError
+            On an unknown key or an invalid value, naming ``learner.<key>``.
+        """
+        d = {} if d is None else d
+        if not isinstance(d, Mapping):
+            raise ConfigError(f"learner: expected a mapping, got {type(d).__name__}")
+        known = set(cls._get_param_names()) - {"random_state"}
+        for key, value in d.items():
+            if key not in known:
+                raise ConfigError(f"learner.{key}: unknown key (known: {', '.join(sorted(known))})")
+            try:
+                _check_param(key, value)
+            except ValueError as exc:
+                raise ConfigError(f"learner.{key}: {exc}") from None
+        forest = cls(**dict(d), random_state=random_state)
+        try:
+            forest._validate_parameters()
+        except ValueError as exc:
+            raise ConfigError(f"learner.trees_per_update: {exc}") from None
+        return forest
+
+    def _validate_parameters(self) -> None:
+        for name, value in self.get_params(deep=False).items():
+            try:
+                _check_param(name, value)
+            except ValueError as exc:
+                raise ValueError(f"{name}: {exc}") from None
+        if self.trees_per_update > self.n_estimators:
+            raise ValueError(
+                f"trees_per_update ({self.trees_per_update}) exceeds n_estimators "
+                f"({self.n_estimators})"
+            )
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        tags.classifier_tags.multi_class = False
+        return tags
+
+    # ---------------------------------------------------------------- training
+    def fit(self, X: np.ndarray, y: np.ndarray) -> OnlineRandomForest:
+        """Forget everything, then train all trees on ``(X, y)`` (a first update).
+
+        Parameters and return value are those of :meth:`partial_fit`.
+        """
+        for attr in [a for a in vars(self) if a.endswith("_") and not a.startswith("__")]:
+            delattr(self, attr)
+        return self.partial_fit(X, y)
+
+    def partial_fit(
+        self, X: np.ndarray, y: np.ndarray, classes: np.ndarray | None = None
+    ) -> OnlineRandomForest:
+        """Add samples to the buffer and update the forest.
+
+        The first call trains all ``n_estimators`` trees; every later call retrains
+        ``trees_per_update`` trees chosen at random (without repetition), each on a
+        random ``subsample`` fraction of the whole buffer, new samples included.
+
+        Parameters
+        ----------
+        X : array of shape (n, d), uint8 or float
+            Feature vectors, ``n >= 1``; ``d`` must stay the same from call to call.
+        y : array of shape (n,)
+            Labels in {0, 1} (1 = salient); booleans are accepted.
+        classes : array-like or None
+            Accepted for scikit-learn's incremental-learning convention; if given it
+            must be ``[0, 1]``.
+
+        Returns
+        -------
+        self
+
+        Raises
+        ------
+        ValueError
+            On an invalid parameter, ``X`` not 2-D or empty, ``y`` not 1-D or of
+            another length, labels outside {0, 1}, non-finite features or a changed
+            ``d``.
+        """
+        self._validate_parameters()
+        if classes is not None and not np.array_equal(np.unique(np.asarray(classes)), CLASSES):
+            raise ValueError(f"classes must be [0, 1], got {classes!r}")
+        first = not hasattr(self, "estimators_")
+        X_arr = np.asarray(X)
+        y_arr = np.asarray(y)
+        if X_arr.ndim != 2:
+            raise ValueError(f"X must be 2-D of shape (n, d), got shape {X_arr.shape}")
+        if y_arr.ndim != 1:
+            raise ValueError(f"y must be 1-D of shape (n,), got shape {y_arr.shape}")
+        if y_arr.dtype == bool:
+            y_arr = y_arr.astype(np.int8)
+        dtype = "numeric" if self.tree == "hist" else np.float32
+        X_arr, y_arr = validate_data(self, X_arr, y_arr, reset=first, dtype=dtype)
+        bad = (y_arr != 0) & (y_arr != 1)
+        if bad.any():
+            raise ValueError(f"labels must be 0 or 1, got {y_arr[bad][0]!r}")
+        y8 = y_arr.astype(np.int8)
+
+        if first:
+            self.random_state_ = _make_rng(self.random_state)
+            self.classes_ = CLASSES.copy()
+            if self.tree == "hist":
+                self.bin_edges_ = None if X_arr.dtype == np.uint8 else _bin_edges(X_arr)
+            self._kind_ = self.tree
+            self.n_samples_seen_ = 0
+            self.n_buffer_ = 0
+            self.n_updates_ = 0
+            self._stamps_ = np.zeros(self.n_estimators, dtype=np.int64)
+            self._vote_cache_: OrderedDict = OrderedDict()
+            self._cache_bytes_ = 0
+            buf_dtype = np.uint8 if self.tree == "hist" else np.float32
+            self._buf_X_ = np.empty((0, X_arr.shape[1]), dtype=buf_dtype)
+            self._buf_y_ = np.empty(0, dtype=np.int8)
+        elif self.tree != self._kind_:
+            raise ValueError(
+                f"tree was changed from {self._kind_!r} to {self.tree!r} after fitting; "
+                "call fit() to start again"
+            )
+        self._append(self._prepare(X_arr), y8)
+
+        rng = self.random_state_
+        if first:
+            self.estimators_ = [None] * self.n_estimators
+            self._compact_ = [None] * self.n_estimators
+            chosen = np.arange(self.n_estimators)
+        else:
+            chosen = np.sort(rng.choice(self.n_estimators, self.trees_per_update, replace=False))
+        for k in chosen:
+            self._train_tree(int(k))
+        self.last_updated_ = chosen
+        self.n_updates_ += 1
+        self._stamps_[chosen] = self.n_updates_
+        return self
+
+    def _prepare(self, X: np.ndarray) -> np.ndarray:
+        """Validated ``X`` in the trees' input form: bins (uint8) or float32, C order."""
+        if self._kind_ != "hist":
+            return np.ascontiguousarray(X, dtype=np.float32)
+        if self.bin_edges_ is None:
+            if X.dtype != np.uint8:
+                if not np.all((X >= 0) & (X <= 255) & (X == np.floor(X))):
+                    raise ValueError(
+                        "the forest was fitted on uint8 features: X must hold integers in 0..255"
+                    )
+            return np.ascontiguousarray(X, dtype=np.uint8)
+        Xb = np.empty(X.shape, dtype=np.uint8)
+        for j, edges in enumerate(self.bin_edges_):
+            Xb[:, j] = np.searchsorted(edges, X[:, j], side="left")
+        return Xb
+
+    def _append(self, X: np.ndarray, y: np.ndarray) -> None:
+        """Add samples to the buffer (reservoir sampling once ``buffer_size`` is reached)."""
+        n_new = X.shape[0]
+        seen = self.n_samples_seen_
+        cap = self.buffer_size
+        n_buf = self.n_buffer_
+        n_direct = n_new if cap is None else max(0, min(n_new, cap - n_buf))
+        if n_direct:
+            self._reserve(n_buf + n_direct)
+            self._buf_X_[n_buf : n_buf + n_direct] = X[:n_direct]
+            self._buf_y_[n_buf : n_buf + n_direct] = y[:n_direct]
+            n_buf += n_direct
+        if n_direct < n_new:
+            # Algorithm R: the sample of global index k replaces slot j ~ U{0..k} if j < cap.
+            k = seen + np.arange(n_direct, n_new)
+            j = self.random_state_.integers(0, k + 1)
+            keep = j < cap
+            src = np.flatnonzero(keep) + n_direct
+            dst = j[keep]
+            if dst.size:
+                # When two samples hit the same slot the later one wins, as in sequence.
+                last = dst.size - 1 - np.unique(dst[::-1], return_index=True)[1]
+                self._buf_X_[dst[last]] = X[src[last]]
+                self._buf_y_[dst[last]] = y[src[last]]
+        self.n_buffer_ = n_buf
+        self.n_samples_seen_ = seen + n_new
+
+    def _reserve(self, n: int) -> None:
+        capacity = self._buf_X_.shape[0]
+        if n <= capacity:
+            return
+        new_cap = max(n, 2 * capacity, 1024)
+        if self.buffer_size is not None:
+            new_cap = min(new_cap, self.buffer_size)
+        X = np.empty((new_cap, self._buf_X_.shape[1]), dtype=self._buf_X_.dtype)
+        y = np.empty(new_cap, dtype=np.int8)
+        X[: self.n_buffer_] = self._buf_X_[: self.n_buffer_]
+        y[: self.n_buffer_] = self._buf_y_[: self.n_buffer_]
+        self._buf_X_, self._buf_y_ = X, y
+
+    @property
+    def buffer_X_(self) -> np.ndarray:
+        """(n_buffer_, d) view of the buffered samples: uint8 bins for ``"hist"``, else float32."""
+        if not hasattr(self, "_buf_X_"):
+            raise AttributeError("buffer_X_: the forest has not been fitted")
+        return self._buf_X_[: self.n_buffer_]
+
+    @property
+    def buffer_y_(self) -> np.ndarray:
+        """(n_buffer_,) int8 view of the buffered labels."""
+        if not hasattr(self, "_buf_y_"):
+            raise AttributeError("buffer_y_: the forest has not been fitted")
+        return self._buf_y_[: self.n_buffer_]
+
+    def _train_tree(self, k: int) -> None:
+        rng = self.random_state_
+        n = self.n_buffer_
+        m = min(n, max(1, int(round(self.subsample * n))))
+        seed = int(rng.integers(_SEED_HIGH))
+        if m < n:
+            idx = np.sort(rng.choice(n, m, replace=False))
+        else:
+            idx = np.arange(n)
+        d = self.n_features_in_
+        if self._kind_ == "hist":
+            max_depth = -1 if self.max_depth is None else int(self.max_depth)
+            arrays = _build_hist_tree(
+                self._buf_X_,
+                self._buf_y_,
+                idx.astype(np.int64),
+                max_depth,
+                _n_candidates(self.max_features, d),
+                int(self.min_samples_split),
+                seed,
+            )
+            tree = HistTree(*arrays[:4], depth=int(arrays[4]))
+            compact = _compact_hist_tree(tree)
+        else:
+            max_features = self.max_features
+            if _is_int(max_features):
+                max_features = min(int(max_features), d)
+            tree = _SKLEARN_TREES[self._kind_](
+                max_depth=self.max_depth,
+                max_features=max_features,
+                min_samples_split=self.min_samples_split,
+                random_state=seed,
+            )
+            tree.fit(self._buf_X_[idx], self._buf_y_[idx], check_input=False)
+            compact = _compact_sklearn_tree(tree)
+        self.estimators_[k] = tree
+        self._compact_[k] = compact
+
+    # -------------------------------------------------------------- prediction
+    def _check_predict_X(self, X: Any) -> np.ndarray:
+        """``X`` as a 2-D numeric array with ``n_features_in_`` finite columns."""
+        X_arr = np.asarray(X)
+        if X_arr.ndim != 2:
+            raise ValueError(f"X must be 2-D of shape (n, d), got shape {X_arr.shape}")
+        if X_arr.shape[1] != self.n_features_in_:
+            raise ValueError(
+                f"X has {X_arr.shape[1]} features, but {type(self).__name__} is expecting "
+                f"{self.n_features_in_} features as input"
+            )
+        if X_arr.dtype.kind not in "biuf":
+            try:
+                X_arr = X_arr.astype(np.float64)
+            except (TypeError, ValueError):
+                raise ValueError(f"X must be numeric, got dtype {X_arr.dtype}") from None
+        if X_arr.dtype.kind == "f" and not np.isfinite(X_arr).all():
+            raise ValueError("X contains NaN or infinity")
+        return X_arr
+
+    def tree_votes(self, X: np.ndarray) -> np.ndarray:
+        """Number of trees voting salient for each sample.
+
+        With ``vote_cache > 0`` the per-tree votes on ``X`` are remembered (keyed by a
+        hash of its content), and a later call on the same samples only evaluates the
+        trees retrained since: re-evaluating the stored frames of the regions after an
+        update costs ``trees_per_update`` trees instead of ``n_estimators``.  Results
+        are identical with and without the cache.
+
+        Parameters
+        ----------
+        X : array of shape (n, d), uint8 or float
+
+        Returns
+        -------
+        ndarray of shape (n,), int32
+
+        Raises
+        ------
+        sklearn.exceptions.NotFittedError
+            Before the first update.
+        ValueError
+            If ``X`` is not 2-D, has another number of features or non-finite values.
+        """
+        check_is_fitted(self, "estimators_")
+        Xp = self._prepare(self._check_predict_X(X))
+        n = Xp.shape[0]
+        n_trees = len(self._compact_)
+        if n == 0:
+            return np.zeros(0, dtype=np.int32)
+        node = np.empty(n, dtype=np.int32)
+        if not self.vote_cache or n_trees * n > _CACHE_MAX_BYTES // 4:
+            votes = np.zeros(n, dtype=np.int32)
+            for k in range(n_trees):
+                _add_votes(Xp, *self._compact_[k], votes, node)
+            return votes
+        cache = self._vote_cache_
+        key = (Xp.shape, Xp.dtype.str, hashlib.blake2b(Xp.data, digest_size=16).digest())
+        entry = cache.pop(key, None)
+        if entry is None:
+            per_tree = np.zeros((n_trees, n), dtype=np.int32)
+            stale = np.arange(n_trees)
+        else:
+            stamps, per_tree = entry
+            stale = np.flatnonzero(stamps != self._stamps_)
+            per_tree[stale] = 0
+        for k in stale:
+            _add_votes(Xp, *self._compact_[int(k)], per_tree[k], node)
+        cache[key] = (self._stamps_.copy(), per_tree)
+        self._cache_bytes_ += 0 if entry is not None else per_tree.nbytes
+        while len(cache) > self.vote_cache or self._cache_bytes_ > _CACHE_MAX_BYTES:
+            _, (_, old) = cache.popitem(last=False)
+            self._cache_bytes_ -= old.nbytes
+        return per_tree.sum(axis=0, dtype=np.int32)
+
+    def saliency(self, X: np.ndarray) -> np.ndarray:
+        """Fraction of trees voting salient.
+
+        Parameters
+        ----------
+        X : array of shape (n, d), uint8 or float
+
+        Returns
+        -------
+        ndarray of shape (n,), float64
+            Values in {0, 1/n_estimators, ..., 1}.
+
+        Raises
+        ------
+        sklearn.exceptions.NotFittedError
+            Before the first update.
+        """
+        return self.tree_votes(X) / float(len(self.estimators_))
+
+    def predict_proba(self, X: np.ndarray) -> np.ndarray:
+        """Class probabilities: column 1 is the saliency (fraction of salient votes).
+
+        Parameters
+        ----------
+        X : array of shape (n, d), uint8 or float
+
+        Returns
+        -------
+        ndarray of shape (n, 2), float64
+            ``[1 - s, s]`` with ``s`` = :meth:`saliency`.
+
+        Raises
+        ------
+        sklearn.exceptions.NotFittedError
+            Before the first update.
+        """
+        s = self.saliency(X)
+        return np.column_stack([1.0 - s, s])
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        """Labels: 1 (salient) where the saliency is at least 0.5, else 0.
+
+        Parameters
+        ----------
+        X : array of shape (n, d), uint8 or float
+
+        Returns
+        -------
+        ndarray of shape (n,), int64
+        """
+        return (self.saliency(X) >= 0.5).astype(np.int64)
+
+
+__all__ = ["CLASSES", "TREE_KINDS", "HistTree", "NotFittedError", "OnlineRandomForest"]

@@ -1,0 +1,206 @@
+"""Exploration strategies (paper Section IV-B), one class each, registered by name.
+
+A strategy sees only what a robot could know: the navigation graph, where it is, and
+the intrinsic-motivation value of every region (computed by the meta-learners).  When
+asked, it returns a *plan*: a list of primitive actions (the moves ``up`` / ``down`` /
+``left`` / ``right`` / ``stay`` and ``learn``) that the simulation executes one by one
+before asking again.
+
+``rnd``               RND: pick a random region, go there along the shortest path, learn.
+``iac``               IAC: the same, but the region with the highest learning progress.
+``rnd_learn``         RND+learn: as RND, but learn once in every region passed on the way.
+``rliac_forward``     RL-IAC with forward progress: one action at a time, chosen by the
+                      Q-learning planner (paper Eq. 5-7) on the regions' motivations.
+``rliac_backward``    RL-IAC with backward progress (the paper's proposal).
+``rliac_time_aware``  an extension, not the paper's method: RL-IAC backward whose
+                      planner discounts per simulated second (gamma^dt), so travel time
+                      is a real cost (:mod:`rliac.explore.planner`, mode ``time_aware``).
+
+For every strategy a fraction ``epsilon`` (0.1) of the decisions go to a random region
+instead (the paper's epsilon-greedy move).
+
+Adding a strategy: one class with ``@register_strategy("name")`` and a ``plan`` method,
+and the name in the configuration's ``simulation.strategies``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from rliac.explore.planner import LEARN, Planner, PlannerParams
+
+MOVE_INDEX = {"up": 0, "down": 1, "left": 2, "right": 3, "stay": 4}
+ACTION_NAMES = ("up", "down", "left", "right", "stay", "learn")
+
+STRATEGIES: dict[str, type[Strategy]] = {}
+
+
+def register_strategy(name: str) -> Callable[[type[Strategy]], type[Strategy]]:
+    """Class decorator: make a strategy available under ``name``."""
+
+    def deco(cls: type[Strategy]) -> type[Strategy]:
+        if name in STRATEGIES:
+            raise ValueError(f"strategy {name!r} is registered twice")
+        cls.name = name
+        STRATEGIES[name] = cls
+        return cls
+
+    return deco
+
+
+@dataclass
+class View:
+    """What a strategy may look at when it decides."""
+
+    region: int  # where the robot is
+    neighbours: np.ndarray  # (S, 5) int: next region per move (itself if not allowed)
+    travel_time_s: np.ndarray  # (S, 5) float
+    next_hop: np.ndarray  # (S, S) int: first region on the shortest path s -> t
+    motivation: np.ndarray  # (S,) float: intrinsic motivation of each region
+    progress: np.ndarray  # (S,) float: learning progress of each region
+    rng: np.random.Generator
+
+
+def path_moves(view: View, target: int) -> list[tuple[int, int]]:
+    """``[(move, region_after)]`` along the shortest path from the robot to ``target``."""
+    out = []
+    s = view.region
+    guard = 0
+    while s != target:
+        nxt = int(view.next_hop[s, target])
+        moves = np.flatnonzero(view.neighbours[s, :4] == nxt)
+        if nxt < 0 or len(moves) == 0:
+            raise RuntimeError(f"no move from region {s} towards {target}")
+        out.append((int(moves[0]), nxt))
+        s = nxt
+        guard += 1
+        if guard > len(view.neighbours):
+            raise RuntimeError("shortest path does not end")
+    return out
+
+
+def random_region(view: View) -> int:
+    return int(view.rng.integers(len(view.neighbours)))
+
+
+def argmax_random_tie(values: np.ndarray, rng: np.random.Generator) -> int:
+    best = np.flatnonzero(values == values.max())
+    return int(best[rng.integers(len(best))]) if len(best) > 1 else int(best[0])
+
+
+class Strategy:
+    """Base class: ``plan(view) -> list of action indices`` (0-4 moves, 5 learn)."""
+
+    name: ClassVar[str] = ""
+    progress_mode: ClassVar[str] = "backward"  # how the meta-learners measure progress
+
+    def __init__(
+        self,
+        neighbours: np.ndarray,
+        travel_time_s: np.ndarray,
+        *,
+        epsilon: float = 0.1,
+        planner: dict[str, Any] | None = None,
+        seed: int = 0,
+    ) -> None:
+        self.epsilon = epsilon
+
+    def plan(self, view: View) -> list[int]:
+        raise NotImplementedError
+
+    def _go_and_learn(self, view: View, target: int, *, learn_on_way: bool) -> list[int]:
+        plan: list[int] = []
+        visited = {view.region}
+        for move, region in path_moves(view, target):
+            plan.append(move)
+            if learn_on_way and region != target and region not in visited:
+                plan.append(LEARN)
+            visited.add(region)
+        plan.append(LEARN)
+        return plan
+
+
+@register_strategy("rnd")
+class Random(Strategy):
+    """RND: a random region, reached along the shortest path, then learn."""
+
+    def plan(self, view: View) -> list[int]:
+        return self._go_and_learn(view, random_region(view), learn_on_way=False)
+
+
+@register_strategy("iac")
+class IAC(Strategy):
+    """IAC: the region of highest learning progress (random with probability epsilon).
+
+    Its progress is measured forward, as in the classical IAC the paper compares with.
+    """
+
+    progress_mode = "forward"
+
+    def plan(self, view: View) -> list[int]:
+        if view.rng.random() < self.epsilon:
+            target = random_region(view)
+        else:
+            target = argmax_random_tie(view.motivation, view.rng)
+        return self._go_and_learn(view, target, learn_on_way=False)
+
+
+@register_strategy("rnd_learn")
+class RandomLearn(Strategy):
+    """RND+learn: as RND, learning once in every region passed on the way."""
+
+    def plan(self, view: View) -> list[int]:
+        return self._go_and_learn(view, random_region(view), learn_on_way=True)
+
+
+@register_strategy("rliac_backward")
+class RLIAC(Strategy):
+    """RL-IAC: one action at a time, greedy on the Q matrix of the planner (Eq. 5-7),
+    re-planned after every action; with probability epsilon, a random region instead."""
+
+    planner_mode: ClassVar[str] = "paper"
+
+    def __init__(
+        self,
+        neighbours: np.ndarray,
+        travel_time_s: np.ndarray,
+        *,
+        epsilon: float = 0.1,
+        planner: dict[str, Any] | None = None,
+        seed: int = 0,
+    ) -> None:
+        super().__init__(neighbours, travel_time_s, epsilon=epsilon)
+        cfg = dict(planner or {})
+        if type(self).planner_mode == "time_aware" or cfg.get("mode") == "time_aware":
+            cfg["mode"] = "time_aware"
+        elif cfg.get("mode") is None:
+            cfg["mode"] = type(self).planner_mode
+        self.planner = Planner(
+            neighbours,
+            travel_time_s,
+            PlannerParams.from_config(cfg),
+            rng=np.random.default_rng(seed),
+        )
+
+    def plan(self, view: View) -> list[int]:
+        if view.rng.random() < self.epsilon:
+            return self._go_and_learn(view, random_region(view), learn_on_way=False)
+        return [int(self.planner.act(view.region, view.motivation))]
+
+
+@register_strategy("rliac_forward")
+class RLIACForward(RLIAC):
+    """RL-IAC with the forward evaluation of progress."""
+
+    progress_mode = "forward"
+
+
+@register_strategy("rliac_time_aware")
+class RLIACTimeAware(RLIAC):
+    """Extension (not the paper's method): RL-IAC backward with a per-second discount."""
+
+    planner_mode = "time_aware"
