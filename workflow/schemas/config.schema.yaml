@@ -298,9 +298,15 @@ properties:
       tree: {type: string, enum: [random, extra], default: extra}
   progress:
     type: object
-    additionalProperties: true
+    additionalProperties: false
     default: {}
     description: Meta-learners and learning progress (rliac.explore.progress).
+    properties:
+      variant: {type: string, enum: [paper, authors], default: paper}
+      tau: {type: [integer, "null"], minimum: 2, default: null}
+      history_size: {type: integer, minimum: 1, default: 10}
+      min_samples: {type: integer, minimum: 0, default: 3}
+      rmax_lp: {type: [number, "null"], default: null}
   planner:
     type: object
     additionalProperties: false
@@ -318,6 +324,43 @@ properties:
       max_steps_per_episode: {type: [integer, "null"], minimum: 1, default: null}
   building:
     type: object
-    additionalProperties: true
+    additionalProperties: false
     default: {}
     description: The building laid out from the sequences (rliac.building).
+    properties:
+      rooms:
+        type: [array, "null"]
+        default: null
+        items:
+          type: object
+          additionalProperties: false
+          required: [sequence, cell]
+          properties:
+            sequence: {type: string}
+            cell:
+              type: array
+              items: {type: integer}
+              minItems: 2
+              maxItems: 2
+            name: {type: string}
+      doors:
+        type: [array, "null"]
+        default: null
+        items:
+          type: array
+          items: {type: string}
+          minItems: 2
+          maxItems: 2
+      room_size_m: {type: number, exclusiveMinimum: 0, default: 4.0}
+      fill: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8}
+      speed_m_s: {type: number, exclusiveMinimum: 0, default: 0.25}
+      stay_distance_m: {type: number, exclusiveMinimum: 0, default: 1.0}
+      corridor:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          width_m: {type: number, exclusiveMinimum: 0, default: 2.0}
+          short_nodes: {type: integer, minimum: 1, default: 2}
+          long_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5}
+          long_spacing_m: {type: number, exclusiveMinimum: 0, default: 1.0}

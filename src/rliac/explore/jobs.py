@@ -86,7 +86,13 @@ def graph_job(
     logger = logger or log
     tables = _tables(frames_paths, centroids_paths)
     spec = default_building(rooms, corridors)
-    spec.update({k: v for k, v in building.items()})
+    for key, value in building.items():
+        if value is None:
+            continue  # null: the default layout
+        if key == "corridor":
+            spec["corridor"] = {**spec["corridor"], **value}
+        else:
+            spec[key] = value
     graph = build_graph(tables, spec, variant)
     graph.validate()
     check_frames(graph, tables)

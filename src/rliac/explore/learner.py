@@ -740,10 +740,14 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         n = self.n_buffer_
         m = min(n, max(1, int(round(self.subsample * n))))
         seed = int(rng.integers(_SEED_HIGH))
-        if m < n:
-            idx = np.sort(rng.choice(n, m, replace=False))
-        else:
+        if m == n:
             idx = np.arange(n)
+        elif 2 * m < n:
+            idx = np.sort(rng.choice(n, m, replace=False))
+        else:  # cheaper: draw the n - m left-out samples
+            keep = np.ones(n, dtype=bool)
+            keep[rng.choice(n, n - m, replace=False, shuffle=False)] = False
+            idx = np.flatnonzero(keep)
         d = self.n_features_in_
         if self._kind_ == "hist":
             max_depth = -1 if self.max_depth is None else int(self.max_depth)
