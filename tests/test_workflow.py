@@ -230,3 +230,56 @@ def test_rerun_one_cache_by_its_output_path(ci_data, tmp_path):
     assert "rule cache:" in out or "localrule cache:" in out
     assert "rule features:" not in out and "localrule features:" not in out
     assert target.read_bytes() == before
+
+
+def test_ci_runs_every_strategy_and_motivation_on_both_graphs(ci_data):
+    from rliac.config import load_config
+    from rliac.formats.graph import read_graph
+    from rliac.formats.runs import BASE_COLUMNS, read_run_table
+
+    res = ci_data / "results/ci"
+    sim = load_config(REPO / "config" / "ci.yaml")["simulation"]
+    combos = [(s, "progress") for s in sim["strategies"]] + [
+        (sim["motivation_strategy"], m) for m in sim["motivations"] if m != "progress"
+    ]
+    assert len(combos) == 9
+    for g in sim["graphs"]:
+        graph = read_graph(res / f"graphs/{g}.json")
+        n_corr = sum(bool(r.corridor) for r in graph.regions)
+        assert n_corr == 2 if g == "short" else 0.4 <= n_corr / graph.n_regions() <= 0.6
+        assert (res / f"figures/fig4_navigation_graph_{g}.png").stat().st_size > 0
+        assert (res / f"figures/fig4_navigation_graph_{g}.pdf").stat().st_size > 0
+        for strategy, motivation in combos:
+            for k in range(sim["seeds"]):
+                run = res / f"runs/{g}/{strategy}/{motivation}/seed{k}"
+                t = read_run_table(run.with_suffix(".tsv"))
+                assert list(t.columns[: len(BASE_COLUMNS)]) == BASE_COLUMNS
+                assert t.time_s.is_monotonic_increasing
+                assert t.time_s.iloc[-1] >= sim["time_budget_s"]
+                assert t.error.iloc[0] == 1.0 and t.error.iloc[-1] < 1.0
+                assert run.with_suffix(".mcap").read_bytes()[:8] == b"\x89MCAP0\r\n"
+
+
+def test_rerun_one_simulation_by_its_output_path(ci_data, tmp_path):
+    work = tmp_path / "w"
+    shutil.copytree(ci_data / "results", work / "results")
+    shutil.copytree(
+        ci_data / ".snakemake",
+        work / ".snakemake",
+        ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
+    )
+    target = work / "results/ci/runs/long/rnd_learn/progress/seed1.tsv"
+    before = target.read_bytes()
+    target.unlink()
+    proc = run_snakemake(
+        work,
+        "results/ci/runs/long/rnd_learn/progress/seed1.tsv",
+        "--cores",
+        "1",
+        "--configfile",
+        str(REPO / "config" / "ci.yaml"),
+        check=True,
+    )
+    out = proc.stdout + proc.stderr
+    assert "1 of 1 steps (100%) done" in out
+    assert target.read_bytes() == before
