@@ -310,6 +310,103 @@ def _cmd_cache_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_samples(args: argparse.Namespace) -> int:
+    from rliac.explore.jobs import samples_job
+
+    samples_job(args.cache, args.grid, args.out, logger=log)
+    print(args.out)
+    return 0
+
+
+def _region_table_paths(regions_dir: Path) -> tuple[list[Path], list[Path]]:
+    frames = sorted(Path(regions_dir).glob("*_regions.tsv"))
+    if not frames:
+        raise RliacError(f"no <sequence>_regions.tsv in {regions_dir}")
+    cents = [p.with_name(p.name[: -len("_regions.tsv")] + "_centroids.tsv") for p in frames]
+    return frames, cents
+
+
+def _cmd_graph_build(args: argparse.Namespace) -> int:
+    from rliac.explore.jobs import graph_job
+
+    config = _load(args.config)
+    rooms = [s for _, s, role in _sequences(config) if role == "room"]
+    corridors = [s for _, s, role in _sequences(config) if role == "corridor"]
+    frames, cents = _region_table_paths(args.regions_dir)
+    out = Path(args.out)
+    graph_job(
+        args.variant,
+        config["building"],
+        rooms,
+        corridors,
+        frames,
+        cents,
+        out,
+        out.with_name(out.stem + "_region_map.dat"),
+        out.with_name(out.stem + ".png"),
+        logger=log,
+    )
+    print(out)
+    return 0
+
+
+def _cmd_graph_import(args: argparse.Namespace) -> int:
+    from rliac.formats.graph import import_region_map, write_graph
+
+    graph = import_region_map(args.file)
+    graph.validate(require_frames=False)
+    write_graph(args.out, graph)
+    print(args.out)
+    return 0
+
+
+def _cmd_graph_export(args: argparse.Namespace) -> int:
+    from rliac.formats.graph import export_region_map, read_graph
+
+    export_region_map(read_graph(args.graph, require_frames=False), args.out)
+    print(args.out)
+    return 0
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from rliac.explore.jobs import simulate_job
+
+    config = _load(args.config)
+    frames, cents = _region_table_paths(args.regions_dir)
+    samples = [Path(args.samples_dir) / (p.name[: -len("_regions.tsv")] + ".npz") for p in frames]
+    out = Path(args.out)
+    simulate_job(
+        args.graph,
+        frames,
+        cents,
+        samples,
+        args.strategy,
+        args.motivation,
+        args.seed,
+        config["simulation"],
+        out,
+        out.with_suffix(".mcap"),
+        learner=config["learner"],
+        progress=config["progress"],
+        planner=config["planner"],
+        logger=log,
+    )
+    print(out)
+    return 0
+
+
+def _load(path: Path | None) -> dict:
+    from rliac.config import load_config, validate_config
+
+    return load_config(path) if path else validate_config({"experiment": "cli"})
+
+
+def _sequences(config: dict) -> list:
+    from rliac.config import sequences
+
+    return sequences(config)
+
+
 def _add_sequence_args(p: argparse.ArgumentParser, *, camera: bool = True) -> None:
     p.add_argument(
         "--dataset-root", required=True, type=Path, help="a folder in the RGB-D Scenes v1 layout"
@@ -431,6 +528,45 @@ def build_parser() -> argparse.ArgumentParser:
     cs = cache_sub.add_parser("show", help="summarise a cache file")
     cs.add_argument("file", type=Path)
     cs.set_defaults(func=_cmd_cache_show)
+
+    smp = sub.add_parser("samples", help="learning samples on the R x R grid (rule samples)")
+    smp.add_argument("--cache", required=True, type=Path)
+    smp.add_argument("--grid", type=int, default=16)
+    smp.add_argument("--out", required=True, type=Path)
+    smp.set_defaults(func=_cmd_samples)
+
+    gr = sub.add_parser("graph", help="navigation graphs (rule navigation_graph)")
+    gr_sub = gr.add_subparsers(dest="graph_command", required=True, metavar="ACTION")
+    gb = gr_sub.add_parser("build", help="build a graph from region tables")
+    gb.add_argument(
+        "--regions-dir",
+        required=True,
+        type=Path,
+        help="folder of <sequence>_regions.tsv and _centroids.tsv",
+    )
+    gb.add_argument("--variant", choices=["short", "long"], default="short")
+    gb.add_argument("--config", type=Path, help="building and sequences (default: synthetic)")
+    gb.add_argument("--out", required=True, type=Path, help="GRAPH.json")
+    gb.set_defaults(func=_cmd_graph_build)
+    gi = gr_sub.add_parser("import-region-map", help="the authors' region_map.dat -> JSON")
+    gi.add_argument("file", type=Path)
+    gi.add_argument("--out", required=True, type=Path)
+    gi.set_defaults(func=_cmd_graph_import)
+    ge = gr_sub.add_parser("export-region-map", help="JSON -> the authors' region_map.dat")
+    ge.add_argument("graph", type=Path)
+    ge.add_argument("--out", required=True, type=Path)
+    ge.set_defaults(func=_cmd_graph_export)
+
+    sm = sub.add_parser("simulate", help="one exploration run (rule simulate)")
+    sm.add_argument("--graph", required=True, type=Path)
+    sm.add_argument("--regions-dir", required=True, type=Path)
+    sm.add_argument("--samples-dir", required=True, type=Path)
+    sm.add_argument("--strategy", required=True)
+    sm.add_argument("--motivation", default="progress")
+    sm.add_argument("--seed", type=int, default=0)
+    sm.add_argument("--config", type=Path, help="simulation, learner, progress, planner keys")
+    sm.add_argument("--out", required=True, type=Path, help="run table (.tsv); log beside it")
+    sm.set_defaults(func=_cmd_simulate)
     return p
 
 

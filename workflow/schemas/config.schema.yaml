@@ -295,7 +295,8 @@ properties:
       trees_per_update: {type: integer, minimum: 1, default: 4}
       subsample: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8}
       buffer_size: {type: [integer, "null"], minimum: 1, default: null}
-      tree: {type: string, enum: [random, extra], default: extra}
+      tree: {type: string, enum: [hist, random, extra], default: hist}
+      vote_cache: {type: integer, minimum: 0, default: 64}
   progress:
     type: object
     additionalProperties: false

@@ -24,23 +24,26 @@ Three kinds of trees are available (``tree``); all use ``max_depth``,
 
 ``"hist"``    (default) a random forest tree grown on 256-level features: at every
               node, the best Gini split of each candidate feature over all 255
-              thresholds of a 256-bin histogram.  On the uint8 colour features of
-              the cache this is the same split search as ``"random"`` (every
-              threshold between two observed values), only faster: about 3 ms per
-              tree on 16 000 samples against about 65 ms for ``"random"`` and 13 ms
-              for ``"extra"`` (compiled with numba).  It is the default because one
-              learning step (one update plus the backward evaluation of the regions,
-              :mod:`rliac.explore.progress`) then takes about 25 ms, inside the 50 ms
-              budget of the simulation; neither scikit-learn tree kind meets it
-              (``benchmarks/bench_learn_step.py``).  Features that are not uint8 are
-              binned per feature at the first update (``bin_edges_``: up to 255 edges,
-              midpoints between distinct values or quantiles of the first batch).
+              thresholds of a 256-bin histogram (compiled with numba).  On the uint8
+              colour features of the cache this is the same split search as
+              ``"random"`` (every threshold between two observed values) with the
+              same accuracy, only faster: about 5 ms per tree on 16 000 samples
+              against about 50 ms for ``"random"`` and 10 ms for ``"extra"``.  It is
+              the default because one learning step (one update plus the backward
+              evaluation of 6 regions, :mod:`rliac.explore.progress`) then takes
+              about 30 ms, inside the 50 ms budget of the simulation, which neither
+              scikit-learn tree kind meets (``benchmarks/bench_learn_step.py``).
+              Features that are not uint8 are binned per feature at the first update
+              (``bin_edges_``: up to 255 edges, midpoints between distinct values or
+              quantiles of the first batch).
 ``"random"``  :class:`sklearn.tree.DecisionTreeClassifier`: the best threshold of
               each candidate feature on the raw values, a classical random forest
               (what the authors' forest does).
 ``"extra"``   :class:`sklearn.tree.ExtraTreeClassifier`: one random threshold per
               candidate feature (extremely randomised trees), about 5 times faster
-              than ``"random"`` to train, somewhat less accurate.
+              than ``"random"`` to train but clearly less accurate with 4 candidate
+              features (in the benchmark its held-out error is several times that of
+              ``"hist"`` and ``"random"``).
 
 Prediction walks all trees in compiled code, level by level over the samples (about
 3 ms for 30 trees x 4000 samples); for scikit-learn trees it gives exactly the votes of
@@ -71,7 +74,15 @@ import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.exceptions import NotFittedError
 from sklearn.tree import DecisionTreeClassifier, ExtraTreeClassifier
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import check_is_fitted
+
+try:
+    from sklearn.utils.validation import validate_data
+except ImportError:  # scikit-learn < 1.6
+
+    def validate_data(estimator, *args, **kwargs):
+        return estimator._validate_data(*args, **kwargs)
+
 
 from rliac.errors import ConfigError
 

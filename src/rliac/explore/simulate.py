@@ -244,7 +244,7 @@ def simulate(
     while time_s < params.time_budget_s and step < params.max_actions:
         if not plan:
             lp = np.array([tracker.lp(r) for r in range(S)])
-            mot = lp if motivation == "progress" else tracker.motivation_values(motivation)
+            mot = tracker.motivation_values(motivation)
             view = View(
                 region=state,
                 neighbours=nb,
@@ -273,9 +273,11 @@ def simulate(
             X, y = rf.train[int(env_rng.integers(len(rf.train)))]
             L = rf.learner
             tracker.before_update(state, X, y, learners[L])
-            learners[L].partial_fit(X, y)
+            if len(y):  # a frame without any labelled cell teaches nothing
+                learners[L].partial_fit(X, y)
             tracker.after_update(state, learners[L])
-            evaluator.update(L, learners[L])
+            if len(y):
+                evaluator.update(L, learners[L])
             frames += 1
             frames_by[L] += 1
             time_s += params.learn_time_s

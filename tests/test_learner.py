@@ -1,0 +1,318 @@
+"""The online random forest: estimator contract, update rules, buffer, determinism."""
+
+from __future__ import annotations
+
+import copy
+import pickle
+
+import numpy as np
+import pytest
+from sklearn.base import clone
+from sklearn.exceptions import NotFittedError
+
+from rliac.errors import ConfigError
+from rliac.explore.learner import HistTree, OnlineRandomForest
+
+D = 6
+
+
+def make_batch(rng: np.random.Generator, n: int = 300, d: int = D):
+    """Separable-ish problem on uint8 features: salient iff x0 + x1 > 255."""
+    X = rng.integers(0, 256, size=(n, d), dtype=np.uint8)
+    y = (X[:, 0].astype(int) + X[:, 1] > 255).astype(np.int64)
+    return X, y
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(123)
+
+
+def small_forest(**kw) -> OnlineRandomForest:
+    params = dict(n_estimators=8, trees_per_update=3, max_depth=6, random_state=0)
+    params.update(kw)
+    return OnlineRandomForest(**params)
+
+
+# ----------------------------------------------------------------- contract
+def test_defaults_follow_the_paper():
+    f = OnlineRandomForest()
+    assert f.n_estimators == 30 and f.max_depth == 10 and f.max_features == 4
+    assert f.min_samples_split == 10 and f.trees_per_update == 4 and f.subsample == 0.8
+    assert f.buffer_size is None and f.tree == "hist"
+
+
+def test_clone_and_get_params_round_trip(rng):
+    f = small_forest(tree="extra", buffer_size=500, subsample=0.5)
+    params = f.get_params()
+    assert OnlineRandomForest(**params).get_params() == params
+    c = clone(f)
+    assert c.get_params() == params and c is not f
+    f.partial_fit(*make_batch(rng))
+    c2 = clone(f)
+    assert not hasattr(c2, "estimators_")
+    c2.set_params(n_estimators=5)
+    assert c2.n_estimators == 5 and f.n_estimators == 8
+
+
+def test_not_fitted_raises():
+    f = small_forest()
+    X = np.zeros((3, D), np.uint8)
+    for method in (f.predict_proba, f.predict, f.saliency):
+        with pytest.raises(NotFittedError):
+            method(X)
+
+
+# ------------------------------------------------------------- update rules
+@pytest.mark.parametrize("tree", ["hist", "extra"])
+def test_first_update_trains_all_trees(rng, tree):
+    f = small_forest(tree=tree).partial_fit(*make_batch(rng))
+    assert len(f.estimators_) == 8 and all(t is not None for t in f.estimators_)
+    assert np.array_equal(f.last_updated_, np.arange(8))
+    assert f.n_updates_ == 1
+    assert len({id(t) for t in f.estimators_}) == 8
+    assert list(f.classes_) == [0, 1] and f.n_features_in_ == D
+
+
+@pytest.mark.parametrize("tree", ["hist", "random"])
+def test_later_updates_retrain_exactly_trees_per_update(rng, tree):
+    f = small_forest(tree=tree).partial_fit(*make_batch(rng))
+    for _ in range(4):
+        before = list(f.estimators_)
+        f.partial_fit(*make_batch(rng, 50))
+        changed = [
+            k for k, (a, b) in enumerate(zip(before, f.estimators_, strict=True)) if a is not b
+        ]
+        assert len(changed) == 3
+        assert changed == sorted(f.last_updated_.tolist())
+    assert f.n_updates_ == 5
+
+
+def test_each_tree_sees_the_subsample_fraction(rng):
+    f = small_forest(tree="extra", subsample=0.5).partial_fit(*make_batch(rng, 300))
+    assert all(t.tree_.n_node_samples[0] == 150 for t in f.estimators_)
+    f.partial_fit(*make_batch(rng, 101))  # buffer 401 -> round(200.5) = 200
+    for k in f.last_updated_:
+        assert f.estimators_[k].tree_.n_node_samples[0] == round(0.5 * 401)
+    g = small_forest(tree="extra", subsample=1.0).partial_fit(*make_batch(rng, 77))
+    assert all(t.tree_.n_node_samples[0] == 77 for t in g.estimators_)
+
+
+def test_subsamples_differ_between_trees(rng):
+    f = small_forest(tree="random", subsample=0.5, max_depth=2).partial_fit(*make_batch(rng, 400))
+    roots = {
+        (t.tree_.feature[0], t.tree_.threshold[0], t.tree_.value[0, 0, 1]) for t in f.estimators_
+    }
+    assert len(roots) > 1
+
+
+def test_buffer_keeps_every_sample_by_default(rng):
+    f = small_forest()
+    batches = [make_batch(rng, n) for n in (300, 200, 100)]
+    for X, y in batches:
+        f.partial_fit(X, y)
+    assert f.n_buffer_ == 600 and f.n_samples_seen_ == 600
+    assert np.array_equal(f.buffer_X_, np.concatenate([X for X, _ in batches]))
+    assert np.array_equal(f.buffer_y_, np.concatenate([y for _, y in batches]))
+
+
+def test_reservoir_caps_the_buffer_with_algorithm_r(rng):
+    cap = 250
+    f = small_forest(buffer_size=cap)
+    X0, y0 = make_batch(rng, 200)
+    f.partial_fit(X0, y0)
+    assert f.n_buffer_ == 200
+    seen_X = [X0]
+    expected = X0.copy()
+    for n in (120, 300, 50):
+        X, y = make_batch(rng, n)
+        # Replay algorithm R sequentially with the same draws.
+        g = copy.deepcopy(f.random_state_)
+        start = f.n_samples_seen_
+        n_direct = max(0, min(n, cap - len(expected)))
+        expected = np.concatenate([expected, X[:n_direct]])
+        k = start + np.arange(n_direct, n)
+        if k.size:
+            j = g.integers(0, k + 1)
+            for src, slot in zip(range(n_direct, n), j, strict=True):
+                if slot < cap:
+                    expected[slot] = X[src]
+        f.partial_fit(X, y)
+        seen_X.append(X)
+        assert f.n_buffer_ == min(cap, f.n_samples_seen_)
+        assert np.array_equal(f.buffer_X_, expected)
+    assert f.n_buffer_ == cap and f.n_samples_seen_ == 670
+    # The buffer holds samples of every batch (a uniform sample of all seen).
+    rows = {r.tobytes(): b for b, Xb in enumerate(seen_X) for r in Xb}
+    assert {rows[r.tobytes()] for r in f.buffer_X_} == {0, 1, 2, 3}
+    # Labels travel with their samples.
+    assert np.array_equal(
+        f.buffer_y_, (f.buffer_X_[:, 0].astype(int) + f.buffer_X_[:, 1] > 255).astype(np.int8)
+    )
+
+
+@pytest.mark.parametrize("label", [0, 1])
+def test_one_class_data_predicts_that_class(rng, label):
+    X, _ = make_batch(rng, 100)
+    f = small_forest().partial_fit(X, np.full(100, label))
+    p = f.predict_proba(make_batch(rng, 20)[0])
+    assert p.shape == (20, 2) and p.dtype == np.float64
+    assert np.all(p[:, 1] == label) and np.all(p[:, 0] == 1 - label)
+    assert list(f.classes_) == [0, 1]
+    f.partial_fit(*make_batch(rng, 300))  # a later mixed update still works
+    assert f.predict(X).shape == (100,)
+
+
+@pytest.mark.parametrize("tree", ["hist", "extra", "random"])
+def test_learns_a_separable_problem(rng, tree):
+    f = OnlineRandomForest(tree=tree, random_state=1)
+    for _ in range(5):
+        f.partial_fit(*make_batch(rng, 400))
+    X, y = make_batch(rng, 2000)
+    assert (f.predict(X) == y).mean() > 0.9
+    s = f.predict_proba(X)[:, 1]
+    assert np.all(np.isin(s * 30, np.arange(31)))  # fractions of 30 votes
+    assert np.array_equal(f.predict(X), (s >= 0.5).astype(int))
+
+
+@pytest.mark.parametrize("tree", ["extra", "random"])
+def test_votes_match_the_sklearn_trees(rng, tree):
+    f = small_forest(tree=tree, max_depth=None).partial_fit(*make_batch(rng, 500))
+    X = np.concatenate([make_batch(rng, 500)[0], f.buffer_X_[:100].astype(np.uint8)])
+    expected = np.mean([t.predict(X.astype(np.float32)) for t in f.estimators_], axis=0)
+    assert np.array_equal(f.saliency(X), expected)
+    Xf = rng.normal(128, 60, size=(300, D)).astype(np.float32)
+    expected = np.mean([t.predict(Xf) for t in f.estimators_], axis=0)
+    assert np.array_equal(f.saliency(Xf), expected)
+
+
+def test_hist_trees_respect_depth_and_layout(rng):
+    f = small_forest(max_depth=4).partial_fit(*make_batch(rng, 500))
+    for t in f.estimators_:
+        assert isinstance(t, HistTree)
+        assert 1 <= t.depth <= 4
+        inner = ~t.is_leaf
+        assert np.array_equal(t.children[inner, 1], t.children[inner, 0] + 1)
+        assert np.all(t.threshold[t.is_leaf] == 255)
+
+
+def test_hist_bins_float_features(rng):
+    X, y = make_batch(rng, 600)
+    Xf = X.astype(np.float32) / 255.0
+    f = small_forest().partial_fit(Xf, y)
+    assert f.bin_edges_ is not None and len(f.bin_edges_) == D
+    Xt, yt = make_batch(rng, 1000)
+    assert (f.predict(Xt.astype(np.float32) / 255.0) == yt).mean() > 0.85
+    # Integer-valued floats on a forest fitted on uint8 are the same samples.
+    g = small_forest().partial_fit(X, y)
+    assert g.bin_edges_ is None
+    assert np.array_equal(g.saliency(Xt), g.saliency(Xt.astype(np.float64)))
+    with pytest.raises(ValueError, match="0..255"):
+        g.predict(Xt.astype(np.float64) + 0.5)
+
+
+# ------------------------------------------------------------ determinism
+@pytest.mark.parametrize("tree", ["hist", "extra"])
+def test_same_seed_same_predictions(tree):
+    def run(seed):
+        r = np.random.default_rng(7)
+        f = small_forest(tree=tree, random_state=seed, buffer_size=700)
+        for _ in range(4):
+            f.partial_fit(*make_batch(r, 250))
+        return f.predict_proba(make_batch(np.random.default_rng(8), 500)[0])
+
+    assert np.array_equal(run(3), run(3))
+    assert not np.array_equal(run(3), run(4))
+
+
+def test_fit_restarts_from_scratch(rng):
+    X, y = make_batch(rng, 300)
+    f = small_forest()
+    f.partial_fit(*make_batch(rng, 300))
+    f.fit(X, y)
+    assert f.n_updates_ == 1 and f.n_buffer_ == 300
+    assert np.array_equal(f.predict_proba(X), small_forest().fit(X, y).predict_proba(X))
+
+
+def test_vote_cache_does_not_change_results(rng):
+    X_eval = make_batch(rng, 400)[0]
+    cached, plain = small_forest(), small_forest(vote_cache=0)
+    for _ in range(5):
+        batch = make_batch(rng, 200)
+        cached.partial_fit(*batch)
+        plain.partial_fit(*batch)
+        assert np.array_equal(cached.predict_proba(X_eval), plain.predict_proba(X_eval))
+        assert np.array_equal(cached.predict_proba(X_eval), plain.predict_proba(X_eval))
+    X_eval[:10] = 255 - X_eval[:10]  # same array object, new content
+    assert np.array_equal(cached.predict_proba(X_eval), plain.predict_proba(X_eval))
+    assert len(cached._vote_cache_) <= cached.vote_cache
+
+
+def test_pickle_round_trip(rng):
+    f = small_forest().partial_fit(*make_batch(rng))
+    X = make_batch(rng, 50)[0]
+    g = pickle.loads(pickle.dumps(f))
+    assert np.array_equal(g.predict_proba(X), f.predict_proba(X))
+
+
+# ------------------------------------------------------------ bad input
+def test_bad_shapes_and_labels_raise_value_error(rng):
+    f = small_forest()
+    X, y = make_batch(rng, 50)
+    with pytest.raises(ValueError):
+        f.partial_fit(X[:, 0], y)  # 1-D X
+    with pytest.raises(ValueError):
+        f.partial_fit(X, y[:, None])  # 2-D y
+    with pytest.raises(ValueError):
+        f.partial_fit(X, y[:-1])  # lengths differ
+    with pytest.raises(ValueError):
+        f.partial_fit(X[:0], y[:0])  # empty
+    with pytest.raises(ValueError, match="0 or 1"):
+        f.partial_fit(X, y * 2)
+    with pytest.raises(ValueError, match="classes"):
+        f.partial_fit(X, y, classes=[0, 1, 2])
+    f.partial_fit(X, y, classes=[0, 1])
+    with pytest.raises(ValueError):
+        f.partial_fit(X[:, :-1], y)  # changed number of features
+    with pytest.raises(ValueError, match="features"):
+        f.predict(X[:, :-1])
+    with pytest.raises(ValueError):
+        f.predict(X[0])
+    bad = X.astype(np.float64)
+    bad[0, 0] = np.nan
+    with pytest.raises(ValueError):
+        f.predict(bad)
+    assert f.predict_proba(X[:0]).shape == (0, 2)
+
+
+def test_bad_parameters_raise_at_fit(rng):
+    X, y = make_batch(rng, 50)
+    for params in (
+        {"n_estimators": 0},
+        {"trees_per_update": 40},
+        {"subsample": 0.0},
+        {"tree": "forest"},
+        {"buffer_size": 0},
+        {"min_samples_split": 1},
+    ):
+        with pytest.raises(ValueError):
+            OnlineRandomForest(**params).partial_fit(X, y)
+
+
+# ----------------------------------------------------------------- config
+def test_from_config():
+    f = OnlineRandomForest.from_config({"n_estimators": 12, "tree": "extra"}, random_state=5)
+    assert f.n_estimators == 12 and f.tree == "extra" and f.random_state == 5
+    assert OnlineRandomForest.from_config(None).get_params() == OnlineRandomForest().get_params()
+    with pytest.raises(ConfigError, match=r"learner\.n_trees"):
+        OnlineRandomForest.from_config({"n_trees": 3})
+    with pytest.raises(ConfigError, match=r"learner\.subsample"):
+        OnlineRandomForest.from_config({"subsample": 1.5})
+    with pytest.raises(ConfigError, match=r"learner\.tree"):
+        OnlineRandomForest.from_config({"tree": "boosted"})
+    with pytest.raises(ConfigError, match=r"learner\.max_depth"):
+        OnlineRandomForest.from_config({"max_depth": True})
+    with pytest.raises(ConfigError, match=r"learner\.trees_per_update"):
+        OnlineRandomForest.from_config({"n_estimators": 3, "trees_per_update": 4})
+    with pytest.raises(ConfigError, match="learner"):
+        OnlineRandomForest.from_config([1, 2])
