@@ -151,3 +151,36 @@ def test_unknown_subcommand_exits_nonzero():
     with pytest.raises(SystemExit) as e:
         main(["frobnicate"])
     assert e.value.code != 0
+
+
+REGION_MAP = """# region = [up, down, left, right, stay], [t_up, t_down, t_left, t_right, t_stay], [model]
+0 = [0,1,0,0,0], [4,8,4,4,4], [0];
+1 = [0,1,1,2,1], [8,4,4,8,4], [0];
+2 = [2,2,1,2,2], [4,4,8,4,4], [1];
+"""
+
+
+def test_graph_region_map_import_and_export(tmp_path, capsys):
+    import json
+
+    src = tmp_path / "region_map.dat"
+    src.write_text(REGION_MAP)
+    out = tmp_path / "g.json"
+    assert main(["graph", "import-region-map", str(src), "--out", str(out)]) == 0
+    g = json.loads(out.read_text())
+    assert len(g["regions"]) == 3
+    r0 = g["regions"][0]
+    assert r0["neighbours"]["up"] is None and r0["neighbours"]["down"] == 1
+    assert r0["travel_time_s"]["down"] == 8
+    back = tmp_path / "back.dat"
+    assert main(["graph", "export-region-map", str(out), "--out", str(back)]) == 0
+    lines = [ln for ln in back.read_text().splitlines() if not ln.startswith("#")]
+    assert lines == [ln for ln in REGION_MAP.splitlines() if not ln.startswith("#")]
+
+
+def test_graph_import_names_the_bad_line(tmp_path, capsys):
+    src = tmp_path / "bad.dat"
+    src.write_text(REGION_MAP + "3 = [3,3,3], [4,4,4,4,4], [1];\n")
+    assert main(["graph", "import-region-map", str(src), "--out", str(tmp_path / "x.json")]) == 2
+    assert "bad.dat:5" in capsys.readouterr().err
+    assert not (tmp_path / "x.json").exists()

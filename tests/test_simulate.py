@@ -239,3 +239,21 @@ def test_a_region_without_training_frames_is_refused(world):
     t.frames.loc[t.frames.region == 1, "role"] = "eval"
     with pytest.raises(DataError, match="no training frames"):
         prepare(g, tables, samples)
+
+
+def test_a_strategy_in_a_file_of_its_own_is_found(world, tmp_path, monkeypatch):
+    (tmp_path / "my_plugin_strategy.py").write_text(
+        "from rliac.explore.strategies import Strategy, register_strategy\n"
+        "@register_strategy('learn_here_test')\n"
+        "class LearnHere(Strategy):\n"
+        "    def plan(self, view):\n"
+        "        return [5]\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv("RLIAC_PLUGINS", "my_plugin_strategy")
+    try:
+        table, _ = _run(world, "learn_here_test")
+        assert set(table.action[1:]) == {"learn"}
+        assert table.region.nunique() == 1
+    finally:
+        STRATEGIES.pop("learn_here_test", None)

@@ -36,6 +36,7 @@ import pandas as pd
 from rliac.errors import ConfigError, DataError
 from rliac.explore import progress as progress_mod
 from rliac.explore.learner import OnlineRandomForest
+from rliac.explore.plugins import load_plugins
 from rliac.explore.strategies import ACTION_NAMES, STRATEGIES, View
 from rliac.formats.graph import NavigationGraph
 from rliac.formats.regions import RegionTable
@@ -174,6 +175,7 @@ def simulate(
 ) -> tuple[pd.DataFrame, list[dict[str, Any]]]:
     """Run one exploration; return the run table and per-action records for the log."""
     logger = logger or log
+    load_plugins()
     if strategy not in STRATEGIES:
         raise ConfigError(f"unknown strategy '{strategy}' (known: {', '.join(sorted(STRATEGIES))})")
     if motivation not in progress_mod.MOTIVATIONS:
