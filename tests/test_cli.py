@@ -153,7 +153,7 @@ def test_unknown_subcommand_exits_nonzero():
     assert e.value.code != 0
 
 
-REGION_MAP = """# region = [up, down, left, right, stay], [t_up, t_down, t_left, t_right, t_stay], [model]
+REGION_MAP = """# region = [up, down, left, right, stay], [times], [model]
 0 = [0,1,0,0,0], [4,8,4,4,4], [0];
 1 = [0,1,1,2,1], [8,4,4,8,4], [0];
 2 = [2,2,1,2,2], [4,4,8,4,4], [1];
