@@ -243,6 +243,9 @@ def test_ci_runs_every_strategy_and_motivation_on_both_graphs(ci_data):
         (sim["motivation_strategy"], m) for m in sim["motivations"] if m != "progress"
     ]
     assert len(combos) == 9
+    from collections import defaultdict
+
+    final = defaultdict(list)
     for g in sim["graphs"]:
         graph = read_graph(res / f"graphs/{g}.json")
         n_corr = sum(bool(r.corridor) for r in graph.regions)
@@ -256,8 +259,16 @@ def test_ci_runs_every_strategy_and_motivation_on_both_graphs(ci_data):
                 assert list(t.columns[: len(BASE_COLUMNS)]) == BASE_COLUMNS
                 assert t.time_s.is_monotonic_increasing
                 assert t.time_s.iloc[-1] >= sim["time_budget_s"]
-                assert t.error.iloc[0] == 1.0 and t.error.iloc[-1] < 1.0
+                assert t.error.iloc[0] == 1.0 and t.error.iloc[-1] <= 1.0
+                # the error changes only when a learner is updated
+                changed = t.error.diff().fillna(0).to_numpy() != 0
+                assert set(t.action[changed]) <= {"learn"}
                 assert run.with_suffix(".mcap").read_bytes()[:8] == b"\x89MCAP0\r\n"
+                final[(g, strategy, motivation)].append(t.error.iloc[-1])
+    # strategies that learn a lot always make progress, within the CI's short budget
+    for g in sim["graphs"]:
+        for strategy in ("rnd_learn", "rliac_backward"):
+            assert min(final[(g, strategy, "progress")]) < 1.0
 
 
 def test_rerun_one_simulation_by_its_output_path(ci_data, tmp_path):

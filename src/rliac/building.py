@@ -891,5 +891,8 @@ def plot_graph(
     fig.tight_layout()
     for out in outputs:
         with atomic_path(out) as tmp:
-            fig.savefig(tmp, format=out.suffix.lstrip(".").lower(), dpi=150)
+            fmt = out.suffix.lstrip(".").lower()
+            # no creation date in the file: the same graph gives the same bytes
+            meta = {"CreationDate": None} if fmt == "pdf" else {}
+            fig.savefig(tmp, format=fmt, dpi=150, metadata=meta)
     return outputs
