@@ -200,14 +200,19 @@ def test_ci_perception_outputs(ci_data):
     assert (rooms.salient_precision > 0.8).all(), seg
 
 
-def test_rerun_one_cache_by_its_output_path(ci_data, tmp_path):
-    work = tmp_path / "w"
+def _copy_run(ci_data: Path, work: Path) -> Path:
+    """A copy of a finished run (outputs and Snakemake's records) to rerun pieces of."""
     shutil.copytree(ci_data / "results", work / "results")
     shutil.copytree(
         ci_data / ".snakemake",
         work / ".snakemake",
         ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
     )
+    return work
+
+
+def test_rerun_one_cache_by_its_output_path(ci_data, tmp_path):
+    work = _copy_run(ci_data, tmp_path / "w")
     target = work / "results/ci/cache/room1_1.mcap"
     before = target.read_bytes()
     target.write_bytes(before[: len(before) // 3])  # a truncated cache...
@@ -272,13 +277,7 @@ def test_ci_runs_every_strategy_and_motivation_on_both_graphs(ci_data):
 
 
 def test_rerun_one_simulation_by_its_output_path(ci_data, tmp_path):
-    work = tmp_path / "w"
-    shutil.copytree(ci_data / "results", work / "results")
-    shutil.copytree(
-        ci_data / ".snakemake",
-        work / ".snakemake",
-        ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
-    )
+    work = _copy_run(ci_data, tmp_path / "w")
     target = work / "results/ci/runs/long/rnd_learn/progress/seed1.tsv"
     before = target.read_bytes()
     target.unlink()
