@@ -23,6 +23,21 @@ def _tiny_dataset(root, frames=3, size=(12, 16)):
     )
 
 
+def _real_config(tmp_path, room_sequences):
+    """A configuration of the real-dataset kind pointing at ``tmp_path / "ds"``."""
+    cfg = {
+        "experiment": "tiny",
+        "dataset": {
+            "source": "rgbd-scenes",
+            "root": str(tmp_path / "ds"),
+            "room_sequences": room_sequences,
+        },
+    }
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
 def test_config_check(capsys, repo):
     assert main(["config", "check", str(repo / "config/ci.yaml"), "--show"]) == 0
     out = capsys.readouterr().out
@@ -68,16 +83,7 @@ def test_missing_root_is_a_clear_error(tmp_path, capsys):
 
 def test_prepare_on_a_real_layout_folder(tmp_path, capsys):
     _tiny_dataset(tmp_path / "ds", size=(480, 640))
-    cfg = {
-        "experiment": "tiny",
-        "dataset": {
-            "source": "rgbd-scenes",
-            "root": str(tmp_path / "ds"),
-            "room_sequences": ["desk_1"],
-        },
-    }
-    path = tmp_path / "tiny.yaml"
-    path.write_text(yaml.safe_dump(cfg))
+    path = _real_config(tmp_path, ["desk_1"])
     out = tmp_path / "dataset.json"
     assert main(["prepare", "--config", str(path), "--out", str(out), "--all-frames"]) == 0
     from rliac.formats.manifest import read_manifest
@@ -89,16 +95,7 @@ def test_prepare_on_a_real_layout_folder(tmp_path, capsys):
 
 def test_prepare_refuses_a_missing_sequence(tmp_path, capsys):
     _tiny_dataset(tmp_path / "ds", size=(480, 640))
-    cfg = {
-        "experiment": "tiny",
-        "dataset": {
-            "source": "rgbd-scenes",
-            "root": str(tmp_path / "ds"),
-            "room_sequences": ["desk_1", "table_1"],
-        },
-    }
-    path = tmp_path / "tiny.yaml"
-    path.write_text(yaml.safe_dump(cfg))
+    path = _real_config(tmp_path, ["desk_1", "table_1"])
     assert main(["prepare", "--config", str(path), "--out", str(tmp_path / "m.json")]) == 2
     err = capsys.readouterr().err
     assert "table_1" in err and "desk_1" in err
@@ -107,16 +104,7 @@ def test_prepare_refuses_a_missing_sequence(tmp_path, capsys):
 
 def test_prepare_refuses_frames_that_do_not_match_the_camera(tmp_path, capsys):
     _tiny_dataset(tmp_path / "ds", size=(12, 16))
-    cfg = {
-        "experiment": "tiny",
-        "dataset": {
-            "source": "rgbd-scenes",
-            "root": str(tmp_path / "ds"),
-            "room_sequences": ["desk_1"],
-        },
-    }
-    path = tmp_path / "tiny.yaml"
-    path.write_text(yaml.safe_dump(cfg))
+    path = _real_config(tmp_path, ["desk_1"])
     assert main(["prepare", "--config", str(path), "--out", str(tmp_path / "m.json")]) == 2
     assert "camera" in capsys.readouterr().err
 

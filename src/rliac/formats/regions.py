@@ -25,12 +25,11 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from pathlib import Path
 
 import pandas as pd
 
-from rliac.atomic import atomic_path
 from rliac.errors import DataError
+from rliac.formats.tsv import read_tsv, write_tsv
 
 FRAME_COLUMNS = ["sequence", "frame", "region", "role"]
 CENTROID_COLUMNS = [
@@ -64,39 +63,20 @@ class RegionTable:
         return f.loc[(f.region == region) & (f.role == "eval"), "frame"].tolist()
 
 
-def _write_tsv(df: pd.DataFrame, path: PathLike) -> None:
-    with atomic_path(path) as tmp:
-        df.to_csv(tmp, sep="\t", index=False, float_format="%.9g", lineterminator="\n")
-
-
 def write_regions(frames_path: PathLike, centroids_path: PathLike, table: RegionTable) -> None:
     """Write both tables atomically."""
-    _write_tsv(table.frames[FRAME_COLUMNS], frames_path)
-    _write_tsv(table.centroids[CENTROID_COLUMNS], centroids_path)
-
-
-def _read_tsv(path: PathLike, columns: list[str]) -> pd.DataFrame:
-    path = Path(path)
-    try:
-        df = pd.read_csv(path, sep="\t")
-    except FileNotFoundError:
-        raise DataError(f"region table not found: {path}") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise DataError(f"{path}: not a region table: {exc}") from None
-    missing = [c for c in columns if c not in df.columns]
-    if missing:
-        raise DataError(f"{path}: missing column(s) {', '.join(missing)}")
-    return df[columns]
+    write_tsv(table.frames[FRAME_COLUMNS], frames_path)
+    write_tsv(table.centroids[CENTROID_COLUMNS], centroids_path)
 
 
 def read_regions(frames_path: PathLike, centroids_path: PathLike) -> RegionTable:
     """Read a region table; :class:`DataError` naming the file if it is malformed."""
-    frames = _read_tsv(frames_path, FRAME_COLUMNS)
+    frames = read_tsv(frames_path, FRAME_COLUMNS, "region table")[FRAME_COLUMNS]
     bad = ~frames.role.isin(ROLES)
     if bad.any():
         line = int(bad.to_numpy().nonzero()[0][0]) + 2
         raise DataError(f"{frames_path}:{line}: role must be one of {ROLES}")
-    centroids = _read_tsv(centroids_path, CENTROID_COLUMNS)
+    centroids = read_tsv(centroids_path, CENTROID_COLUMNS, "region table")[CENTROID_COLUMNS]
     unknown = set(frames.region) - set(centroids.region)
     if unknown:
         raise DataError(

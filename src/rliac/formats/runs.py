@@ -32,12 +32,10 @@ Floats are written with 6 significant digits, so equal runs give byte-identical 
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 import pandas as pd
 
-from rliac.atomic import atomic_path
-from rliac.errors import DataError
+from rliac.formats.tsv import read_tsv, write_tsv
 
 BASE_COLUMNS = ["step", "time_s", "frames", "action", "region", "learner", "corridor", "error"]
 FLOAT_FORMAT = "%.6g"
@@ -50,20 +48,9 @@ def write_run_table(path: PathLike, table: pd.DataFrame) -> None:
     missing = [c for c in BASE_COLUMNS if c not in table.columns]
     if missing:
         raise ValueError(f"run table lacks column(s) {', '.join(missing)}")
-    with atomic_path(path) as tmp:
-        table.to_csv(tmp, sep="\t", index=False, float_format=FLOAT_FORMAT, lineterminator="\n")
+    write_tsv(table, path, float_format=FLOAT_FORMAT)
 
 
 def read_run_table(path: PathLike) -> pd.DataFrame:
     """Read a run table; :class:`DataError` naming the file if it is missing or malformed."""
-    path = Path(path)
-    try:
-        df = pd.read_csv(path, sep="\t")
-    except FileNotFoundError:
-        raise DataError(f"run table not found: {path}") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise DataError(f"{path}: not a run table: {exc}") from None
-    missing = [c for c in BASE_COLUMNS if c not in df.columns]
-    if missing:
-        raise DataError(f"{path}: missing column(s) {', '.join(missing)}")
-    return df
+    return read_tsv(path, BASE_COLUMNS, "run table")

@@ -440,8 +440,9 @@ def odometry_qc_job(
     else:
         import pandas as pd
 
-        with atomic_path(out_table) as tmp:
-            pd.DataFrame(rows).to_csv(tmp, sep="\t", index=False, lineterminator="\n")
+        from rliac.formats.tsv import write_tsv
+
+        write_tsv(pd.DataFrame(rows), out_table)
 
 
 def segmentation_qc_job(
