@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shutil
 import subprocess
@@ -39,3 +40,25 @@ def run_snakemake(
 @pytest.fixture(scope="session")
 def repo() -> Path:
     return REPO
+
+
+def tree_digest(root: Path, skip: tuple[str, ...] = ()) -> dict[str, str]:
+    """sha256 of every file under ``root`` (relative path -> digest), but those whose
+    relative path starts with one of ``skip``."""
+    return {
+        str(p.relative_to(root)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(root.rglob("*"))
+        if p.is_file() and not any(str(p.relative_to(root)).startswith(s) for s in skip)
+    }
+
+
+@pytest.fixture(scope="session")
+def ci_data(tmp_path_factory) -> Path:
+    """A working directory in which the whole DAG of config/ci.yaml ran with 2 cores
+    (``results/ci`` and Snakemake's records in ``.snakemake``). Shared by every test
+    module; tests that change files work on a copy."""
+    work = tmp_path_factory.mktemp("ci-data")
+    run_snakemake(
+        work, "--cores", "2", "--configfile", str(REPO / "config" / "ci.yaml"), check=True
+    )
+    return work

@@ -3,7 +3,6 @@ configurations before any job, and the data stage of the CI configuration execut
 
 from __future__ import annotations
 
-import hashlib
 import json
 import shutil
 from pathlib import Path
@@ -16,7 +15,7 @@ from rliac.formats.frames import index_dataset, read_frame
 from rliac.formats.groundtruth import mask_path, read_mask
 from rliac.formats.manifest import read_manifest
 
-from .conftest import REPO, run_snakemake
+from .conftest import REPO, run_snakemake, tree_digest
 
 CONFIGS = ["config.yaml", "ci.yaml", "rgbd-scenes.yaml"]
 
@@ -81,24 +80,6 @@ def test_bad_config_stops_before_any_job(tmp_path, text, key):
     assert not (tmp_path / "results").exists()
 
 
-def _tree_digest(root: Path, skip: tuple[str, ...] = ()) -> dict[str, str]:
-    return {
-        str(p.relative_to(root)): hashlib.sha256(p.read_bytes()).hexdigest()
-        for p in sorted(root.rglob("*"))
-        if p.is_file() and not any(str(p.relative_to(root)).startswith(s) for s in skip)
-    }
-
-
-@pytest.fixture(scope="module")
-def ci_data(tmp_path_factory):
-    """The whole DAG of config/ci.yaml (data and perception), executed with 2 cores."""
-    work = tmp_path_factory.mktemp("ci-data")
-    run_snakemake(
-        work, "--cores", "2", "--configfile", str(REPO / "config" / "ci.yaml"), check=True
-    )
-    return work
-
-
 def test_ci_data_stage_reads_back(ci_data):
     manifest = read_manifest(ci_data / "results/ci/data/dataset.json")
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())["synthetic"]
@@ -137,8 +118,8 @@ def test_ci_data_stage_is_deterministic_across_cores(ci_data, tmp_path):
         tmp_path, "--cores", "1", "--configfile", str(REPO / "config" / "ci.yaml"), check=True
     )
     skip = ("logs/", "benchmarks/")
-    a = _tree_digest(ci_data / "results/ci", skip)
-    b = _tree_digest(tmp_path / "results/ci", skip)
+    a = tree_digest(ci_data / "results/ci", skip)
+    b = tree_digest(tmp_path / "results/ci", skip)
     assert a.keys() == b.keys()
     assert [k for k in a if a[k] != b[k]] == []
 
@@ -147,7 +128,7 @@ def test_rerun_one_sequence_by_its_output_path(ci_data, tmp_path):
     work = tmp_path / "w"
     shutil.copytree(ci_data / "results", work / "results")
     target = work / "results/ci/data/rgbd-scenes/room2/room2_1"
-    before = _tree_digest(target)
+    before = tree_digest(target)
     shutil.rmtree(target)
     proc = run_snakemake(
         work,
@@ -159,7 +140,7 @@ def test_rerun_one_sequence_by_its_output_path(ci_data, tmp_path):
         check=True,
     )
     assert "synthesize_sequence" in proc.stdout + proc.stderr
-    assert _tree_digest(target) == before
+    assert tree_digest(target) == before
 
 
 def test_manifest_is_valid_json_with_relative_paths(ci_data):
