@@ -1,0 +1,1 @@
+"""From run tables to the paper's results: curves, summary and claims tables, figures."""

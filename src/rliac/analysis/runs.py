@@ -1,0 +1,150 @@
+"""The run tables of a sweep as curves: error against simulated time or frames learnt.
+
+A run table (:mod:`rliac.formats.runs`) has one row per action; row ``i`` gives the state
+*after* action ``i`` (row 0 is the start, before any action). Every quantity of a row
+holds from that row's ``time_s`` until the next row's, so a run is a right-continuous
+step function of time::
+
+    error(t) = error[i]   for time_s[i] <= t < time_s[i+1]
+
+and the same of frames learnt. Curves are sampled on a common grid with
+:func:`step_values`; areas under them are exact integrals of the step function
+(:func:`area_under_curve`), not sums over the grid.
+
+Runs are found by their path, which carries the sweep's coordinates::
+
+    .../runs/<graph>/<strategy>/<motivation>/seed<k>.tsv
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rliac.errors import DataError
+from rliac.formats.runs import read_run_table
+
+PathLike = str | os.PathLike[str]
+
+_SEED = re.compile(r"seed(\d+)\.tsv$")
+
+
+@dataclass(frozen=True, order=True)
+class RunKey:
+    """Where one run sits in the sweep."""
+
+    graph: str
+    strategy: str
+    motivation: str
+    seed: int
+
+    @property
+    def combo(self) -> tuple[str, str, str]:
+        """(graph, strategy, motivation): the runs that differ only by their seed."""
+        return (self.graph, self.strategy, self.motivation)
+
+
+def parse_run_path(path: PathLike) -> RunKey:
+    """The sweep coordinates of ``.../<graph>/<strategy>/<motivation>/seed<k>.tsv``."""
+    p = Path(path)
+    m = _SEED.search(p.name)
+    if m is None or len(p.parts) < 4:
+        raise DataError(
+            f"{path}: not a run table path (expected .../<graph>/<strategy>/<motivation>/"
+            "seed<k>.tsv)"
+        )
+    return RunKey(p.parts[-4], p.parts[-3], p.parts[-2], int(m.group(1)))
+
+
+def load_runs(paths: Iterable[PathLike]) -> dict[RunKey, pd.DataFrame]:
+    """Read run tables, keyed and sorted by their sweep coordinates.
+
+    Raises :class:`DataError` naming the file if a table is missing or malformed, or if
+    two paths have the same coordinates."""
+    runs: dict[RunKey, pd.DataFrame] = {}
+    for path in paths:
+        key = parse_run_path(path)
+        if key in runs:
+            raise DataError(f"{path}: a second run table for {key}")
+        table = read_run_table(path)
+        if len(table) == 0:
+            raise DataError(f"{path}: run table has no rows")
+        t = table["time_s"].to_numpy(float)
+        if t[0] != 0 or np.any(np.diff(t) < 0):
+            raise DataError(f"{path}: time_s must start at 0 and never decrease")
+        runs[key] = table
+    return dict(sorted(runs.items()))
+
+
+def learner_names(table: pd.DataFrame) -> list[str]:
+    """The learners of a run table, in column order (``error_<name>`` columns)."""
+    return [c[len("error_") :] for c in table.columns if c.startswith("error_")]
+
+
+def step_values(x: np.ndarray, y: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """Values of the right-continuous step function ``y(x)`` at ``grid``.
+
+    ``x`` (n,) is non-decreasing; ``y[i]`` holds from ``x[i]`` until ``x[i+1]`` (where
+    several rows share an ``x``, the last one wins). Grid points before ``x[0]`` get NaN.
+    Returns float64 (len(grid),)."""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    grid = np.asarray(grid, float)
+    idx = np.searchsorted(x, grid, side="right") - 1
+    out = y[np.clip(idx, 0, None)]
+    return np.where(idx >= 0, out, np.nan)
+
+
+def area_under_curve(x: np.ndarray, y: np.ndarray, end: float) -> float:
+    """Mean of the step function ``y(x)`` over ``[x[0], end]``: its exact integral
+    divided by the length. The last value holds until ``end``; rows after ``end`` are
+    ignored. With ``y`` the error and ``x`` the time, this is the area under the
+    error-vs-time curve normalised by the horizon (1 = never learnt anything)."""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    if end <= x[0]:
+        raise ValueError(f"end {end} is not after the start {x[0]}")
+    edges = np.minimum(np.append(x, end), end)
+    widths = np.diff(edges)
+    return float(np.sum(widths * y) / (end - x[0]))
+
+
+def error_vs_time(table: pd.DataFrame, grid_s: np.ndarray, column: str = "error") -> np.ndarray:
+    """``column`` (default the overall error) at the simulated times ``grid_s``."""
+    return step_values(table["time_s"].to_numpy(), table[column].to_numpy(), grid_s)
+
+
+def error_vs_frames(
+    table: pd.DataFrame, grid: np.ndarray, column: str = "error", frames: str = "frames"
+) -> np.ndarray:
+    """``column`` after ``grid`` frames have been learnt (``frames`` counts them: the
+    run's total, or ``frames_<learner>`` for one learner). NaN where the run never
+    learnt that many frames."""
+    n = table[frames].to_numpy(float)
+    out = step_values(n, table[column].to_numpy(), grid)
+    return np.where(np.asarray(grid, float) <= n[-1], out, np.nan)
+
+
+def time_to_threshold(table: pd.DataFrame, threshold: float, column: str = "error") -> float:
+    """The first simulated time (s) at which ``column`` is at most ``threshold``; NaN if
+    the run never gets there."""
+    hit = np.flatnonzero(table[column].to_numpy(float) <= threshold)
+    return float(table["time_s"].iloc[hit[0]]) if hit.size else math.nan
+
+
+def corridor_time_share(table: pd.DataFrame, end: float) -> float:
+    """The share of ``[0, end]`` spent in corridor regions. The duration of action ``i``
+    (from ``time_s[i-1]`` to ``time_s[i]``) counts for the region it ends in: the
+    robot learns there, or travels there."""
+    t = np.minimum(table["time_s"].to_numpy(float), end)
+    dt = np.diff(t)
+    in_corridor = table["corridor"].to_numpy()[1:] != 0
+    total = t[-1] - t[0]
+    return float(dt[in_corridor].sum() / total) if total > 0 else math.nan
