@@ -113,7 +113,6 @@ from typing import Any
 
 import numpy as np
 
-from rliac.atomic import atomic_path
 from rliac.errors import ConfigError, DataError
 from rliac.formats.graph import (
     DIRECTIONS,
@@ -889,10 +888,8 @@ def plot_graph(
         sub = f"{graph.variant} corridor: " + sub
     ax.set_title(f"{title}\n{sub}", fontsize=11)
     fig.tight_layout()
-    for out in outputs:
-        with atomic_path(out) as tmp:
-            fmt = out.suffix.lstrip(".").lower()
-            # no creation date in the file: the same graph gives the same bytes
-            meta = {"CreationDate": None} if fmt == "pdf" else {}
-            fig.savefig(tmp, format=fmt, dpi=150, metadata=meta)
+    from rliac.plotting import save_figure
+
+    # atomically, without creation dates: the same graph gives the same bytes
+    save_figure(fig, outputs, dpi=150)
     return outputs
