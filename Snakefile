@@ -1,6 +1,7 @@
 # rliac: RL-IAC (Craye, Filliat & Goudou, IROS 2016) as a reproducible workflow.
 # `snakemake --cores 2` runs the default experiment (config/config.yaml); choose another
-# with `--configfile config/ci.yaml`. Stages live in workflow/rules/, one file each.
+# with `--configfile config/ci.yaml`; `snakemake --report report.html` builds the
+# report. Stages live in workflow/rules/, one file each.
 
 from pathlib import Path
 
@@ -13,10 +14,14 @@ min_version("9.0")
 configfile: Path(workflow.basedir) / "config" / "config.yaml"
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/data.smk"
 include: "workflow/rules/perception.smk"
 include: "workflow/rules/explore.smk"
+include: "workflow/rules/results.smk"
 
 
 rule all:
@@ -25,3 +30,4 @@ rule all:
         MANIFEST,
         perception_targets(),
         run_targets(),
+        results_targets(),

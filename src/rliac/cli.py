@@ -12,6 +12,8 @@
     rliac groundtruth --dataset-root DIR --sequence desk_1 --out desk_1_truth.npz
     rliac regions --ground desk_1_ground.tsv --sequence desk_1 --out-dir DIR
     rliac cache build ... / rliac cache show FILE
+    rliac results claims --runs results/ci/runs --config config/ci.yaml --out DIR
+    rliac regression check results/ci/tables/summary.tsv
 
 Errors caused by the input (a missing file, a corrupt image, a bad configuration key)
 print one line naming the file or key and exit with status 2.
@@ -27,7 +29,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from rliac import __version__
-from rliac.errors import RliacError
+from rliac.errors import DataError, RliacError
 
 log = logging.getLogger("rliac.cli")
 
@@ -395,6 +397,67 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_tables(runs_dir: Path) -> list[Path]:
+    paths = sorted(runs_dir.glob("*/*/*/seed*.tsv"))
+    if not paths:
+        raise DataError(
+            f"no run tables under {runs_dir} (expected <graph>/<strategy>/<motivation>/seed<k>.tsv)"
+        )
+    return paths
+
+
+def _cmd_results(args) -> int:
+    from rliac.analysis import jobs
+
+    config = _load(args.config)
+    paths = _run_tables(args.runs)
+    out = args.out
+    sim, res = config["simulation"], config["results"]
+    if args.what == "summary":
+        jobs.summary_job(paths, sim, res, out / "summary.tsv", out / "summary.html", logger=log)
+    elif args.what == "claims":
+        jobs.claims_job(
+            paths, sim, res, config["seed"], out / "claims.tsv", out / "claims.html", logger=log
+        )
+    else:
+        names = {
+            "fig6": "fig6_error_per_room",
+            "fig7": "fig7_error_vs_time",
+            "fig8": "fig8_error_vs_frames",
+            "fig9": "fig9_motivations",
+        }
+        stem = out / names[args.what]
+        jobs.figure_job(
+            args.what,
+            paths,
+            sim,
+            res,
+            [stem.with_suffix(".png"), stem.with_suffix(".pdf")],
+            logger=log,
+        )
+    print(out)
+    return 0
+
+
+def _cmd_regression(args) -> int:
+    from rliac.analysis import regression
+    from rliac.formats.result_tables import read_summary
+
+    if args.action == "refresh":
+        expected = regression.expected_from_summary(read_summary(args.summary))
+        regression.write_expected(args.expected, expected)
+        print(f"{args.expected}: {len(expected)} rows from {args.summary}")
+        return 0
+    problems = regression.check_files(args.summary, args.expected)
+    for line in problems:
+        print(line)
+    if problems:
+        print(f"{len(problems)} difference(s) from {args.expected}", file=sys.stderr)
+        return 1
+    print(f"{args.summary} matches {args.expected}")
+    return 0
+
+
 def _load(path: Path | None) -> dict:
     from rliac.config import load_config, validate_config
 
@@ -567,6 +630,26 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--config", type=Path, help="simulation, learner, progress, planner keys")
     sm.add_argument("--out", required=True, type=Path, help="run table (.tsv); log beside it")
     sm.set_defaults(func=_cmd_simulate)
+
+    rs = sub.add_parser("results", help="summary, claims or one figure from a folder of run tables")
+    rs.add_argument("what", choices=["summary", "claims", "fig6", "fig7", "fig8", "fig9"])
+    rs.add_argument("--runs", required=True, type=Path, help="results/<experiment>/runs")
+    rs.add_argument("--config", type=Path, help="the experiment's configuration file")
+    rs.add_argument("--out", required=True, type=Path, help="output folder")
+    rs.set_defaults(func=_cmd_results)
+
+    rg = sub.add_parser(
+        "regression", help="the CI regression values: refresh them, or check a summary"
+    )
+    rg.add_argument("action", choices=["refresh", "check"])
+    rg.add_argument("summary", type=Path, help="a summary.tsv (results/ci/tables/summary.tsv)")
+    rg.add_argument(
+        "--expected",
+        type=Path,
+        default=Path("tests/regression/ci_summary.tsv"),
+        help="the expected values (default: %(default)s)",
+    )
+    rg.set_defaults(func=_cmd_regression)
     return p
 
 

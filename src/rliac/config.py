@@ -114,6 +114,31 @@ def check_consistency(config: dict[str, Any], source: str = "config") -> None:
         dup = sorted({s for s in seqs if seqs.count(s) > 1})
         if dup:
             raise ConfigError(f"{source}: sequences listed twice in 'dataset': {', '.join(dup)}")
+    fig6 = config.get("results", {}).get("fig6")
+    if fig6:
+        sim = config["simulation"]
+        combo = (fig6["strategy"], fig6["motivation"])
+        if fig6["graph"] not in sim["graphs"]:
+            raise ConfigError(
+                f"{source}: 'results.fig6.graph' is {fig6['graph']!r}, which is not in "
+                f"simulation.graphs {sim['graphs']}"
+            )
+        if combo not in sweep_combos(config):
+            raise ConfigError(
+                f"{source}: 'results.fig6' asks for strategy {combo[0]!r} with motivation "
+                f"{combo[1]!r}, which the sweep does not run (see simulation.strategies, "
+                "simulation.motivations and simulation.motivation_strategy)"
+            )
+
+
+def sweep_combos(config: dict[str, Any]) -> list[tuple[str, str]]:
+    """The (strategy, motivation) pairs of the sweep: every strategy with learning
+    progress, and the motivation strategy (RL-IAC backward) with every other intrinsic
+    motivation."""
+    sim = config["simulation"]
+    return [(s, "progress") for s in sim["strategies"]] + [
+        (sim["motivation_strategy"], m) for m in sim["motivations"] if m != "progress"
+    ]
 
 
 def load_config(path: str | Path) -> dict[str, Any]:
@@ -179,3 +204,25 @@ def scene_of(sequence: str) -> str:
     if not sep or not scene or not k.isdigit():
         raise ConfigError(f"sequence name '{sequence}' is not of the form <scene>_<k>")
     return scene
+
+
+def write_config(path: str | Path, config: dict[str, Any]) -> None:
+    """Write a configuration (every default filled in) as YAML, keys in schema order,
+    atomically; :func:`load_config` reads it back to the same configuration."""
+    from rliac.atomic import write_text
+
+    text = (
+        "# The configuration this experiment ran with, every default filled in.\n"
+        "# Rerun it with: snakemake --cores 2 --configfile <this file>\n"
+    )
+    text += yaml.safe_dump(_plain(config), sort_keys=False, allow_unicode=True)
+    write_text(path, text)
+
+
+def _plain(value: Any) -> Any:
+    """Snakemake's config objects as plain dicts and lists."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value

@@ -78,6 +78,7 @@ dependencies:
       - pexpect==4.9.0
       - pillow==13.0.0
       - platformdirs==4.14.10
+      - playwright==1.66.0
       - plotly==7.2.0
       - pluggy==1.7.0
       - prompt-toolkit==3.0.53

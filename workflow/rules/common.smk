@@ -43,11 +43,7 @@ FIGURES = f"{RESULTS}/figures"
 ROOM_SEQUENCES = [seq for _, seq, role in SEQUENCES if role == "room"]
 CORRIDOR_SEQUENCES = [seq for _, seq, role in SEQUENCES if role == "corridor"]
 SIM = config["simulation"]
-# the sweep: every strategy with learning progress, and the motivation strategy
-# (RL-IAC backward) with every other intrinsic motivation
-RUN_COMBOS = [(s, "progress") for s in SIM["strategies"]] + [
-    (SIM["motivation_strategy"], m) for m in SIM["motivations"] if m != "progress"
-]
+RUN_COMBOS = rliac.config.sweep_combos(config)
 SYN_ROOT = str(layout.synthetic_dataset_root(config))
 SYN_GT = str(layout.synthetic_groundtruth_root(config))
 

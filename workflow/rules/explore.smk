@@ -37,7 +37,12 @@ rule navigation_graph:
     output:
         graph=f"{RESULTS}/graphs/{{graph}}.json",
         region_map=f"{RESULTS}/graphs/{{graph}}_region_map.dat",
-        png=f"{FIGURES}/fig4_navigation_graph_{{graph}}.png",
+        png=report(
+            f"{FIGURES}/fig4_navigation_graph_{{graph}}.png",
+            caption="../report/fig4.rst",
+            category="3. Figures",
+            labels={"figure": "fig4 ({graph} corridor)"},
+        ),
         pdf=f"{FIGURES}/fig4_navigation_graph_{{graph}}.pdf",
     log:
         f"{LOGS}/navigation_graph/{{graph}}.log",

@@ -162,7 +162,12 @@ rule qc_odometry:
         steps=expand(f"{PERC}/poses/{{sequence}}_steps.json", sequence=SEQUENCE_NAMES),
     output:
         table=f"{QC}/odometry.tsv",
-        figure=f"{QC}/trajectories.png",
+        figure=report(
+            f"{QC}/trajectories.png",
+            caption="../report/qc_trajectories.rst",
+            category="5. Quality control",
+            labels={"figure": "trajectories"},
+        ),
     log:
         f"{LOGS}/qc_odometry.log",
     conda:
@@ -207,7 +212,12 @@ rule masks_figure:
         segmentation=f"{PERC}/segmentation/{{sequence}}.npz",
         groundtruth=f"{PERC}/groundtruth/{{sequence}}.npz",
     output:
-        f"{QC}/masks/{{sequence}}.png",
+        report(
+            f"{QC}/masks/{{sequence}}.png",
+            caption="../report/qc_masks.rst",
+            category="5. Quality control",
+            labels={"figure": "masks", "sequence": "{sequence}"},
+        ),
     log:
         f"{LOGS}/masks_figure/{{sequence}}.log",
     conda:

@@ -365,3 +365,28 @@ properties:
           short_nodes: {type: integer, minimum: 1, default: 2}
           long_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5}
           long_spacing_m: {type: number, exclusiveMinimum: 0, default: 1.0}
+  results:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Figures 6-9, the summary and the claims tables (rliac.analysis).
+    properties:
+      grid_s: {type: number, exclusiveMinimum: 0, default: 10.0}
+      error_threshold:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          short: {type: number, minimum: 0, maximum: 1, default: 0.7}
+          long: {type: number, minimum: 0, maximum: 1, default: 0.8}
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+      bootstrap: {type: integer, minimum: 100, default: 2000}
+      fig6:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          graph: {type: string, enum: [short, long], default: short}
+          strategy: {type: string, pattern: "^[a-z][a-z0-9_]*$", default: rnd_learn}
+          motivation: {type: string, pattern: "^[a-z][a-z0-9_]*$", default: progress}
+          frames: {type: [integer, "null"], minimum: 1, default: null}

@@ -1,0 +1,168 @@
+# Results: the paper's figures (6-9), the summary and claims tables, and the
+# configuration, each marked for the HTML report (`snakemake --report report.html`).
+
+
+def runs_of(strategies=None, motivations=None):
+    """Run tables of the sweep, optionally only some strategies / motivations."""
+    return [
+        f"{RUNS}/{g}/{s}/{m}/seed{k}.tsv"
+        for g in SIM["graphs"]
+        for s, m in RUN_COMBOS
+        if (strategies is None or s in strategies)
+        and (motivations is None or m in motivations)
+        for k in range(SIM["seeds"])
+    ]
+
+
+FIG6 = config["results"]["fig6"]
+FIGURE_RUNS = {
+    "fig6": [
+        f"{RUNS}/{FIG6['graph']}/{FIG6['strategy']}/{FIG6['motivation']}/seed{k}.tsv"
+        for k in range(SIM["seeds"])
+    ],
+    "fig7": runs_of(motivations=["progress"]),
+    "fig8": runs_of(motivations=["progress"]),
+    "fig9": runs_of(strategies=[SIM["motivation_strategy"]]),
+}
+FIGURE_NAMES = {
+    "fig6": "fig6_error_per_room",
+    "fig7": "fig7_error_vs_time",
+    "fig8": "fig8_error_vs_frames",
+    "fig9": "fig9_motivations",
+}
+TABLES = f"{RESULTS}/tables"
+
+
+def results_targets():
+    """Every figure and table of the results stage."""
+    out = [f"{TABLES}/claims.tsv", f"{TABLES}/summary.tsv", f"{RESULTS}/config.yaml"]
+    for name in FIGURE_NAMES.values():
+        out += [f"{FIGURES}/{name}.png", f"{FIGURES}/{name}.pdf"]
+    return out
+
+
+rule claims:
+    """The paper's claims, one row each, tested over seeds."""
+    input:
+        runs=run_targets(),
+    output:
+        tsv=report(
+            f"{TABLES}/claims.tsv",
+            caption="../report/claims_tsv.rst",
+            category="1. Claims",
+            labels={"table": "claims (TSV)"},
+        ),
+        html=report(
+            f"{TABLES}/claims.html",
+            caption="../report/claims.rst",
+            category="1. Claims",
+            labels={"table": "claims"},
+        ),
+    log:
+        f"{LOGS}/results/claims.log",
+    benchmark:
+        f"{BENCH}/results/claims.tsv"
+    conda:
+        "../envs/rliac.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    params:
+        simulation=config["simulation"],
+        results=config["results"],
+        seed=config["seed"],
+    script:
+        "../scripts/claims_table.py"
+
+
+rule summary:
+    """Statistics over seeds of every graph x strategy x motivation."""
+    input:
+        runs=run_targets(),
+    output:
+        tsv=report(
+            f"{TABLES}/summary.tsv",
+            caption="../report/summary_tsv.rst",
+            category="2. Summary",
+            labels={"table": "summary (TSV)"},
+        ),
+        html=report(
+            f"{TABLES}/summary.html",
+            caption="../report/summary.rst",
+            category="2. Summary",
+            labels={"table": "summary"},
+        ),
+    log:
+        f"{LOGS}/results/summary.log",
+    benchmark:
+        f"{BENCH}/results/summary.tsv"
+    conda:
+        "../envs/rliac.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    params:
+        simulation=config["simulation"],
+        results=config["results"],
+    script:
+        "../scripts/summary_table.py"
+
+
+rule results_figure:
+    """One of the paper's result figures (6: error per room, 7: error vs time,
+    8: error vs frames, 9: intrinsic motivations)."""
+    input:
+        runs=lambda w: FIGURE_RUNS[w.fig],
+    output:
+        png=report(
+            f"{FIGURES}/{{fig}}_{{name}}.png",
+            caption="../report/{fig}.rst",
+            category="3. Figures",
+            labels={"figure": "{fig}"},
+        ),
+        pdf=f"{FIGURES}/{{fig}}_{{name}}.pdf",
+    log:
+        f"{LOGS}/results/{{fig}}_{{name}}.log",
+    benchmark:
+        f"{BENCH}/results/{{fig}}_{{name}}.tsv"
+    wildcard_constraints:
+        fig="fig[6-9]",
+        name="|".join(FIGURE_NAMES[f].split("_", 1)[1] for f in FIGURE_NAMES),
+    conda:
+        "../envs/rliac.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    params:
+        figure=lambda w: w.fig,
+        simulation=config["simulation"],
+        results=config["results"],
+    script:
+        "../scripts/results_figure.py"
+
+
+rule experiment_config:
+    """The configuration of the experiment, every default filled in."""
+    output:
+        report(
+            f"{RESULTS}/config.yaml",
+            caption="../report/config.rst",
+            category="4. Configuration",
+            labels={"file": "config.yaml"},
+        ),
+    log:
+        f"{LOGS}/results/config.log",
+    conda:
+        "../envs/rliac.yaml"
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        # rerun when the configuration changes
+        config=config,
+    script:
+        "../scripts/experiment_config.py"

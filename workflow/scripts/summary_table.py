@@ -1,0 +1,24 @@
+"""Snakemake adapter: the summary table of the sweep."""
+
+import sys
+from pathlib import Path
+
+# Use the rliac package of this checkout (also when run in a conda environment).
+sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))
+
+from rliac.analysis.jobs import summary_job
+from rliac.logs import run_script
+
+
+def main(snakemake, logger):
+    summary_job(
+        list(snakemake.input.runs),
+        dict(snakemake.params.simulation),
+        dict(snakemake.params.results),
+        snakemake.output.tsv,
+        snakemake.output.html,
+        logger=logger,
+    )
+
+
+run_script(snakemake, main)
