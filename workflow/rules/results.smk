@@ -118,7 +118,7 @@ rule results_figure:
     output:
         png=report(
             f"{FIGURES}/{{fig}}_{{name}}.png",
-            caption="../report/{fig}.rst",
+            caption="../report/results_figure.rst",
             category="3. Figures",
             labels={"figure": "{fig}"},
         ),
