@@ -56,7 +56,16 @@ def tree_digest(root: Path, skip: tuple[str, ...] = ()) -> dict[str, str]:
 def ci_data(tmp_path_factory) -> Path:
     """A working directory in which the whole DAG of config/ci.yaml ran with 2 cores
     (``results/ci`` and Snakemake's records in ``.snakemake``). Shared by every test
-    module; tests that change files work on a copy."""
+    module; tests that change files work on a copy.
+
+    Set ``RLIAC_CI_WORKDIR`` to such a working directory (one where ``snakemake --cores 2
+    --configfile config/ci.yaml`` ran to the end) to test it instead of running the DAG
+    again: a shortcut while developing, never used by CI."""
+    reuse = os.environ.get("RLIAC_CI_WORKDIR")
+    if reuse:
+        work = Path(reuse)
+        assert (work / "results/ci/tables/summary.tsv").exists(), f"{work}: no finished CI run"
+        return work
     work = tmp_path_factory.mktemp("ci-data")
     run_snakemake(
         work, "--cores", "2", "--configfile", str(REPO / "config" / "ci.yaml"), check=True

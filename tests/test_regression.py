@@ -46,9 +46,11 @@ def test_a_departure_is_reported(summary):
 def test_tolerances_follow_the_seed_spread(summary):
     exp = regression.expected_from_summary(summary)
     for q, floor in regression.CHECKED.items():
-        se = summary[f"{q}_std"] / summary["seeds"] ** 0.5
-        want = (regression.TOL_SE * se).fillna(floor).clip(lower=floor)
-        assert (exp[f"{q}_tol"] - want).abs().max() < 1e-12
+        for graph, rows in summary.groupby("graph"):
+            pooled_sd = ((rows[f"{q}_std"] ** 2).mean()) ** 0.5
+            want = max(regression.TOL_SE * pooled_sd / rows["seeds"].iloc[0] ** 0.5, floor)
+            got = exp.loc[exp["graph"] == graph, f"{q}_tol"]
+            assert (got - want).abs().max() < 1e-9, (q, graph)
 
 
 def test_refresh_and_check_commands(ci_data, tmp_path, capsys):

@@ -84,8 +84,10 @@ def page(report, tmp_path_factory):
 
 
 def _open_category(page, category: str) -> None:
-    page.locator("nav").get_by_role("link").first.click()  # home
-    page.get_by_text(category, exact=True).click()
+    """Show the results of ``category`` in the navigation panel, from wherever it is."""
+    if not page.get_by_text(category, exact=True).first.is_visible():
+        page.get_by_text("Results", exact=True).first.click()  # the breadcrumb
+    page.get_by_text(category, exact=True).first.click()
 
 
 def _view(page, label: str) -> None:

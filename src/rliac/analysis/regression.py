@@ -4,10 +4,12 @@ control and compared with a fresh run of the same configuration.
 The expected file (``tests/regression/ci_summary.tsv`` for ``config/ci.yaml``) has one row
 per graph x strategy x motivation with, for each checked quantity ``q`` of the summary
 (:data:`CHECKED`), the expected ``q`` and its tolerance ``q_tol``. The tolerance comes from
-the run-to-run spread: ``TOL_SE`` standard errors of the mean over seeds
-(``q_std / sqrt(seeds)``), and never less than the quantity's floor in :data:`CHECKED`
-(with 2 seeds, two nearly equal runs would otherwise give a tolerance of zero). A change
-of a mean by more than that is a change of behaviour, not noise of the seeds.
+the run-to-run spread over seeds: ``TOL_SE`` standard errors of the mean, the standard
+deviation pooled over every strategy and motivation of the same graph (with 2 seeds per
+row, one row's own standard deviation is too noisy to use alone), and never less than
+the quantity's floor in :data:`CHECKED`. A change of a mean by more than that is a change
+of behaviour, not the luck of the seeds; runs are deterministic, so an unchanged program
+gives exactly the expected values.
 
 Refresh the expected values after an intended change of behaviour::
 
@@ -34,7 +36,7 @@ CHECKED: dict[str, float] = {
     "corridor_share": 0.05,
     "frames": 5.0,
 }
-TOL_SE = 3.0
+TOL_SE = 2.0
 
 DEFAULT_EXPECTED = Path("tests/regression/ci_summary.tsv")
 
@@ -44,7 +46,9 @@ def expected_from_summary(summary: pd.DataFrame) -> pd.DataFrame:
     out = summary[KEYS + ["seeds"]].copy()
     n = summary["seeds"].to_numpy(float)
     for q, floor in CHECKED.items():
-        se = summary[f"{q}_std"].to_numpy(float) / np.sqrt(n)
+        var = summary[f"{q}_std"].astype(float) ** 2
+        pooled = var.groupby(summary["graph"]).transform("mean").to_numpy(float)
+        se = np.sqrt(pooled / n)
         out[q] = summary[f"{q}_mean"]
         out[f"{q}_tol"] = np.fmax(np.nan_to_num(TOL_SE * se, nan=floor), floor)
     return out
