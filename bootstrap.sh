@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up the project's environment from environment.lock, then run something in it.
 #
-#   bash bootstrap.sh run [snakemake args...]   # the whole default reproduction
+#   bash bootstrap.sh run [snakemake args...]   # the whole default reproduction and its
+#                                               # report, results/<experiment>/report.html
 #   bash bootstrap.sh test [pytest args...]     # the test suite
 #   bash bootstrap.sh env                       # only set up .venv
 #
@@ -73,7 +74,16 @@ case "$cmd" in
   run)
     setup_env
     export PATH="$PWD/$venv/bin:$PATH"
-    exec snakemake --cores 2 "$@" ;;
+    snakemake --cores 2 "$@"
+    # then the experiment's HTML report (not after a dry run, a lint or a report of its own)
+    for a in "$@"; do
+      case "$a" in
+        -n|-np|-nq|--dry-run|--dryrun|--lint|--report|--report=*|--list*|--summary|-D) exit 0 ;;
+      esac
+    done
+    exp=$(rliac config experiment -- "$@")
+    say "building the report: results/$exp/report.html"
+    exec snakemake --report "results/$exp/report.html" "$@" ;;
   test)
     setup_env
     export PATH="$PWD/$venv/bin:$PATH"

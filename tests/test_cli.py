@@ -172,3 +172,58 @@ def test_graph_import_names_the_bad_line(tmp_path, capsys):
     assert main(["graph", "import-region-map", str(src), "--out", str(tmp_path / "x.json")]) == 2
     assert "bad.dat:5" in capsys.readouterr().err
     assert not (tmp_path / "x.json").exists()
+
+
+@pytest.mark.parametrize(
+    ("args", "name"),
+    [
+        ([], "default"),
+        (["-n", "--cores", "1", "--configfile", "config/ci.yaml"], "ci"),
+        (["--configfile", "config/ci.yaml", "--config", "experiment=mine", "seed=3"], "mine"),
+        (
+            ["results/ci/tables/claims.tsv", "--configfiles", "config/rgbd-scenes.yaml"],
+            "rgbd-scenes",
+        ),
+    ],
+)
+def test_config_experiment_follows_snakemake_merging(repo, monkeypatch, capsys, args, name):
+    monkeypatch.chdir(repo)
+    assert main(["config", "experiment", "--", *args]) == 0
+    assert capsys.readouterr().out.strip() == name
+
+
+def test_results_commands_on_a_fake_sweep(tmp_path, capsys):
+    from rliac.formats.result_tables import read_claims, read_summary
+
+    from .fake_runs import write_fake_sweep
+
+    combos = {
+        ("short", "rnd", "progress"): {"speed": 0.3},
+        ("short", "rnd_learn", "progress"): {"speed": 1.0},
+    }
+    write_fake_sweep(tmp_path, combos, seeds=3)
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(
+        yaml.safe_dump(
+            {
+                "experiment": "t",
+                "simulation": {
+                    "graphs": ["short"],
+                    "seeds": 3,
+                    "time_budget_s": 300,
+                    "strategies": ["rnd", "rnd_learn"],
+                    "motivations": ["progress"],
+                },
+            }
+        )
+    )
+    out = tmp_path / "out"
+    for what in ("summary", "claims", "fig6", "fig7"):
+        args = ["results", what, "--runs", str(tmp_path / "runs"), "--config", str(cfg)]
+        assert main([*args, "--out", str(out)]) == 0
+    assert len(read_summary(out / "summary.tsv")) == 2
+    claims = read_claims(out / "claims.tsv")
+    assert "not tested" in set(claims.verdict)  # IAC and RL-IAC are not in this sweep
+    assert (out / "fig7_error_vs_time.png").stat().st_size > 0
+    assert main(["results", "summary", "--runs", str(tmp_path / "none"), "--out", str(out)]) == 2
+    assert "no run tables" in capsys.readouterr().err

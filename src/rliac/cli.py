@@ -29,9 +29,38 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from rliac import __version__
-from rliac.errors import DataError, RliacError
+from rliac.errors import ConfigError, DataError, RliacError
 
 log = logging.getLogger("rliac.cli")
+
+
+def _cmd_config_experiment(args: argparse.Namespace) -> int:
+    """The experiment a Snakemake command line runs: config/config.yaml, then every
+    ``--configfile`` on top, then ``--config experiment=...``, as Snakemake merges them."""
+    import yaml
+
+    p = argparse.ArgumentParser(add_help=False)
+    p.add_argument("--configfile", "--configfiles", nargs="+", action="extend", default=[])
+    p.add_argument("--config", "-C", nargs="+", action="extend", default=[])
+    rest = list(args.snakemake_args)
+    if rest[:1] == ["--"]:
+        rest = rest[1:]
+    known, _ = p.parse_known_args(rest)
+    name = None
+    for path in [Path("config/config.yaml"), *map(Path, known.configfile)]:
+        try:
+            data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        except FileNotFoundError:
+            raise ConfigError(f"configuration file not found: {path}") from None
+        name = data.get("experiment", name) if isinstance(data, dict) else name
+    for item in known.config:
+        key, _, value = item.partition("=")
+        if key == "experiment":
+            name = value
+    if not name:
+        raise ConfigError("no 'experiment' key in config/config.yaml or the --configfile(s)")
+    print(name)
+    return 0
 
 
 def _cmd_config_check(args: argparse.Namespace) -> int:
@@ -500,6 +529,12 @@ def build_parser() -> argparse.ArgumentParser:
     chk.add_argument("file", type=Path)
     chk.add_argument("--show", action="store_true", help="print the config with defaults")
     chk.set_defaults(func=_cmd_config_check)
+    exp = cfg_sub.add_parser(
+        "experiment",
+        help="the experiment a Snakemake command line runs: rliac config experiment -- ARGS",
+    )
+    exp.add_argument("snakemake_args", nargs=argparse.REMAINDER)
+    exp.set_defaults(func=_cmd_config_experiment)
 
     syn = sub.add_parser(
         "synthesize", help="render the synthetic building (rule synthesize_sequence)"
