@@ -274,3 +274,65 @@ def test_rerun_one_simulation_by_its_output_path(ci_data, tmp_path):
     out = proc.stdout + proc.stderr
     assert "1 of 1 steps (100%) done" in out
     assert target.read_bytes() == before
+
+
+def test_ci_results_outputs(ci_data):
+    from rliac.config import load_config
+    from rliac.formats.result_tables import VERDICTS, read_claims, read_summary
+
+    res = ci_data / "results/ci"
+    cfg = load_config(REPO / "config" / "ci.yaml")
+    summary = read_summary(res / "tables/summary.tsv")
+    sim = cfg["simulation"]
+    assert len(summary) == len(sim["graphs"]) * 9
+    assert (summary.seeds == sim["seeds"]).all()
+    claims = read_claims(res / "tables/claims.tsv")
+    assert set(claims.verdict) <= set(VERDICTS)
+    assert "not tested" not in set(claims.verdict)  # the CI sweep has every run a claim needs
+    for name in ("claims", "summary"):
+        assert "<table>" in (res / f"tables/{name}.html").read_text()
+    for stem in ("fig6_error_per_room", "fig7_error_vs_time", "fig8_error_vs_frames"):
+        assert (res / f"figures/{stem}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert (res / f"figures/{stem}.pdf").read_bytes()[:5] == b"%PDF-"
+    assert load_config(res / "config.yaml") == cfg
+    log = (res / "logs/results/claims.log").read_text()
+    assert "read 36 run tables" in log
+
+
+def test_rerun_only_one_figure_by_its_output_path(ci_data, tmp_path):
+    work = _copy_run(ci_data, tmp_path / "w")
+    png = work / "results/ci/figures/fig9_motivations.png"
+    before = png.read_bytes()
+    png.unlink()
+    proc = run_snakemake(
+        work,
+        "results/ci/figures/fig9_motivations.png",
+        "--cores",
+        "1",
+        "--configfile",
+        str(REPO / "config" / "ci.yaml"),
+        check=True,
+    )
+    out = proc.stdout + proc.stderr
+    assert "1 of 1 steps (100%) done" in out and "results_figure" in out
+    assert png.read_bytes() == before
+
+
+def test_a_corrupt_run_table_stops_the_results_with_its_name(ci_data, tmp_path):
+    work = _copy_run(ci_data, tmp_path / "w")
+    bad = work / "results/ci/runs/short/iac/progress/seed0.tsv"
+    bad.write_text("step\ttime_s\n0\tnot-a-number\n")
+    claims = work / "results/ci/tables/claims.tsv"
+    proc = run_snakemake(
+        work,
+        "results/ci/tables/claims.tsv",
+        "--cores",
+        "1",
+        "--configfile",
+        str(REPO / "config" / "ci.yaml"),
+    )
+    assert proc.returncode != 0
+    out = proc.stdout + proc.stderr
+    assert "runs/short/iac/progress/seed0.tsv" in out
+    assert not claims.exists()  # no half-written or stale table is left
+    assert not list(claims.parent.glob(".*claims*"))
