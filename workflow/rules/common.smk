@@ -122,3 +122,42 @@ def run_targets():
         for s, m in RUN_COMBOS
         for k in range(SIM["seeds"])
     ]
+
+
+def runs_of(strategies=None, motivations=None):
+    """Run tables of the sweep, optionally only some strategies / motivations."""
+    return [
+        f"{RUNS}/{g}/{s}/{m}/seed{k}.tsv"
+        for g in SIM["graphs"]
+        for s, m in RUN_COMBOS
+        if (strategies is None or s in strategies)
+        and (motivations is None or m in motivations)
+        for k in range(SIM["seeds"])
+    ]
+
+
+FIG6 = config["results"]["fig6"]
+FIGURE_RUNS = {
+    "fig6": [
+        f"{RUNS}/{FIG6['graph']}/{FIG6['strategy']}/{FIG6['motivation']}/seed{k}.tsv"
+        for k in range(SIM["seeds"])
+    ],
+    "fig7": runs_of(motivations=["progress"]),
+    "fig8": runs_of(motivations=["progress"]),
+    "fig9": runs_of(strategies=[SIM["motivation_strategy"]]),
+}
+FIGURE_NAMES = {
+    "fig6": "fig6_error_per_room",
+    "fig7": "fig7_error_vs_time",
+    "fig8": "fig8_error_vs_frames",
+    "fig9": "fig9_motivations",
+}
+TABLES = f"{RESULTS}/tables"
+
+
+def results_targets():
+    """Every figure and table of the results stage."""
+    out = [f"{TABLES}/claims.tsv", f"{TABLES}/summary.tsv", f"{RESULTS}/config.yaml"]
+    for name in FIGURE_NAMES.values():
+        out += [f"{FIGURES}/{name}.png", f"{FIGURES}/{name}.pdf"]
+    return out
