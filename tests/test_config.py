@@ -151,3 +151,43 @@ def test_every_schema_key_is_documented():
 
     missing = [k for k in keys(schema["properties"]) if f"`{k}`" not in doc]
     assert not missing, f"keys missing from config/README.md: {missing}"
+
+
+def test_schema_defaults_equal_the_parameter_classes_defaults():
+    """The schema (what the workflow uses) and each stage's parameter class (what the
+    library and the `rliac` command use alone) give every key the same default."""
+    import dataclasses
+    import math
+
+    from rliac.data.synthetic import SyntheticSpec
+    from rliac.explore.planner import PlannerParams
+    from rliac.explore.simulate import SimulationParams
+    from rliac.perception.features import FeatureParams
+    from rliac.perception.odometry import OdometryParams
+    from rliac.perception.regions import RegionParams
+    from rliac.perception.segmentation import SegmentationParams
+
+    cfg = rc.validate_config({"experiment": "x"})
+    classes = {
+        "synthetic": SyntheticSpec,
+        "regions": RegionParams,
+        "odometry": OdometryParams,
+        "features": FeatureParams,
+        "segmentation": SegmentationParams,
+        "simulation": SimulationParams,
+        "planner": PlannerParams,
+    }
+    differ = []
+    for section, cls in classes.items():
+        obj = cls()
+        shared = [f.name for f in dataclasses.fields(cls) if f.name in cfg[section]]
+        assert shared, section
+        for name in shared:
+            a, b = cfg[section][name], getattr(obj, name)
+            b = list(b) if isinstance(b, tuple) else b
+            same = a == b or (
+                isinstance(a, int | float) and isinstance(b, int | float) and math.isclose(a, b)
+            )
+            if not same:
+                differ.append(f"{section}.{name}: schema {a!r}, {cls.__name__} {b!r}")
+    assert differ == []
