@@ -49,6 +49,12 @@ use rule synthesize_sequence as synthesize_corridor_sequence with:
         scene="background",
 
 
+# On a cluster, the download runs where Snakemake was started (compute nodes often have
+# no network).
+localrules:
+    download_rgbd_scenes,
+
+
 rule download_rgbd_scenes:
     """Download UW RGB-D Scenes v1, verify its checksums and extract it safely."""
     output:
