@@ -48,9 +48,15 @@ from rliac.perception.segmentation import (  # noqa: E402
 )
 
 
-def open3d_segment(depth_mm: np.ndarray, intrinsics: Intrinsics, *, seed: int = 0,
-                   width: int = 160, out_width: int = 320, max_depth_m: float = 3.5
-                   ) -> np.ndarray:
+def open3d_segment(
+    depth_mm: np.ndarray,
+    intrinsics: Intrinsics,
+    *,
+    seed: int = 0,
+    width: int = 160,
+    out_width: int = 320,
+    max_depth_m: float = 3.5,
+) -> np.ndarray:
     """Plane removal + DBSCAN with Open3D on a ``width``-wide point grid; (h, w) uint8 mask."""
     o3d = import_open3d()
     o3d.utility.random.seed(seed)
@@ -116,15 +122,19 @@ def _run(name, fn, frames, repeat: int):
         t0 = time.perf_counter()
         preds = [fn(depth) for _, depth, _ in frames]
         best = min(best, (time.perf_counter() - t0) / len(frames))
-    stats = [precision_recall(p, groundtruth_from_instance_mask(m, p.shape))
-             for p, (_, _, m) in zip(preds, frames, strict=True)]
+    stats = [
+        precision_recall(p, groundtruth_from_instance_mask(m, p.shape))
+        for p, (_, _, m) in zip(preds, frames, strict=True)
+    ]
     return best, stats
 
 
 def _fmt(a) -> str:
-    return (f"salient P={a['salient_precision']:.3f} R={a['salient_recall']:.3f}  "
-            f"not-salient P={a['not_salient_precision']:.3f} R={a['not_salient_recall']:.3f}  "
-            f"unknown={a['unknown_fraction']:.2f}")
+    return (
+        f"salient P={a['salient_precision']:.3f} R={a['salient_recall']:.3f}  "
+        f"not-salient P={a['not_salient_precision']:.3f} R={a['not_salient_recall']:.3f}  "
+        f"unknown={a['unknown_fraction']:.2f}"
+    )
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -65,15 +65,18 @@ def main(argv: list[str] | None = None) -> None:
             write_depth(out / f"f_{i}_depth.png", fr.depth_mm)
             write_mask(out / f"f_{i}_mask.png", fr.mask)
 
-        times = {"raycast": _time(raycast, n), "render": _time(render, n),
-                 "write": _time(write, n)}
+        times = {"raycast": _time(raycast, n), "render": _time(render, n), "write": _time(write, n)}
 
-    print(f"synthetic renderer, {args.sequence}, {args.width}x{args.height}, {n} frames, "
-          f"{len(seq.model.parts)} parts; scene built in {build_s:.2f} s")
+    print(
+        f"synthetic renderer, {args.sequence}, {args.width}x{args.height}, {n} frames, "
+        f"{len(seq.model.parts)} parts; scene built in {build_s:.2f} s"
+    )
     base = times["raycast"]
     for name, s in times.items():
-        print(f"  {name:8s} {1.0 / s:7.1f} frames/s  {1000 * s:8.1f} ms/frame  "
-              f"{s / base:5.2f} x raycast")
+        print(
+            f"  {name:8s} {1.0 / s:7.1f} frames/s  {1000 * s:8.1f} ms/frame  "
+            f"{s / base:5.2f} x raycast"
+        )
 
 
 if __name__ == "__main__":

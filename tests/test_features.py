@@ -89,9 +89,15 @@ def test_feature_names():
     assert len(names) == 39 == len(set(names))
     assert names[:6] == ["L", "a", "b", "L_left_25", "a_left_25", "b_left_25"]
     assert names[6:15] == [
-        "L_right_25", "a_right_25", "b_right_25",
-        "L_up_25", "a_up_25", "b_up_25",
-        "L_down_25", "a_down_25", "b_down_25",
+        "L_right_25",
+        "a_right_25",
+        "b_right_25",
+        "L_up_25",
+        "a_up_25",
+        "b_up_25",
+        "L_down_25",
+        "a_down_25",
+        "b_down_25",
     ]
     assert names[15] == "L_left_50" and names[27] == "L_left_100" and names[-1] == "b_down_100"
     assert feature_names(FeatureParams(colour_space="rgb"))[:4] == ["R", "G", "B", "R_left_25"]

@@ -25,8 +25,9 @@ from rliac.perception.odometry import (
     run_odometry,
 )
 
-SPEC = SyntheticSpec(rooms=1, frames_per_room=20, corridor_sequences=1, frames_per_corridor=10,
-                     width=320, height=240)
+SPEC = SyntheticSpec(
+    rooms=1, frames_per_room=20, corridor_sequences=1, frames_per_corridor=10, width=320, height=240
+)
 
 # The test frames are 320x240, the size at which 640x480 frames are processed by
 # default; PARAMS processes them at that size.  Measured on SPEC (room1_1 /
@@ -70,8 +71,9 @@ def data(tmp_path_factory):
 @pytest.fixture(scope="module")
 def results(data):
     _, seqs = data
-    return {name: estimate_trajectory(s.frames, SPEC.intrinsics, PARAMS)
-            for name, s in seqs.items()}
+    return {
+        name: estimate_trajectory(s.frames, SPEC.intrinsics, PARAMS) for name, s in seqs.items()
+    }
 
 
 def _ate(poses, truth):
@@ -162,8 +164,9 @@ def test_consecutive_failures_switch_reference(data):
     frames = list(seq.frames)
     for i in (8, 9, 10, 11):
         frames = _with_depth(frames, i, np.zeros_like(frames[i][1]))
-    res = estimate_trajectory(frames, SPEC.intrinsics,
-                              dataclasses.replace(PARAMS, max_skipped_frames=1))
+    res = estimate_trajectory(
+        frames, SPEC.intrinsics, dataclasses.replace(PARAMS, max_skipped_frames=1)
+    )
     assert res.status[7:11] == ("failed",) * 4
     # Frames without depth never become references, so frame 13 goes back to frame 8.
     assert res.reference[11] == 7 and res.status[11] in ("ok", "recovered")
@@ -184,8 +187,15 @@ def test_run_odometry_writes_tum(data, results, tmp_path, caplog):
     ds, seqs = data
     out = tmp_path / "traj" / "room1_1.txt"
     with caplog.at_level(logging.INFO):
-        res = run_odometry(ds, "room1_1", out, SPEC.intrinsics, PARAMS, fps=SPEC.fps,
-                           logger=logging.getLogger("rliac.test"))
+        res = run_odometry(
+            ds,
+            "room1_1",
+            out,
+            SPEC.intrinsics,
+            PARAMS,
+            fps=SPEC.fps,
+            logger=logging.getLogger("rliac.test"),
+        )
     assert "odometry room1_1: 20/20 frames" in caplog.text
     assert np.array_equal(res.poses, results["room1_1"].poses)
     ts, poses = read_tum(out)
@@ -258,8 +268,11 @@ def _yawed(x_fwd, y_left, yaw, height=1.0, pitch_deg=15.0):
     poses = []
     for x, y, a in zip(x_fwd, y_left, yaw, strict=True):
         T = np.eye(4)
-        T[:3, :3] = (Rotation.from_euler("z", a).as_matrix() @ base
-                     @ Rotation.from_euler("x", -pitch_deg, degrees=True).as_matrix())
+        T[:3, :3] = (
+            Rotation.from_euler("z", a).as_matrix()
+            @ base
+            @ Rotation.from_euler("x", -pitch_deg, degrees=True).as_matrix()
+        )
         T[:3, 3] = [x, y, height]
         poses.append(T)
     return np.array(poses)
@@ -280,8 +293,9 @@ def test_ground_plane_convention():
     np.testing.assert_allclose(up, up_first, atol=1e-9)
     np.testing.assert_allclose(ground_plane_poses(poses), xyt, atol=1e-9)
     # Headings wrap to [-pi, pi).
-    wrapped = ground_plane_poses(np.linalg.inv(world[0]) @ _yawed([0, 0], [0, 0], [0, 4.0]),
-                                 up=up_first)
+    wrapped = ground_plane_poses(
+        np.linalg.inv(world[0]) @ _yawed([0, 0], [0, 0], [0, 4.0]), up=up_first
+    )
     assert wrapped[1, 2] == pytest.approx(4.0 - 2 * math.pi)
 
 

@@ -23,8 +23,13 @@ from rliac.perception.regions import RegionParams
 from rliac.perception.segmentation import SegmentationParams
 
 SPEC = SyntheticSpec(
-    seed=1, rooms=1, frames_per_room=12, corridor_sequences=1, frames_per_corridor=6,
-    width=160, height=120,
+    seed=1,
+    rooms=1,
+    frames_per_room=12,
+    corridor_sequences=1,
+    frames_per_corridor=6,
+    width=160,
+    height=120,
 )
 FEAT = FeatureParams(width=160, superpixels=150)
 
@@ -50,12 +55,23 @@ def outputs(building):
     jobs.groundtruth_job(ds, gt, "room1_1", k, SegmentationParams(), FEAT, out / "gt.npz")
     poses = read_ground_poses(out / "r_ground.tsv")
     jobs.regions_job(
-        "room1_1", "room", (poses.frame, poses.xy_theta),
-        RegionParams(per_room=2, eval_frames=2), out / "reg.tsv", out / "cen.tsv",
+        "room1_1",
+        "room",
+        (poses.frame, poses.xy_theta),
+        RegionParams(per_room=2, eval_frames=2),
+        out / "reg.tsv",
+        out / "cen.tsv",
     )
     jobs.cache_job(
-        ds, "room1_1", "room", k, out / "r.tum", out / "seg.npz", out / "gt.npz",
-        out / "feat.npz", out / "room1_1.mcap",
+        ds,
+        "room1_1",
+        "room",
+        k,
+        out / "r.tum",
+        out / "seg.npz",
+        out / "gt.npz",
+        out / "feat.npz",
+        out / "room1_1.mcap",
     )
     return out
 
@@ -141,14 +157,23 @@ def test_a_corrupt_frame_is_named(building, tmp_path, stage):
 def test_cache_refuses_inputs_of_another_length(outputs, building, tmp_path):
     seg = read_frame_arrays(outputs / "seg.npz")
     write_frame_arrays(
-        tmp_path / "short.npz", seg.frames[:5], {"segmentation": seg.arrays["segmentation"][:5]},
+        tmp_path / "short.npz",
+        seg.frames[:5],
+        {"segmentation": seg.arrays["segmentation"][:5]},
         seg.meta,
     )
     k = Intrinsics.rgbd_scenes().scaled(160, 120)
     with pytest.raises(DataError, match="short.npz"):
         jobs.cache_job(
-            building / "ds", "room1_1", "room", k, outputs / "r.tum", tmp_path / "short.npz",
-            outputs / "gt.npz", outputs / "feat.npz", tmp_path / "c.mcap",
+            building / "ds",
+            "room1_1",
+            "room",
+            k,
+            outputs / "r.tum",
+            tmp_path / "short.npz",
+            outputs / "gt.npz",
+            outputs / "feat.npz",
+            tmp_path / "c.mcap",
         )
     assert not (tmp_path / "c.mcap").exists()
 

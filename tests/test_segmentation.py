@@ -35,8 +35,9 @@ from rliac.perception.segmentation import (
     segment_with_planes,
 )
 
-SPEC = SyntheticSpec(rooms=3, frames_per_room=6, corridor_sequences=1, frames_per_corridor=4,
-                     width=320, height=240)
+SPEC = SyntheticSpec(
+    rooms=3, frames_per_room=6, corridor_sequences=1, frames_per_corridor=4, width=320, height=240
+)
 
 
 @pytest.fixture(scope="module")
@@ -112,8 +113,10 @@ def test_pixels_without_depth_are_unknown(building, results):
     for name, frames in building.items():
         for (depth, _, _), (pred, _) in zip(frames, results[name], strict=True):
             h, w = pred.shape
-            d = depth[nearest_indices(depth.shape[0], h)[:, None],
-                      nearest_indices(depth.shape[1], w)[None, :]]
+            d = depth[
+                nearest_indices(depth.shape[0], h)[:, None],
+                nearest_indices(depth.shape[1], w)[None, :],
+            ]
             assert (pred[d == 0] == UNKNOWN).all()
             assert (pred[d > 3500] == UNKNOWN).all()  # beyond max_depth_m
 
@@ -168,8 +171,13 @@ def _table_with_box(width=320, height=240, box=True):
     ray_c = np.stack([(u - k.cx) / k.fx, (v - k.cy) / k.fy, np.ones_like(u, float)], -1)
     pitch = math.radians(30)
     # world: x right, y up, z forward (horizontal); camera y down, z forward, pitched down
-    rot = np.array([[1.0, 0, 0], [0, -math.cos(pitch), -math.sin(pitch)],
-                    [0, -math.sin(pitch), math.cos(pitch)]])  # world_from_camera
+    rot = np.array(
+        [
+            [1.0, 0, 0],
+            [0, -math.cos(pitch), -math.sin(pitch)],
+            [0, -math.sin(pitch), math.cos(pitch)],
+        ]
+    )  # world_from_camera
     ray_w = ray_c @ rot.T
     t_plane = np.where(ray_w[..., 1] < -1e-9, -0.5 / np.minimum(ray_w[..., 1], -1e-9), np.inf)
     t = t_plane.copy()
@@ -339,26 +347,30 @@ def test_groundtruth_from_boxes_matches_exact_masks(building):
 def test_groundtruth_from_boxes_hand_made():
     depth, on_box, k = _table_with_box()
     rows, cols = np.nonzero(on_box)
-    box = Box("cereal_box", 1, int(rows.min()) + 1, int(rows.max()) + 1, int(cols.min()) + 1,
-              int(cols.max()) + 1)
+    box = Box(
+        "cereal_box",
+        1,
+        int(rows.min()) + 1,
+        int(rows.max()) + 1,
+        int(cols.min()) + 1,
+        int(cols.max()) + 1,
+    )
     gt = groundtruth_from_boxes(depth, [box], k, SegmentationParams(), (240, 320))
     assert (gt[on_box] == SALIENT).mean() > 0.8
     outside = np.ones_like(on_box)
-    outside[box.top - 1:box.bottom, box.left - 1:box.right] = False
+    outside[box.top - 1 : box.bottom, box.left - 1 : box.right] = False
     assert (gt[outside] == NOT_SALIENT).all()
     assert not (gt[~on_box] == SALIENT).any()
     # no box: everything is not salient; a box without depth is unknown
     assert (groundtruth_from_boxes(depth, [], k, None, (240, 320)) == NOT_SALIENT).all()
     blank = np.zeros_like(depth)
     gt = groundtruth_from_boxes(blank, [box], k, None, (240, 320))
-    assert (gt[box.top - 1:box.bottom, box.left - 1:box.right] == UNKNOWN).all()
+    assert (gt[box.top - 1 : box.bottom, box.left - 1 : box.right] == UNKNOWN).all()
 
 
 def test_precision_recall_hand_made():
-    pred = np.array([[255, 255, 128, 0],
-                     [0, 0, 128, 255]], np.uint8)
-    truth = np.array([[255, 0, 255, 0],
-                      [0, 255, 0, 128]], np.uint8)
+    pred = np.array([[255, 255, 128, 0], [0, 0, 128, 255]], np.uint8)
+    truth = np.array([[255, 0, 255, 0], [0, 255, 0, 128]], np.uint8)
     s = precision_recall(pred, truth)
     # evaluated: 7 pixels; salient truth at (0,0), (0,2), (1,1); predicted salient (0,0), (0,1)
     assert s["evaluated"] == 7
@@ -380,14 +392,26 @@ def test_precision_recall_hand_made():
 
 
 def test_write_qc_table(tmp_path):
-    rows = [{"sequence": "room1_1", "frames": 6, "salient_precision": 0.98765,
-             "salient_recall": math.nan, "extra": "x"},
-            {"sequence": "background_1", "frames": 4, "salient_precision": math.nan}]
+    rows = [
+        {
+            "sequence": "room1_1",
+            "frames": 6,
+            "salient_precision": 0.98765,
+            "salient_recall": math.nan,
+            "extra": "x",
+        },
+        {"sequence": "background_1", "frames": 4, "salient_precision": math.nan},
+    ]
     path = tmp_path / "qc" / "segmentation.tsv"
     write_qc_table(rows, path)
     lines = path.read_text().splitlines()
-    assert lines[0].split("\t") == ["sequence", "frames", "salient_precision",
-                                    "salient_recall", "extra"]
+    assert lines[0].split("\t") == [
+        "sequence",
+        "frames",
+        "salient_precision",
+        "salient_recall",
+        "extra",
+    ]
     assert lines[1].split("\t") == ["room1_1", "6", "0.9877", "nan", "x"]
     assert lines[2].split("\t") == ["background_1", "4", "nan", "", ""]
     assert set(QC_COLUMNS) >= {"sequence", "salient_precision", "not_salient_recall"}

@@ -16,8 +16,15 @@ from rliac.formats.frames import index_dataset, read_frame
 from rliac.formats.groundtruth import info_path, mask_path, poses_path, read_info, read_mask
 from rliac.formats.trajectory import read_tum
 
-TINY = SyntheticSpec(seed=0, rooms=2, frames_per_room=8, corridor_sequences=1,
-                     frames_per_corridor=6, width=160, height=120)
+TINY = SyntheticSpec(
+    seed=0,
+    rooms=2,
+    frames_per_room=8,
+    corridor_sequences=1,
+    frames_per_corridor=6,
+    width=160,
+    height=120,
+)
 
 
 @pytest.fixture(scope="module")
@@ -34,8 +41,11 @@ def _bbox(mask: np.ndarray, k: int) -> tuple[int, int, int, int]:
 
 
 def test_sequence_names():
-    assert syn.sequence_names(TINY) == [("room1", "room1_1"), ("room2", "room2_1"),
-                                        ("background", "background_1")]
+    assert syn.sequence_names(TINY) == [
+        ("room1", "room1_1"),
+        ("room2", "room2_1"),
+        ("background", "background_1"),
+    ]
     spec = dataclasses.replace(TINY, rooms=3, corridor_sequences=0)
     assert [q for _, q in syn.sequence_names(spec)] == ["room1_1", "room2_1", "room3_1"]
 
@@ -101,8 +111,9 @@ def test_poses_are_smooth_and_gravity_aligned(building):
         np.testing.assert_allclose(poses[0], np.eye(4), atol=1e-12)
         rel = np.einsum("nji,njk->nik", poses[:-1], poses[1:])  # R_i^T R_{i+1}
         step_m = np.linalg.norm(np.diff(poses[:, :3, 3], axis=0), axis=1)
-        angle_deg = np.degrees(np.arccos(np.clip((np.trace(rel[:, :3, :3], axis1=1, axis2=2)
-                                                  - 1) / 2, -1, 1)))
+        angle_deg = np.degrees(
+            np.arccos(np.clip((np.trace(rel[:, :3, :3], axis1=1, axis2=2) - 1) / 2, -1, 1))
+        )
         assert step_m.max() < 0.1 and step_m.min() > 0.005
         assert angle_deg.max() < 4.0
         info = read_info(info_path(gt, scene, seq))
@@ -126,8 +137,9 @@ def test_info_difficulty_and_intrinsics(building):
 
 def test_depth_agrees_with_geometry_and_screen_has_none():
     # the whole arc (the monitor faces the camera on part of it)
-    seq = syn.build_sequence_scene(dataclasses.replace(TINY, frames_per_room=180), "room1",
-                                   "room1_1")
+    seq = syn.build_sequence_scene(
+        dataclasses.replace(TINY, frames_per_room=180), "room1", "room1_1"
+    )
     errors, screen_px = [], 0
     for i in range(0, 180, 12):
         fr = seq.render(i)
@@ -146,8 +158,9 @@ def test_depth_agrees_with_geometry_and_screen_has_none():
 
 
 def test_depth_noise_grows_with_distance():
-    seq = syn.build_sequence_scene(dataclasses.replace(TINY, frames_per_room=20), "room2",
-                                   "room2_1")
+    seq = syn.build_sequence_scene(
+        dataclasses.replace(TINY, frames_per_room=20), "room2", "room2_1"
+    )
     near, far = [], []
     for i in range(0, 20, 2):
         fr = seq.render(i)
@@ -262,7 +275,12 @@ def test_same_files_in_another_process(tmp_path):
         "rgb, depth, mask = render_frame(spec, 'room2', 'room2_1', 5)\n"
         "print(hashlib.sha256(rgb.tobytes() + depth.tobytes() + mask.tobytes()).hexdigest())\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True, env={"PYTHONHASHSEED": "123", "PATH": ""}).stdout.strip()
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={"PYTHONHASHSEED": "123", "PATH": ""},
+    ).stdout.strip()
     rgb, depth, mask = syn.render_frame(TINY, "room2", "room2_1", 5)
     assert out == hashlib.sha256(rgb.tobytes() + depth.tobytes() + mask.tobytes()).hexdigest()

@@ -26,6 +26,26 @@ def test_lint_is_clean(tmp_path):
 
 
 @pytest.mark.parametrize(
+    "cmd",
+    [
+        ["ruff", "check", "src", "tests", "workflow/scripts", "benchmarks"],
+        ["ruff", "format", "--check", "src", "tests", "workflow/scripts", "benchmarks"],
+        ["snakefmt", "--check", "Snakefile", "workflow"],
+    ],
+    ids=["ruff-check", "ruff-format", "snakefmt"],
+)
+def test_code_style_is_clean(cmd):
+    import subprocess
+    import sys
+
+    exe = Path(sys.executable).parent / cmd[0]
+    if not exe.exists():
+        pytest.skip(f"{cmd[0]} is not installed in this environment")
+    proc = subprocess.run([str(exe), *cmd[1:]], cwd=REPO, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+
+
+@pytest.mark.parametrize(
     ("name", "jobs"),
     [
         (

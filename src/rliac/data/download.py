@@ -224,7 +224,9 @@ def _stream(
         length = _content_length(response)
         log.info(
             "downloading %s (%s) to %s",
-            url, _fmt_size(length) if length is not None else "size unknown", out_path.parent,
+            url,
+            _fmt_size(length) if length is not None else "size unknown",
+            out_path.parent,
         )
         progress = (
             Progress(
@@ -256,8 +258,7 @@ def _stream(
                         progress.update(step)
             if length is not None and size != length:
                 raise _TransferError(
-                    f"Could not download {url}: the transfer ended after {size} of "
-                    f"{length} bytes."
+                    f"Could not download {url}: the transfer ended after {size} of {length} bytes."
                 )
             if progress is not None and progress.done < progress.total:
                 progress.update(progress.total - progress.done)
@@ -274,7 +275,9 @@ def _download(
             log.warning(
                 "using %s as it is: no sha256 is configured for %s, so it is not verified. "
                 "Its sha256 is %s; put it in the configuration to verify it.",
-                dest, url, actual,
+                dest,
+                url,
+                actual,
             )
             return dest
         if actual == expected:
@@ -282,7 +285,9 @@ def _download(
             return dest
         log.warning(
             "%s exists but its sha256 is %s, not the expected %s; downloading it again",
-            dest, actual, expected,
+            dest,
+            actual,
+            expected,
         )
     with atomic_path(dest) as tmp:
         actual, size = _stream(url, tmp, dest.name, timeout_s, log)
@@ -296,7 +301,9 @@ def _download(
         log.warning(
             "downloaded %s to %s without verification: no sha256 is configured for it. "
             "Its sha256 is %s; put it in the configuration to verify later downloads.",
-            url, dest, actual,
+            url,
+            dest,
+            actual,
         )
     else:
         log.info("downloaded %s (%s, sha256 verified)", dest, _fmt_size(size))
@@ -425,8 +432,7 @@ def _extract_tar(archive: Path, target: Path, log: logging.Logger) -> None:
                 if not detail.startswith(repr(name)):
                     detail = f"{name!r}: {detail}"
                 raise DownloadError(
-                    f"Refusing to extract {archive}: unsafe member {detail}. "
-                    "Nothing was extracted."
+                    f"Refusing to extract {archive}: unsafe member {detail}. Nothing was extracted."
                 ) from exc
             except (tarfile.TarError, EOFError, OSError, zlib.error, lzma.LZMAError) as exc:
                 raise _corrupt(archive, exc) from exc
@@ -531,9 +537,7 @@ def _extract_into(archive: Path, target: Path, log: logging.Logger) -> None:
         _extract_tar(archive, target, log)
 
 
-def safe_extract(
-    archive: Path, dest_dir: Path, *, logger: logging.Logger | None = None
-) -> Path:
+def safe_extract(archive: Path, dest_dir: Path, *, logger: logging.Logger | None = None) -> Path:
     """Extract ``archive`` (tar with any compression, or zip) to ``dest_dir``; return it.
 
     The content is extracted into a temporary folder next to ``dest_dir`` and renamed

@@ -137,8 +137,15 @@ class SyntheticSpec:
     fps: float = 5.0
 
     def __post_init__(self) -> None:
-        ints = {"seed": 0, "rooms": 1, "frames_per_room": 1, "corridor_sequences": 0,
-                "frames_per_corridor": 1, "width": 32, "height": 24}
+        ints = {
+            "seed": 0,
+            "rooms": 1,
+            "frames_per_room": 1,
+            "corridor_sequences": 0,
+            "frames_per_corridor": 1,
+            "width": 32,
+            "height": 24,
+        }
         for key, minimum in ints.items():
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, int | np.integer):
@@ -153,7 +160,8 @@ class SyntheticSpec:
                 raise ConfigError(f"synthetic.{key}: must be finite, got {value!r}")
         if self.max_depth_m <= MIN_DEPTH_M:
             raise ConfigError(
-                f"synthetic.max_depth_m: must be > {MIN_DEPTH_M}, got {self.max_depth_m}")
+                f"synthetic.max_depth_m: must be > {MIN_DEPTH_M}, got {self.max_depth_m}"
+            )
         if self.fps <= 0:
             raise ConfigError(f"synthetic.fps: must be > 0, got {self.fps}")
 
@@ -173,8 +181,10 @@ class SyntheticSpec:
         known = {f.name for f in fields(cls)}
         unknown = sorted(str(k) for k in d if k not in known)
         if unknown:
-            raise ConfigError(f"synthetic: unknown key(s) {', '.join(unknown)} "
-                              f"(known: {', '.join(sorted(known))})")
+            raise ConfigError(
+                f"synthetic: unknown key(s) {', '.join(unknown)} "
+                f"(known: {', '.join(sorted(known))})"
+            )
         return cls(**dict(d))
 
     @property
@@ -186,8 +196,9 @@ class SyntheticSpec:
 def sequence_names(spec: SyntheticSpec) -> list[tuple[str, str]]:
     """``[(scene, sequence)]`` of the building: rooms in order, then the corridor."""
     rooms = [(f"{ROOM_SCENE}{r}", f"{ROOM_SCENE}{r}_1") for r in range(1, spec.rooms + 1)]
-    corridor = [(CORRIDOR_SCENE, f"{CORRIDOR_SCENE}_{k}")
-                for k in range(1, spec.corridor_sequences + 1)]
+    corridor = [
+        (CORRIDOR_SCENE, f"{CORRIDOR_SCENE}_{k}") for k in range(1, spec.corridor_sequences + 1)
+    ]
     return rooms + corridor
 
 
@@ -207,8 +218,9 @@ def _sequence_seed(spec: SyntheticSpec, sequence: str) -> list[int]:
 
 
 def _rng(spec: SyntheticSpec, sequence: str, *key: int) -> np.random.Generator:
-    return np.random.default_rng(np.random.SeedSequence(_sequence_seed(spec, sequence),
-                                                        spawn_key=key))
+    return np.random.default_rng(
+        np.random.SeedSequence(_sequence_seed(spec, sequence), spawn_key=key)
+    )
 
 
 def _parse(spec: SyntheticSpec, scene: str, sequence: str) -> tuple[str, int]:
@@ -217,9 +229,11 @@ def _parse(spec: SyntheticSpec, scene: str, sequence: str) -> tuple[str, int]:
         if (s, q) == (scene, sequence):
             if s == CORRIDOR_SCENE:
                 return "corridor", int(q.rsplit("_", 1)[1])
-            return "room", int(s[len(ROOM_SCENE):])
-    raise ValueError(f"({scene!r}, {sequence!r}) is not a sequence of this building "
-                     f"({', '.join(q for _, q in sequence_names(spec))})")
+            return "room", int(s[len(ROOM_SCENE) :])
+    raise ValueError(
+        f"({scene!r}, {sequence!r}) is not a sequence of this building "
+        f"({', '.join(q for _, q in sequence_names(spec))})"
+    )
 
 
 @dataclass
@@ -259,12 +273,18 @@ class SequenceScene:
     def render(self, i: int) -> RenderedFrame:
         """Render frame ``i`` (0-based) with its own noise generator."""
         rng = _rng(self.spec, self.sequence, 1, int(i))
-        return self.model.render(self.world_from_camera[i], self.intrinsics, rng,
-                                 float(self.exposure[i]), self.spec.max_depth_m)
+        return self.model.render(
+            self.world_from_camera[i],
+            self.intrinsics,
+            rng,
+            float(self.exposure[i]),
+            self.spec.max_depth_m,
+        )
 
 
-def build_sequence_scene(spec: SyntheticSpec, scene: str, sequence: str,
-                         intrinsics: Intrinsics | None = None) -> SequenceScene:
+def build_sequence_scene(
+    spec: SyntheticSpec, scene: str, sequence: str, intrinsics: Intrinsics | None = None
+) -> SequenceScene:
     """Build the scene and the camera path of one sequence of the building."""
     kind, index = _parse(spec, scene, sequence)
     intrinsics = intrinsics or spec.intrinsics
@@ -282,9 +302,14 @@ def build_sequence_scene(spec: SyntheticSpec, scene: str, sequence: str,
     return SequenceScene(spec, scene, sequence, kind, index, model, poses, exposure, intrinsics)
 
 
-def render_frame(spec: SyntheticSpec, scene: str, sequence: str, index: int, *,
-                 intrinsics: Intrinsics | None = None) -> tuple[np.ndarray, np.ndarray,
-                                                                 np.ndarray]:
+def render_frame(
+    spec: SyntheticSpec,
+    scene: str,
+    sequence: str,
+    index: int,
+    *,
+    intrinsics: Intrinsics | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Render frame ``index`` (1-based, as in the file names) of one sequence.
 
     Builds the sequence's scene each call (use :func:`build_sequence_scene` and
@@ -331,8 +356,9 @@ def boxes_from_mask(mask: np.ndarray, objects: list[dict], min_pixels: int) -> l
         if counts[k] < min_pixels or k > len(slices) or slices[k - 1] is None:
             continue
         rows, cols = slices[k - 1]
-        out.append(Box(str(obj["category"]), k, rows.start + 1, rows.stop, cols.start + 1,
-                       cols.stop))
+        out.append(
+            Box(str(obj["category"]), k, rows.start + 1, rows.stop, cols.start + 1, cols.stop)
+        )
     return out
 
 
@@ -375,11 +401,15 @@ def _info(seq: SequenceScene) -> dict[str, Any]:
             "grazing_cos": GRAZING_COS,
             "screen_depth": "none (0)",
         },
-        "path": ({"kind": "arc around the table",
-                  "arc_sweep_deg": math.degrees(meta["arc_sweep"]),
-                  "max_arc_step_deg": MAX_ARC_STEP_DEG}
-                 if seq.kind == "room" else
-                 {"kind": "along the corridor (+x)", "step_m": CORRIDOR_STEP_M}),
+        "path": (
+            {
+                "kind": "arc around the table",
+                "arc_sweep_deg": math.degrees(meta["arc_sweep"]),
+                "max_arc_step_deg": MAX_ARC_STEP_DEG,
+            }
+            if seq.kind == "room"
+            else {"kind": "along the corridor (+x)", "step_m": CORRIDOR_STEP_M}
+        ),
     }
     if seq.kind == "room":
         info["table"] = meta["table"]
@@ -387,9 +417,16 @@ def _info(seq: SequenceScene) -> dict[str, Any]:
     return info
 
 
-def render_sequence(spec: SyntheticSpec, scene: str, sequence: str, dataset_root,
-                    gt_root, *, intrinsics: Intrinsics | None = None,
-                    logger: logging.Logger | None = None) -> None:
+def render_sequence(
+    spec: SyntheticSpec,
+    scene: str,
+    sequence: str,
+    dataset_root,
+    gt_root,
+    *,
+    intrinsics: Intrinsics | None = None,
+    logger: logging.Logger | None = None,
+) -> None:
     """Render every frame of one sequence and write its dataset and ground-truth files.
 
     The frame folder and the mask folder are written through :func:`rliac.atomic.atomic_dir`
@@ -413,9 +450,17 @@ def render_sequence(spec: SyntheticSpec, scene: str, sequence: str, dataset_root
     rgb0, depth0 = frame_paths(dataset_root, scene, sequence, 1)
     mask0 = mask_path(gt_root, scene, sequence, 1)
     min_px = min_box_pixels(seq.intrinsics.width, seq.intrinsics.height)
-    logger.info("rendering %s/%s: %d frames at %dx%d (%s, %d parts, %d objects)", scene,
-                sequence, seq.n_frames, seq.intrinsics.width, seq.intrinsics.height, seq.kind,
-                len(seq.model.parts), len(seq.model.objects))
+    logger.info(
+        "rendering %s/%s: %d frames at %dx%d (%s, %d parts, %d objects)",
+        scene,
+        sequence,
+        seq.n_frames,
+        seq.intrinsics.width,
+        seq.intrinsics.height,
+        seq.kind,
+        len(seq.model.parts),
+        len(seq.model.objects),
+    )
     boxes: list[list[Box]] = []
     # The labels, poses and info files are written under pending names inside the
     # transaction of the two folders and renamed into place once both are committed.
@@ -424,8 +469,11 @@ def render_sequence(spec: SyntheticSpec, scene: str, sequence: str, dataset_root
         finals.append(labels_path(dataset_root, scene, sequence))
     pending = [p.with_name(f".{p.stem}.pending{p.suffix}") for p in finals]
     try:
-        with atomic_dir(rgb0.parent) as img_dir, atomic_dir(mask0.parent) as gt_dir, \
-                Progress(seq.n_frames, f"synthesize {sequence}", logger) as progress:
+        with (
+            atomic_dir(rgb0.parent) as img_dir,
+            atomic_dir(mask0.parent) as gt_dir,
+            Progress(seq.n_frames, f"synthesize {sequence}", logger) as progress,
+        ):
             for i in range(seq.n_frames):
                 fr = seq.render(i)
                 rgb_p, depth_p = frame_paths(dataset_root, scene, sequence, i + 1)
@@ -434,8 +482,11 @@ def render_sequence(spec: SyntheticSpec, scene: str, sequence: str, dataset_root
                 write_mask(gt_dir / mask_path(gt_root, scene, sequence, i + 1).name, fr.mask)
                 boxes.append(boxes_from_mask(fr.mask, seq.model.objects, min_px))
                 progress.update()
-            write_tum(pending[0], np.arange(seq.n_frames) / spec.fps,
-                      _relative_poses(seq.world_from_camera))
+            write_tum(
+                pending[0],
+                np.arange(seq.n_frames) / spec.fps,
+                _relative_poses(seq.world_from_camera),
+            )
             write_info(pending[1], _info(seq))
             if seq.kind == "room":
                 write_boxes(pending[2], boxes)
@@ -462,8 +513,9 @@ def _orthonormalise(rot: np.ndarray) -> np.ndarray:
     return u @ vt
 
 
-def render_building(spec: SyntheticSpec, dataset_root, gt_root, *,
-                    logger: logging.Logger | None = None) -> None:
+def render_building(
+    spec: SyntheticSpec, dataset_root, gt_root, *, logger: logging.Logger | None = None
+) -> None:
     """Render every sequence of :func:`sequence_names` (see :func:`render_sequence`)."""
     for scene, sequence in sequence_names(spec):
         render_sequence(spec, scene, sequence, Path(dataset_root), Path(gt_root), logger=logger)

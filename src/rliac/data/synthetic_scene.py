@@ -171,14 +171,16 @@ class Material:
     reflective: bool = False
 
 
-def material(rng: np.random.Generator, colours, texture=TEX_PLAIN, scale_m=0.1, contrast=1.0,
-             gloss=0.0, **kw) -> Material:
+def material(
+    rng: np.random.Generator, colours, texture=TEX_PLAIN, scale_m=0.1, contrast=1.0, gloss=0.0, **kw
+) -> Material:
     """Material from 1-4 colours (missing ones are jittered copies of the first)."""
     cols = [np.asarray(c, float) for c in colours]
     while len(cols) < 4:
         cols.append(_jitter(rng, cols[0], 0.02, 0.1, 0.15))
-    return Material(np.stack(cols[:4]), texture, float(scale_m), float(contrast), float(gloss),
-                    **kw)
+    return Material(
+        np.stack(cols[:4]), texture, float(scale_m), float(contrast), float(gloss), **kw
+    )
 
 
 # --------------------------------------------------------------------------- meshes
@@ -240,8 +242,15 @@ class Part:
     vertex_normals: np.ndarray | None = None
 
 
-def box_part(size, centre, mat: Material, yaw: float = 0.0, instance: int = 0,
-             rotation: np.ndarray | None = None, offset=None) -> Part:
+def box_part(
+    size,
+    centre,
+    mat: Material,
+    yaw: float = 0.0,
+    instance: int = 0,
+    rotation: np.ndarray | None = None,
+    offset=None,
+) -> Part:
     """Axis-aligned (then rotated by ``yaw`` about z, or by ``rotation``) box part.
 
     ``size`` (3,) in m along its local x, y, z; ``centre`` (3,) world (m).
@@ -252,20 +261,46 @@ def box_part(size, centre, mat: Material, yaw: float = 0.0, instance: int = 0,
     rot = rot_z(yaw) if rotation is None else np.asarray(rotation, float)
     c = np.asarray(centre, float)
     v = (v - size / 2) @ rot.T + c
-    return Part(v, t, mat, instance, SHADING_FLAT, c, rot[:, 2], rot,
-                np.zeros(3) if offset is None else np.asarray(offset, float))
+    return Part(
+        v,
+        t,
+        mat,
+        instance,
+        SHADING_FLAT,
+        c,
+        rot[:, 2],
+        rot,
+        np.zeros(3) if offset is None else np.asarray(offset, float),
+    )
 
 
-def cylinder_part(radius, height, centre, axis, mat: Material, instance: int = 0,
-                  resolution: int = 40, offset=None) -> Part:
+def cylinder_part(
+    radius,
+    height,
+    centre,
+    axis,
+    mat: Material,
+    instance: int = 0,
+    resolution: int = 40,
+    offset=None,
+) -> Part:
     """Closed cylinder of ``radius``/``height`` (m) centred at ``centre`` along ``axis``."""
     o3d = import_open3d()
     v, t = _arrays(o3d.geometry.TriangleMesh.create_cylinder(radius, height, resolution, 1))
     rot = rot_align_z(axis)
     c = np.asarray(centre, float)
     v = v @ rot.T + c
-    return Part(v, t, mat, instance, SHADING_CYLINDER, c, rot[:, 2], rot,
-                np.zeros(3) if offset is None else np.asarray(offset, float))
+    return Part(
+        v,
+        t,
+        mat,
+        instance,
+        SHADING_CYLINDER,
+        c,
+        rot[:, 2],
+        rot,
+        np.zeros(3) if offset is None else np.asarray(offset, float),
+    )
 
 
 def _smooth_part(mesh, rotation, centre, mat, instance, offset=None) -> Part:
@@ -273,12 +308,30 @@ def _smooth_part(mesh, rotation, centre, mat, instance, offset=None) -> Part:
     v, t = _arrays(mesh)
     n = np.asarray(mesh.vertex_normals, float) @ rotation.T
     c = np.asarray(centre, float)
-    return Part(v @ rotation.T + c, t, mat, instance, SHADING_SMOOTH, c, rotation[:, 2],
-                rotation, np.zeros(3) if offset is None else np.asarray(offset, float), n)
+    return Part(
+        v @ rotation.T + c,
+        t,
+        mat,
+        instance,
+        SHADING_SMOOTH,
+        c,
+        rotation[:, 2],
+        rotation,
+        np.zeros(3) if offset is None else np.asarray(offset, float),
+        n,
+    )
 
 
-def shell_part(radius, scale_z, centre, mat: Material, upper: bool, instance: int = 0,
-               yaw: float = 0.0, resolution: int = 24) -> Part:
+def shell_part(
+    radius,
+    scale_z,
+    centre,
+    mat: Material,
+    upper: bool,
+    instance: int = 0,
+    yaw: float = 0.0,
+    resolution: int = 24,
+) -> Part:
     """Open half of an ellipsoid (radius ``radius``, half-height ``radius*scale_z``, m).
 
     ``upper=True`` keeps the dome above the centre (cap crown), ``False`` the cup below it
@@ -365,8 +418,15 @@ class SceneModel:
         their sensor noise from.
     """
 
-    def __init__(self, parts: list[Part], lights: list[Light], objects: list[dict],
-                 meta: dict[str, Any], ambient: float = 0.38, seed: int = 0) -> None:
+    def __init__(
+        self,
+        parts: list[Part],
+        lights: list[Light],
+        objects: list[dict],
+        meta: dict[str, Any],
+        ambient: float = 0.38,
+        seed: int = 0,
+    ) -> None:
         o3d = import_open3d()
         self.parts = parts
         self.lights = lights
@@ -387,8 +447,9 @@ class SceneModel:
         tri_normals = []
         offset = 0
         for k, p in enumerate(parts):
-            gid = self._scene.add_triangles(p.vertices.astype(np.float32),
-                                            p.triangles.astype(np.uint32))
+            gid = self._scene.add_triangles(
+                p.vertices.astype(np.float32), p.triangles.astype(np.uint32)
+            )
             if gid != k:  # pragma: no cover - Open3D numbers geometries in order
                 raise RuntimeError("unexpected geometry id")
             if id(p.material) not in mat_index:
@@ -425,7 +486,8 @@ class SceneModel:
         dirs /= np.linalg.norm(dirs, axis=2, keepdims=True)
         freq = wave_rng.uniform(0.6, 1.6, size=(m, _N_WAVES, 1))
         self.mat_waves = (dirs * freq * 2 * np.pi / self.mat_scale[:, None, None]).astype(
-            np.float32)
+            np.float32
+        )
         self.mat_phase = wave_rng.uniform(0, 2 * np.pi, size=(m, _N_WAVES)).astype(np.float32)
         self.mat_seed = wave_rng.integers(1, 2**31, size=m).astype(np.uint32)
         self._ray_cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
@@ -446,21 +508,34 @@ class SceneModel:
             field_[..., 4] = g.random((2 * h, 2 * w), dtype=np.float32)
             self._noise_cache[(h, w)] = field_
         oy, ox = int(rng.integers(0, h)), int(rng.integers(0, w))
-        return self._noise_cache[(h, w)][oy:oy + h, ox:ox + w]
+        return self._noise_cache[(h, w)][oy : oy + h, ox : ox + w]
 
     # ----------------------------------------------------------------- rays
 
     def _camera_rays(self, intrinsics) -> tuple[np.ndarray, np.ndarray]:
         """Camera-frame ray directions (H*W, 3) float32 with z = 1, and vignetting (H*W,)."""
-        key = (intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy,
-               intrinsics.width, intrinsics.height)
+        key = (
+            intrinsics.fx,
+            intrinsics.fy,
+            intrinsics.cx,
+            intrinsics.cy,
+            intrinsics.width,
+            intrinsics.height,
+        )
         if key not in self._ray_cache:
             w, h = int(intrinsics.width), int(intrinsics.height)
             u, v = np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64))
-            d = np.stack([(u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy,
-                          np.ones_like(u)], axis=-1).reshape(-1, 3)
-            r2 = ((u - (w - 1) / 2) ** 2 + (v - (h - 1) / 2) ** 2) / (((w - 1) / 2) ** 2
-                                                                       + ((h - 1) / 2) ** 2)
+            d = np.stack(
+                [
+                    (u - intrinsics.cx) / intrinsics.fx,
+                    (v - intrinsics.cy) / intrinsics.fy,
+                    np.ones_like(u),
+                ],
+                axis=-1,
+            ).reshape(-1, 3)
+            r2 = ((u - (w - 1) / 2) ** 2 + (v - (h - 1) / 2) ** 2) / (
+                ((w - 1) / 2) ** 2 + ((h - 1) / 2) ** 2
+            )
             vignette = (1.0 - 0.22 * r2).reshape(-1)
             self._ray_cache[key] = (d.astype(np.float32), vignette.astype(np.float32))
         return self._ray_cache[key]
@@ -502,13 +577,26 @@ class SceneModel:
         gid[miss] = len(self.parts)
         prim = res["primitive_ids"].numpy().astype(np.int64)
         prim[miss] = 0
-        return {"z_m": z, "part": gid, "prim": prim, "uv": res["primitive_uvs"].numpy(),
-                "face_normal": res["primitive_normals"].numpy(), "dirs": dirs, "origin": origin}
+        return {
+            "z_m": z,
+            "part": gid,
+            "prim": prim,
+            "uv": res["primitive_uvs"].numpy(),
+            "face_normal": res["primitive_normals"].numpy(),
+            "dirs": dirs,
+            "origin": origin,
+        }
 
     # ----------------------------------------------------------------- render
 
-    def render(self, world_from_camera: np.ndarray, intrinsics, rng: np.random.Generator,
-               exposure: float = 1.0, max_depth_m: float = 4.0) -> RenderedFrame:
+    def render(
+        self,
+        world_from_camera: np.ndarray,
+        intrinsics,
+        rng: np.random.Generator,
+        exposure: float = 1.0,
+        max_depth_m: float = 4.0,
+    ) -> RenderedFrame:
         """Render one frame (RGB, Kinect-like depth, exact mask).
 
         Parameters
@@ -559,8 +647,15 @@ class SceneModel:
         normal_s *= np.where(cos_s > 0, np.float32(-1.0), np.float32(1.0))[:, None]
         mat_s = self.part_material[part_s]
         lit = self._key_light_visibility(hits, h, w)
-        rgb_s = self._shade(x_s, normal_s, view_s, mat_s, albedo_s, hits["origin"],
-                            None if lit is None else lit[order])
+        rgb_s = self._shade(
+            x_s,
+            normal_s,
+            view_s,
+            mat_s,
+            albedo_s,
+            hits["origin"],
+            None if lit is None else lit[order],
+        )
         rgb_lin = np.empty_like(rgb_s)
         rgb_lin[order] = rgb_s
         cos_v = np.empty_like(cos_s)
@@ -576,8 +671,16 @@ class SceneModel:
         rgb8 = np.clip(np.rint(rgb), 0, 255).astype(np.uint8)
         mat = self.part_material[part]
         screen = (self.mat_no_depth[mat] & hit).reshape(h, w)
-        depth_mm = self._kinect_depth(z.reshape(h, w), cos_v.reshape(h, w), screen, intrinsics,
-                                      rng, max_depth_m, noise[..., 3], noise[..., 4])
+        depth_mm = self._kinect_depth(
+            z.reshape(h, w),
+            cos_v.reshape(h, w),
+            screen,
+            intrinsics,
+            rng,
+            max_depth_m,
+            noise[..., 3],
+            noise[..., 4],
+        )
         mask = self.part_instance[part].reshape(h, w)
         z_true = np.where(hit, z, np.inf).astype(np.float32).reshape(h, w)
         return RenderedFrame(rgb8, depth_mm, mask, z_true, screen)
@@ -692,7 +795,7 @@ class SceneModel:
             dist2 = np.maximum(xx - 2.0 * _matvec(x, pos) + pos @ pos, 1e-12)
             inv_d = 1.0 / np.sqrt(dist2)
             lam = np.maximum((_matvec(normal, pos) - nx) * inv_d, 0.0)
-            power = np.float32(lt.power) / (1.0 + dist2 * np.float32(1.0 / lt.falloff_m ** 2))
+            power = np.float32(lt.power) / (1.0 + dist2 * np.float32(1.0 / lt.falloff_m**2))
             if lt.shadows and lit is not None:
                 lam *= lit
                 lit = None  # only the first shadow-casting light has shadows
@@ -702,7 +805,7 @@ class SceneModel:
                 half = ldir - view[glossy]
                 half *= (1.0 / np.maximum(_row_norm(half), 1e-6))[:, None]
                 cos_h = np.maximum(_rowdot(normal[glossy], half), 0.0)
-                spec += cos_h ** 40 * power[glossy] * (lam[glossy] > 0)
+                spec += cos_h**40 * power[glossy] * (lam[glossy] > 0)
         rgb = albedo * light[:, None]
         if glossy.size:
             rgb[glossy] += (spec * self.mat_gloss[mat[glossy]])[:, None]
@@ -713,11 +816,13 @@ class SceneModel:
             r = v - 2.0 * _rowdot(v, n)[:, None] * n
             env = 0.06 + 0.22 * np.clip(r[:, 2], 0, 1) ** 2 + 0.08 * (np.abs(r[:, 0]) > 0.55)
             rgb[refl] = albedo[refl] * 0.6 + env[:, None].astype(np.float32) * np.float32(
-                [0.85, 0.9, 1.0])
+                [0.85, 0.9, 1.0]
+            )
         return rgb
 
-    def _kinect_depth(self, z_m, cos_v, screen, intrinsics, rng, max_depth_m, normal01,
-                      uniform01) -> np.ndarray:
+    def _kinect_depth(
+        self, z_m, cos_v, screen, intrinsics, rng, max_depth_m, normal01, uniform01
+    ) -> np.ndarray:
         """Kinect-like depth (H, W) uint16 mm from exact z-depth (H, W) float32 (m).
 
         ``cos_v`` (H, W) is |cos| of the incidence angle, ``screen`` (H, W) bool the pixels
@@ -767,8 +872,12 @@ class SceneModel:
         n_blobs = rng.poisson(2.0 * w * h / (640 * 480))
         if n_blobs:
             blobs = np.zeros((h, w), np.uint8)
-            for cx, cy, r in zip(rng.uniform(0, w, n_blobs), rng.uniform(0, h, n_blobs),
-                                 rng.uniform(1.0, 4.0, n_blobs) * w / 640, strict=True):
+            for cx, cy, r in zip(
+                rng.uniform(0, w, n_blobs),
+                rng.uniform(0, h, n_blobs),
+                rng.uniform(1.0, 4.0, n_blobs) * w / 640,
+                strict=True,
+            ):
                 cv2.circle(blobs, (int(cx), int(cy)), max(1, int(round(r))), 1, -1)
             valid &= blobs == 0
         depth_mm = np.where(valid, np.rint(zq * 1000.0), 0.0)
@@ -899,8 +1008,9 @@ def room_trajectory(rng: np.random.Generator, meta: dict, n_frames: int) -> np.n
     yaw = np.arctan2(forward[:, 1], forward[:, 0]) + yaw_off
     horiz = np.hypot(forward[:, 0], forward[:, 1])
     pitch = np.arctan2(-forward[:, 2], horiz) + pitch_off  # positive = looking down
-    fwd = np.column_stack([np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw),
-                           -np.sin(pitch)])
+    fwd = np.column_stack(
+        [np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw), -np.sin(pitch)]
+    )
     return _poses(position, fwd, roll)
 
 
@@ -917,8 +1027,9 @@ def corridor_trajectory(rng: np.random.Generator, meta: dict, n_frames: int) -> 
     pitch = np.radians(meta["camera_pitch_deg"] + _wobble(rng, 2.0, (0.1, 0.5))(s))
     roll = np.radians(_wobble(rng, 1.0, (0.1, 0.5))(s))
     position = np.column_stack([s, y, height])
-    fwd = np.column_stack([np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw),
-                           -np.sin(pitch)])
+    fwd = np.column_stack(
+        [np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw), -np.sin(pitch)]
+    )
     return _poses(position, fwd, roll)
 
 
@@ -954,28 +1065,47 @@ def _room_style(rng: np.random.Generator, difficulty: float) -> _Style:
     return _Style(float(difficulty), palette)
 
 
-def _object_material(rng, style: _Style, table_mat: Material, kind: str,
-                     copy_table: bool) -> Material:
+def _object_material(
+    rng, style: _Style, table_mat: Material, kind: str, copy_table: bool
+) -> Material:
     """Material of one object; ``copy_table``: wear the table cloth's busy texture."""
     c0 = style.object_colour(rng)
     c1 = style.object_colour(rng)
     if copy_table:
-        return Material(table_mat.palette.copy(), table_mat.texture, table_mat.scale_m * 0.8,
-                        table_mat.contrast, 0.15)
+        return Material(
+            table_mat.palette.copy(),
+            table_mat.texture,
+            table_mat.scale_m * 0.8,
+            table_mat.contrast,
+            0.15,
+        )
     gloss = 0.35 if kind in ("coffee_mug", "soda_can", "flashlight") else 0.08
     if kind == "cereal_box":
-        return material(rng, [c0, c1, style.object_colour(rng), _lerp(c0, [1, 1, 1], 0.5)],
-                        TEX_CELLS, rng.uniform(0.04, 0.07), 1.0, gloss)
+        return material(
+            rng,
+            [c0, c1, style.object_colour(rng), _lerp(c0, [1, 1, 1], 0.5)],
+            TEX_CELLS,
+            rng.uniform(0.04, 0.07),
+            1.0,
+            gloss,
+        )
     if kind == "soda_can":
-        return material(rng, [c0, c1, _lerp(c0, [0.9, 0.9, 0.9], 0.6)], TEX_STRIPES,
-                        rng.uniform(0.03, 0.06), 1.0, gloss)
+        return material(
+            rng,
+            [c0, c1, _lerp(c0, [0.9, 0.9, 0.9], 0.6)],
+            TEX_STRIPES,
+            rng.uniform(0.03, 0.06),
+            1.0,
+            gloss,
+        )
     if rng.uniform() < 0.3:
         return material(rng, [c0, c1], TEX_STRIPES, rng.uniform(0.02, 0.05), 0.8, gloss)
     return material(rng, [c0], TEX_CLOUD, 0.05, 0.15, gloss)
 
 
-def _make_object(rng, category: str, instance: int, mat: Material, pos_xy, z0: float,
-                 scale: float) -> tuple[list[Part], float, float]:
+def _make_object(
+    rng, category: str, instance: int, mat: Material, pos_xy, z0: float, scale: float
+) -> tuple[list[Part], float, float]:
     """Parts of one object standing at ``pos_xy`` on a support of height ``z0`` (m).
 
     Returns the parts, the footprint radius (m) and the object height (m).
@@ -985,46 +1115,76 @@ def _make_object(rng, category: str, instance: int, mat: Material, pos_xy, z0: f
     grey = material(rng, [hsv(0, 0, 0.7)], gloss=0.4)
     if category == "soda_can":
         r, hgt = 0.033 * scale, 0.122 * scale
-        parts = [cylinder_part(r, hgt, (x, y, z0 + hgt / 2), (0, 0, 1), mat, instance),
-                 cylinder_part(r * 0.85, 0.004, (x, y, z0 + hgt + 0.001), (0, 0, 1), grey,
-                               instance)]
+        parts = [
+            cylinder_part(r, hgt, (x, y, z0 + hgt / 2), (0, 0, 1), mat, instance),
+            cylinder_part(r * 0.85, 0.004, (x, y, z0 + hgt + 0.001), (0, 0, 1), grey, instance),
+        ]
         return parts, r, hgt
     if category == "coffee_mug":
         r, hgt = rng.uniform(0.04, 0.047) * scale, rng.uniform(0.085, 0.1) * scale
         coffee = material(rng, [hsv(0.07, 0.6, 0.18)], gloss=0.3)
         hx, hy = math.cos(yaw), math.sin(yaw)
-        parts = [cylinder_part(r, hgt, (x, y, z0 + hgt / 2), (0, 0, 1), mat, instance),
-                 cylinder_part(r * 0.88, 0.004, (x, y, z0 + hgt + 0.0005), (0, 0, 1), coffee,
-                               instance),
-                 torus_part(0.028 * scale, 0.007 * scale,
-                            (x + hx * (r + 0.012 * scale), y + hy * (r + 0.012 * scale),
-                             z0 + hgt * 0.5), (-hy, hx, 0.0), mat, instance)]
+        parts = [
+            cylinder_part(r, hgt, (x, y, z0 + hgt / 2), (0, 0, 1), mat, instance),
+            cylinder_part(r * 0.88, 0.004, (x, y, z0 + hgt + 0.0005), (0, 0, 1), coffee, instance),
+            torus_part(
+                0.028 * scale,
+                0.007 * scale,
+                (x + hx * (r + 0.012 * scale), y + hy * (r + 0.012 * scale), z0 + hgt * 0.5),
+                (-hy, hx, 0.0),
+                mat,
+                instance,
+            ),
+        ]
         return parts, r + 0.045 * scale, hgt
     if category == "bowl":
         r = rng.uniform(0.07, 0.095) * scale
         depth = r * rng.uniform(0.55, 0.7)
-        parts = [shell_part(r, depth / r, (x, y, z0 + depth), mat, upper=False,
-                            instance=instance, yaw=yaw)]
+        parts = [
+            shell_part(
+                r, depth / r, (x, y, z0 + depth), mat, upper=False, instance=instance, yaw=yaw
+            )
+        ]
         return parts, r, depth
     if category == "cap":
         r = rng.uniform(0.085, 0.1) * scale
         crown = r * 0.75
         hx, hy = math.cos(yaw), math.sin(yaw)
         visor_len = 0.08 * scale
-        parts = [shell_part(r, 0.75, (x, y, z0 + 0.003), mat, upper=True, instance=instance,
-                            yaw=yaw),
-                 box_part((visor_len, 1.6 * r, 0.006), (x + hx * (r + visor_len / 2 - 0.01),
-                                                        y + hy * (r + visor_len / 2 - 0.01),
-                                                        z0 + 0.006), mat, yaw, instance),
-                 sphere_part(0.008, (x, y, z0 + crown + 0.006), mat, instance)]
+        parts = [
+            shell_part(r, 0.75, (x, y, z0 + 0.003), mat, upper=True, instance=instance, yaw=yaw),
+            box_part(
+                (visor_len, 1.6 * r, 0.006),
+                (
+                    x + hx * (r + visor_len / 2 - 0.01),
+                    y + hy * (r + visor_len / 2 - 0.01),
+                    z0 + 0.006,
+                ),
+                mat,
+                yaw,
+                instance,
+            ),
+            sphere_part(0.008, (x, y, z0 + crown + 0.006), mat, instance),
+        ]
         return parts, r + visor_len, crown
     if category == "cereal_box":
-        wdt, dep, hgt = (rng.uniform(0.19, 0.26) * scale, rng.uniform(0.06, 0.08) * scale,
-                         rng.uniform(0.27, 0.33) * scale)
+        wdt, dep, hgt = (
+            rng.uniform(0.19, 0.26) * scale,
+            rng.uniform(0.06, 0.08) * scale,
+            rng.uniform(0.27, 0.33) * scale,
+        )
         if rng.uniform() < 0.3:  # lying flat
             dep, hgt = hgt, dep
-        parts = [box_part((wdt, dep, hgt), (x, y, z0 + hgt / 2), mat, yaw, instance,
-                          offset=rng.uniform(0, 1, 3))]
+        parts = [
+            box_part(
+                (wdt, dep, hgt),
+                (x, y, z0 + hgt / 2),
+                mat,
+                yaw,
+                instance,
+                offset=rng.uniform(0, 1, 3),
+            )
+        ]
         return parts, 0.5 * math.hypot(wdt, dep), hgt
     if category == "flashlight":
         r, length = rng.uniform(0.014, 0.02) * scale, rng.uniform(0.15, 0.22) * scale
@@ -1032,16 +1192,20 @@ def _make_object(rng, category: str, instance: int, mat: Material, pos_xy, z0: f
         axis = np.array([math.cos(yaw), math.sin(yaw), 0.0])
         c_body = np.array([x, y, z0 + rh]) - axis * lh / 2
         lens = material(rng, [hsv(0.6, 0.05, 0.9)], gloss=0.8)
-        parts = [cylinder_part(r, length, c_body, axis, mat, instance),
-                 cylinder_part(rh, lh, c_body + axis * (length + lh) / 2, axis, mat, instance),
-                 cylinder_part(rh * 0.8, 0.003, c_body + axis * ((length / 2) + lh + 0.001),
-                               axis, lens, instance)]
+        parts = [
+            cylinder_part(r, length, c_body, axis, mat, instance),
+            cylinder_part(rh, lh, c_body + axis * (length + lh) / 2, axis, mat, instance),
+            cylinder_part(
+                rh * 0.8, 0.003, c_body + axis * ((length / 2) + lh + 0.001), axis, lens, instance
+            ),
+        ]
         return parts, (length + lh) / 2, 2 * rh
     raise ValueError(f"unknown category {category!r}")
 
 
-def _place(rng, rect, radius: float, placed: list[tuple[float, float, float]],
-           tries: int = 300) -> tuple[float, float] | None:
+def _place(
+    rng, rect, radius: float, placed: list[tuple[float, float, float]], tries: int = 300
+) -> tuple[float, float] | None:
     """A point of the rectangle (xmin, xmax, ymin, ymax) whose disc of ``radius`` is inside it
     and clear of the discs ``placed`` (x, y, r)."""
     xmin, xmax, ymin, ymax = rect
@@ -1090,8 +1254,12 @@ def _wall_frame(wall: int, half_w: float, half_d: float):
     if wall == 1:
         return np.array([half_w, 0, 0.0]), np.array([0, -1, 0.0]), np.array([-1, 0, 0.0]), np.pi
     if wall == 2:
-        return (np.array([0, -half_d, 0.0]), np.array([-1, 0, 0.0]), np.array([0, 1, 0.0]),
-                np.pi / 2)
+        return (
+            np.array([0, -half_d, 0.0]),
+            np.array([-1, 0, 0.0]),
+            np.array([0, 1, 0.0]),
+            np.pi / 2,
+        )
     return np.array([0, half_d, 0.0]), np.array([1, 0, 0.0]), np.array([0, -1, 0.0]), -np.pi / 2
 
 
@@ -1109,22 +1277,41 @@ def _add_door(rng, parts, wall_geom, s, style: _Style, height=2.05, width=0.9):
     _, _, _, yaw = wall_geom
     frame_col = style.background(rng, hsv(0.1, 0.05, 0.85), 0.7)
     frame = material(rng, [frame_col], TEX_CLOUD, 0.3, 0.1)
-    door_col = style.background(rng, hsv(rng.uniform(0.05, 0.1), rng.uniform(0.25, 0.5),
-                                          rng.uniform(0.45, 0.7)), 0.8)
+    door_col = style.background(
+        rng, hsv(rng.uniform(0.05, 0.1), rng.uniform(0.25, 0.5), rng.uniform(0.45, 0.7)), 0.8
+    )
     door = material(rng, [door_col, _lerp(door_col, [0, 0, 0], 0.25)], TEX_WOOD, 0.02, 0.6)
     fw = 0.07
     for side in (-1, 1):
-        parts.append(box_part((0.05, fw, height + fw),
-                              _on_wall(wall_geom, s + side * (width + fw) / 2, 0.025,
-                                       (height + fw) / 2), frame, yaw))
-    parts.append(box_part((0.05, width + 2 * fw, fw),
-                          _on_wall(wall_geom, s, 0.025, height + fw / 2), frame, yaw))
-    parts.append(box_part((0.02, width, height), _on_wall(wall_geom, s, 0.01, height / 2), door,
-                          yaw, offset=rng.uniform(0, 1, 3)))
+        parts.append(
+            box_part(
+                (0.05, fw, height + fw),
+                _on_wall(wall_geom, s + side * (width + fw) / 2, 0.025, (height + fw) / 2),
+                frame,
+                yaw,
+            )
+        )
+    parts.append(
+        box_part(
+            (0.05, width + 2 * fw, fw), _on_wall(wall_geom, s, 0.025, height + fw / 2), frame, yaw
+        )
+    )
+    parts.append(
+        box_part(
+            (0.02, width, height),
+            _on_wall(wall_geom, s, 0.01, height / 2),
+            door,
+            yaw,
+            offset=rng.uniform(0, 1, 3),
+        )
+    )
     metal = material(rng, [hsv(0, 0, 0.75)], gloss=0.6)
     along = wall_geom[1]
-    parts.append(cylinder_part(0.01, 0.12, _on_wall(wall_geom, s + width / 2 - 0.08, 0.06, 1.0),
-                               along, metal))
+    parts.append(
+        cylinder_part(
+            0.01, 0.12, _on_wall(wall_geom, s + width / 2 - 0.08, 0.06, 1.0), along, metal
+        )
+    )
 
 
 def _add_poster(rng, parts, wall_geom, s, z, w, h, style: _Style, off: float = 0.004):
@@ -1133,13 +1320,17 @@ def _add_poster(rng, parts, wall_geom, s, z, w, h, style: _Style, off: float = 0
     if d > 0.5 and rng.uniform() < 0.7:
         cols = [_jitter(rng, p, 0.02, 0.05, 0.06) for p in rng.permutation(style.palette)[:4]]
     else:
-        muted = [hsv(rng.uniform(), rng.uniform(0.05, 0.3), rng.uniform(0.5, 0.9))
-                 for _ in range(4)]
+        muted = [
+            hsv(rng.uniform(), rng.uniform(0.05, 0.3), rng.uniform(0.5, 0.9)) for _ in range(4)
+        ]
         cols = [style.background(rng, c, 1.0) for c in muted]
     kind = TEX_CELLS if rng.uniform() < 0.6 else TEX_STRIPES
     mat = material(rng, cols, kind, rng.uniform(0.06, 0.15), 1.0)
-    parts.append(box_part((0.006, w, h), _on_wall(wall_geom, s, off, z), mat, yaw,
-                          offset=rng.uniform(0, 1, 3)))
+    parts.append(
+        box_part(
+            (0.006, w, h), _on_wall(wall_geom, s, off, z), mat, yaw, offset=rng.uniform(0, 1, 3)
+        )
+    )
     parts[-1].texture_rotation = rot_z(yaw) @ _WALL_TEXTURE
 
 
@@ -1150,8 +1341,9 @@ def _add_chair(rng, parts, centre_xy, yaw, mat_seat: Material, mat_leg: Material
     for sx in (-1, 1):
         for sy in (-1, 1):
             lx, ly = _to_world((sx * (size / 2 - 0.03), sy * (size / 2 - 0.03)), (cx, cy), yaw)
-            parts.append(box_part((0.03, 0.03, seat_h - 0.02), (lx, ly, (seat_h - 0.02) / 2),
-                                  mat_leg, yaw))
+            parts.append(
+                box_part((0.03, 0.03, seat_h - 0.02), (lx, ly, (seat_h - 0.02) / 2), mat_leg, yaw)
+            )
     bx, by = _to_world((-(size / 2 - 0.02), 0.0), (cx, cy), yaw)
     parts.append(box_part((0.03, size, 0.42), (bx, by, seat_h + 0.23), mat_seat, yaw))
 
@@ -1166,8 +1358,7 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     table_h = rng.uniform(0.72, 0.77)
     table_yaw = rng.uniform(-0.25, 0.25)
     side = rng.uniform() < 0.75
-    side_l, side_w, side_h = rng.uniform(0.45, 0.6), rng.uniform(0.4, 0.55), rng.uniform(0.45,
-                                                                                         0.65)
+    side_l, side_w, side_h = rng.uniform(0.45, 0.6), rng.uniform(0.4, 0.55), rng.uniform(0.45, 0.65)
     side_gap = rng.uniform(0.12, 0.25)
     side_dir = rng.choice([-1.0, 1.0])
     ext_l = table_l / 2 + (side_gap + side_l if side else 0.0)
@@ -1183,68 +1374,133 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     tcx, tcy = rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15)
     # --- materials of the room
     neutral_table = hsv(rng.uniform(0.05, 0.13), rng.uniform(0.04, 0.14), rng.uniform(0.6, 0.8))
-    tcols = [_lerp(_jitter(rng, neutral_table, 0.01, 0.03, 0.08), p, d)
-             for p in rng.permutation(style.palette)[:4]]
+    tcols = [
+        _lerp(_jitter(rng, neutral_table, 0.01, 0.03, 0.08), p, d)
+        for p in rng.permutation(style.palette)[:4]
+    ]
     if d < 0.15:  # plain light wood or laminate
-        table_mat = material(rng, [neutral_table, _lerp(neutral_table, [0.5, 0.4, 0.3], 0.2)],
-                             TEX_WOOD if rng.uniform() < 0.5 else TEX_CLOUD,
-                             rng.uniform(0.02, 0.05), 0.25 + d)
+        table_mat = material(
+            rng,
+            [neutral_table, _lerp(neutral_table, [0.5, 0.4, 0.3], 0.2)],
+            TEX_WOOD if rng.uniform() < 0.5 else TEX_CLOUD,
+            rng.uniform(0.02, 0.05),
+            0.25 + d,
+        )
     else:  # table cloth of palette cells, busier and more contrasted with difficulty
-        table_mat = material(rng, tcols, TEX_CELLS, rng.uniform(0.04, 0.08) * (1.3 - 0.5 * d),
-                             min(1.0, 1.1 * d))
+        table_mat = material(
+            rng, tcols, TEX_CELLS, rng.uniform(0.04, 0.08) * (1.3 - 0.5 * d), min(1.0, 1.1 * d)
+        )
     wall_neutral = hsv(rng.uniform(0.05, 0.6), rng.uniform(0.02, 0.1), rng.uniform(0.75, 0.92))
     wall_cols = [style.background(rng, wall_neutral, 0.8) for _ in range(4)]
-    wall_mat = material(rng, wall_cols, TEX_STRIPES if d > 0.6 else TEX_CLOUD,
-                        rng.uniform(0.08, 0.25) if d > 0.6 else 0.6, 0.1 + 0.6 * d)
+    wall_mat = material(
+        rng,
+        wall_cols,
+        TEX_STRIPES if d > 0.6 else TEX_CLOUD,
+        rng.uniform(0.08, 0.25) if d > 0.6 else 0.6,
+        0.1 + 0.6 * d,
+    )
     floor_neutral = hsv(rng.uniform(0.0, 0.12), rng.uniform(0.05, 0.3), rng.uniform(0.3, 0.55))
     floor_cols = [style.background(rng, floor_neutral, 0.6) for _ in range(2)]
-    floor_mat = material(rng, floor_cols, [TEX_WOOD, TEX_CLOUD, TEX_CHECKER][rng.integers(3)],
-                         rng.uniform(0.05, 0.4), 0.3 + 0.4 * d)
+    floor_mat = material(
+        rng,
+        floor_cols,
+        [TEX_WOOD, TEX_CLOUD, TEX_CHECKER][rng.integers(3)],
+        rng.uniform(0.05, 0.4),
+        0.3 + 0.4 * d,
+    )
     ceiling_mat = material(rng, [hsv(0, 0, 0.92)], TEX_CLOUD, 0.5, 0.05)
     skirting = material(rng, [style.background(rng, hsv(0.1, 0.05, 0.8), 0.6)])
     metal = material(rng, [hsv(0, 0, rng.uniform(0.25, 0.6))], gloss=0.3)
     # objects of hard rooms take their colours from what surrounds them (table twice)
-    style.backdrop = [*table_mat.palette, *table_mat.palette, *wall_mat.palette,
-                      *floor_mat.palette[:2]]
+    style.backdrop = [
+        *table_mat.palette,
+        *table_mat.palette,
+        *wall_mat.palette,
+        *floor_mat.palette[:2],
+    ]
     # --- shell
     t = 0.1
-    parts.append(box_part((2 * half_w + 2 * t, 2 * half_d + 2 * t, t), (0, 0, -t / 2), floor_mat,
-                          offset=rng.uniform(0, 1, 3)))
-    parts.append(box_part((2 * half_w + 2 * t, 2 * half_d + 2 * t, t), (0, 0, room_h + t / 2),
-                          ceiling_mat))
+    parts.append(
+        box_part(
+            (2 * half_w + 2 * t, 2 * half_d + 2 * t, t),
+            (0, 0, -t / 2),
+            floor_mat,
+            offset=rng.uniform(0, 1, 3),
+        )
+    )
+    parts.append(
+        box_part((2 * half_w + 2 * t, 2 * half_d + 2 * t, t), (0, 0, room_h + t / 2), ceiling_mat)
+    )
     for wall in range(4):
         base, along, inward, yaw = _wall_frame(wall, half_w, half_d)
         length = 2 * (half_d if wall < 2 else half_w) + 2 * t
         c = base - inward * t / 2 + np.array([0, 0, room_h / 2])
         parts.append(box_part((t, length, room_h), c, wall_mat, yaw, offset=rng.uniform(0, 9, 3)))
         parts[-1].texture_rotation = rot_z(yaw) @ _WALL_TEXTURE
-        parts.append(box_part((0.015, length - 2 * t, 0.08), base + inward * 0.0075 + [0, 0, 0.04],
-                              skirting, yaw))
+        parts.append(
+            box_part(
+                (0.015, length - 2 * t, 0.08), base + inward * 0.0075 + [0, 0, 0.04], skirting, yaw
+            )
+        )
     # --- table
-    parts.append(box_part((table_l, table_w, 0.03), (tcx, tcy, table_h - 0.015), table_mat,
-                          table_yaw, offset=rng.uniform(0, 1, 3)))
+    parts.append(
+        box_part(
+            (table_l, table_w, 0.03),
+            (tcx, tcy, table_h - 0.015),
+            table_mat,
+            table_yaw,
+            offset=rng.uniform(0, 1, 3),
+        )
+    )
     for sx in (-1, 1):
         for sy in (-1, 1):
-            lx, ly = _to_world((sx * (table_l / 2 - 0.06), sy * (table_w / 2 - 0.06)), (tcx, tcy),
-                               table_yaw)
-            parts.append(box_part((0.05, 0.05, table_h - 0.03), (lx, ly, (table_h - 0.03) / 2),
-                                  metal, table_yaw))
+            lx, ly = _to_world(
+                (sx * (table_l / 2 - 0.06), sy * (table_w / 2 - 0.06)), (tcx, tcy), table_yaw
+            )
+            parts.append(
+                box_part(
+                    (0.05, 0.05, table_h - 0.03), (lx, ly, (table_h - 0.03) / 2), metal, table_yaw
+                )
+            )
     supports = [("table", (tcx, tcy), table_yaw, table_l, table_w, table_h)]
     if side:
-        scx, scy = _to_world((side_dir * (table_l / 2 + side_gap + side_l / 2),
-                              rng.uniform(-0.1, 0.1)), (tcx, tcy), table_yaw)
+        scx, scy = _to_world(
+            (side_dir * (table_l / 2 + side_gap + side_l / 2), rng.uniform(-0.1, 0.1)),
+            (tcx, tcy),
+            table_yaw,
+        )
         side_yaw = table_yaw + rng.uniform(-0.2, 0.2)
-        side_cols = [style.background(rng, hsv(rng.uniform(0.05, 0.1), rng.uniform(0.2, 0.45),
-                                               rng.uniform(0.35, 0.6)), 1.0) for _ in range(2)]
+        side_cols = [
+            style.background(
+                rng,
+                hsv(rng.uniform(0.05, 0.1), rng.uniform(0.2, 0.45), rng.uniform(0.35, 0.6)),
+                1.0,
+            )
+            for _ in range(2)
+        ]
         side_mat = material(rng, side_cols, TEX_WOOD, rng.uniform(0.02, 0.04), 0.5 + 0.4 * d)
-        parts.append(box_part((side_l, side_w, 0.025), (scx, scy, side_h - 0.0125), side_mat,
-                              side_yaw, offset=rng.uniform(0, 1, 3)))
+        parts.append(
+            box_part(
+                (side_l, side_w, 0.025),
+                (scx, scy, side_h - 0.0125),
+                side_mat,
+                side_yaw,
+                offset=rng.uniform(0, 1, 3),
+            )
+        )
         for sx in (-1, 1):
             for sy in (-1, 1):
-                lx, ly = _to_world((sx * (side_l / 2 - 0.04), sy * (side_w / 2 - 0.04)),
-                                   (scx, scy), side_yaw)
-                parts.append(box_part((0.035, 0.035, side_h - 0.025),
-                                      (lx, ly, (side_h - 0.025) / 2), metal, side_yaw))
+                lx, ly = _to_world(
+                    (sx * (side_l / 2 - 0.04), sy * (side_w / 2 - 0.04)), (scx, scy), side_yaw
+                )
+                parts.append(
+                    box_part(
+                        (0.035, 0.035, side_h - 0.025),
+                        (lx, ly, (side_h - 0.025) / 2),
+                        metal,
+                        side_yaw,
+                    )
+                )
         supports.append(("side_table", (scx, scy), side_yaw, side_l, side_w, side_h))
     # --- monitor at the back edge of the table, facing the table centre (local -y)
     mon_w, mon_h = rng.uniform(0.42, 0.56), rng.uniform(0.28, 0.34)
@@ -1258,10 +1514,19 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     screen_z = table_h + 0.12 + mon_h / 2
     fwd = np.array([math.sin(mon_yaw), -math.cos(mon_yaw), 0.0])  # local -y in world
     parts.append(box_part((mon_w, 0.04, mon_h), (mx, my, screen_z), housing, mon_yaw))
-    parts.append(box_part((mon_w - 0.03, 0.004, mon_h - 0.03),
-                          np.array([mx, my, screen_z]) + fwd * 0.021, glass, mon_yaw))
-    parts.append(box_part((0.05, 0.03, 0.14), np.array([mx, my, table_h + 0.07]) - fwd * 0.03,
-                          housing, mon_yaw))
+    parts.append(
+        box_part(
+            (mon_w - 0.03, 0.004, mon_h - 0.03),
+            np.array([mx, my, screen_z]) + fwd * 0.021,
+            glass,
+            mon_yaw,
+        )
+    )
+    parts.append(
+        box_part(
+            (0.05, 0.03, 0.14), np.array([mx, my, table_h + 0.07]) - fwd * 0.03, housing, mon_yaw
+        )
+    )
     parts.append(box_part((0.22, 0.16, 0.012), (mx, my, table_h + 0.006), housing, mon_yaw))
     # --- ground-truth objects
     n_obj = int(rng.integers(4, 9))
@@ -1281,14 +1546,19 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
         copy_table = (len(objects) + 0.5) / n_obj < 0.5 * d
         mat = _object_material(rng, style, table_mat, cat, copy_table)
         instance = len(objects) + 1
-        probe, radius, _ = _make_object(rng, cat, instance, mat, (0.0, 0.0), 0.0,
-                                        scale * rng.uniform(0.9, 1.1))
+        probe, radius, _ = _make_object(
+            rng, cat, instance, mat, (0.0, 0.0), 0.0, scale * rng.uniform(0.9, 1.1)
+        )
         # the side table first for the last n_side objects, the table otherwise or if full
         order = supports[::-1] if k >= n_obj - n_side else supports[:1]
         for sup in order:
             name, (scx, scy), syaw, sl, sw, sh = sup
-            spot = _place(rng, (-sl / 2 + 0.04, sl / 2 - 0.04, -sw / 2 + 0.04, sw / 2 - 0.04),
-                          radius, placed[name])
+            spot = _place(
+                rng,
+                (-sl / 2 + 0.04, sl / 2 - 0.04, -sw / 2 + 0.04, sw / 2 - 0.04),
+                radius,
+                placed[name],
+            )
             if spot is not None:
                 break
         if spot is None:
@@ -1304,10 +1574,16 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
         parts.extend(obj_parts)
         colour = np.clip(mat.palette[0] * 255, 0, 255).round().astype(int).tolist()
         size = (np.ptp(np.concatenate([p.vertices for p in obj_parts]), axis=0)).round(4)
-        objects.append({"instance": instance, "category": cat, "colour_rgb": colour,
-                        "size_m": size.tolist(), "position_m": [round(wx, 4), round(wy, 4),
-                                                                round(sh, 4)],
-                        "support": name})
+        objects.append(
+            {
+                "instance": instance,
+                "category": cat,
+                "colour_rgb": colour,
+                "size_m": size.tolist(),
+                "position_m": [round(wx, 4), round(wy, 4), round(sh, 4)],
+                "support": name,
+            }
+        )
     # --- clutter against the walls
     slots = _WallSlots(half_w, half_d)
     walls = list(rng.permutation(4))
@@ -1315,19 +1591,41 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     s = slots.take(rng, door_wall, 1.1)
     if s is not None:
         _add_door(rng, parts, _wall_frame(door_wall, half_w, half_d), s, style)
-    cab_cols = [style.background(rng, hsv(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.3),
-                                          rng.uniform(0.4, 0.85)), 1.0) for _ in range(2)]
-    cab = material(rng, cab_cols, TEX_WOOD if rng.uniform() < 0.5 else TEX_CLOUD,
-                   rng.uniform(0.03, 0.2), 0.3 + 0.5 * d)
+    cab_cols = [
+        style.background(
+            rng, hsv(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.3), rng.uniform(0.4, 0.85)), 1.0
+        )
+        for _ in range(2)
+    ]
+    cab = material(
+        rng,
+        cab_cols,
+        TEX_WOOD if rng.uniform() < 0.5 else TEX_CLOUD,
+        rng.uniform(0.03, 0.2),
+        0.3 + 0.5 * d,
+    )
     for wall in walls[1:3]:
         wg = _wall_frame(int(wall), half_w, half_d)
         cw, cd, ch = rng.uniform(0.7, 1.2), rng.uniform(0.35, 0.5), rng.uniform(0.8, 1.9)
         s = slots.take(rng, int(wall), cw)
         if s is not None:
-            parts.append(box_part((cd, cw, ch), _on_wall(wg, s, cd / 2 + 0.01, ch / 2), cab,
-                                  wg[3], offset=rng.uniform(0, 1, 3)))
-    rad = material(rng, [style.background(rng, hsv(0, 0, 0.88), 0.5), hsv(0, 0, 0.7)],
-                   TEX_STRIPES, 0.05, 0.5, 0.2)
+            parts.append(
+                box_part(
+                    (cd, cw, ch),
+                    _on_wall(wg, s, cd / 2 + 0.01, ch / 2),
+                    cab,
+                    wg[3],
+                    offset=rng.uniform(0, 1, 3),
+                )
+            )
+    rad = material(
+        rng,
+        [style.background(rng, hsv(0, 0, 0.88), 0.5), hsv(0, 0, 0.7)],
+        TEX_STRIPES,
+        0.05,
+        0.5,
+        0.2,
+    )
     for wall in walls[2:4]:
         wg = _wall_frame(int(wall), half_w, half_d)
         rw = rng.uniform(0.8, 1.4)
@@ -1345,8 +1643,7 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     s = upper.take(rng, win_wall, ww + 0.1)
     if s is not None:
         parts.append(box_part((0.01, ww, 1.1), _on_wall(wg, s, 0.005, 1.55), win, wg[3]))
-        parts.append(box_part((0.06, ww + 0.1, 0.05), _on_wall(wg, s, 0.03, 0.98), skirting,
-                              wg[3]))
+        parts.append(box_part((0.06, ww + 0.1, 0.05), _on_wall(wg, s, 0.03, 0.98), skirting, wg[3]))
     for wall in walls:
         wg = _wall_frame(int(wall), half_w, half_d)
         for _ in range(int(rng.integers(1, 4))):
@@ -1355,8 +1652,9 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
             if s is not None:
                 _add_poster(rng, parts, wg, s, rng.uniform(1.3, 1.8), pw, ph, style)
     # chairs: one in the gap of the arc next to the table, one or two against walls
-    seat_col = style.background(rng, hsv(rng.uniform(), rng.uniform(0.1, 0.35),
-                                         rng.uniform(0.2, 0.5)), 1.0)
+    seat_col = style.background(
+        rng, hsv(rng.uniform(), rng.uniform(0.1, 0.35), rng.uniform(0.2, 0.5)), 1.0
+    )
     seat = material(rng, [seat_col], TEX_CLOUD, 0.1, 0.25)
     arc_sweep = math.radians(rng.uniform(200, 300))
     arc_start = rng.uniform(0, 2 * np.pi)
@@ -1376,22 +1674,39 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
             c = _on_wall(wg, s, 0.35, 0.0)
             _add_chair(rng, parts, (c[0], c[1]), wg[3] + rng.uniform(-0.3, 0.3), seat, metal)
     # --- lights and camera path
-    lights = [Light((tcx + rng.uniform(-0.5, 0.5), tcy + rng.uniform(-0.5, 0.5), room_h - 0.15),
-                    rng.uniform(0.55, 0.7), 2.5, shadows=True),
-              Light((rng.uniform(-half_w, half_w) * 0.6, rng.uniform(-half_d, half_d) * 0.6,
-                     room_h - 0.15), 0.2, 3.0)]
+    lights = [
+        Light(
+            (tcx + rng.uniform(-0.5, 0.5), tcy + rng.uniform(-0.5, 0.5), room_h - 0.15),
+            rng.uniform(0.55, 0.7),
+            2.5,
+            shadows=True,
+        ),
+        Light(
+            (rng.uniform(-half_w, half_w) * 0.6, rng.uniform(-half_d, half_d) * 0.6, room_h - 0.15),
+            0.2,
+            3.0,
+        ),
+    ]
     pcx, pcy = _to_world((shift, 0.0), (tcx, tcy), table_yaw)
     cam_h = rng.uniform(0.95, 1.15)
     meta = {
         "kind": "room",
         "difficulty": d,
         "room_size_m": [round(2 * half_w, 4), round(2 * half_d, 4), round(room_h, 4)],
-        "table": {"centre_m": [round(tcx, 4), round(tcy, 4), round(table_h, 4)],
-                  "size_m": [round(table_l, 4), round(table_w, 4)],
-                  "yaw_rad": round(table_yaw, 5)},
-        "supports": [{"name": s_[0], "centre_m": [round(s_[1][0], 4), round(s_[1][1], 4)],
-                      "height_m": round(s_[5], 4), "size_m": [round(s_[3], 4), round(s_[4], 4)]}
-                     for s_ in supports],
+        "table": {
+            "centre_m": [round(tcx, 4), round(tcy, 4), round(table_h, 4)],
+            "size_m": [round(table_l, 4), round(table_w, 4)],
+            "yaw_rad": round(table_yaw, 5),
+        },
+        "supports": [
+            {
+                "name": s_[0],
+                "centre_m": [round(s_[1][0], 4), round(s_[1][1], 4)],
+                "height_m": round(s_[5], 4),
+                "size_m": [round(s_[3], 4), round(s_[4], 4)],
+            }
+            for s_ in supports
+        ],
         "path_centre": (pcx, pcy),
         "path_axes": (path_a, path_b),
         "path_yaw": table_yaw,
@@ -1414,13 +1729,13 @@ def build_corridor(rng: np.random.Generator) -> SceneModel:
     tiles = [tile_a] + [_jitter(rng, tile_a, 0.02, 0.05, 0.15) for _ in range(3)]
     floor = material(rng, tiles, TEX_CELLS, rng.uniform(0.3, 0.45), 1.0)
     wall_col = hsv(rng.uniform(0.0, 0.6), rng.uniform(0.03, 0.15), rng.uniform(0.72, 0.9))
-    wall = material(rng, [wall_col, _jitter(rng, wall_col, 0.01, 0.03, 0.12)], TEX_CLOUD, 0.4,
-                    0.7)
+    wall = material(rng, [wall_col, _jitter(rng, wall_col, 0.01, 0.03, 0.12)], TEX_CLOUD, 0.4, 0.7)
     ceiling = material(rng, [hsv(0, 0, 0.93)], TEX_CLOUD, 0.5, 0.05)
     skirting = material(rng, [hsv(0.08, 0.1, 0.35)])
     parts.append(box_part((length + 2 * t, width + 2 * t, t), (length / 2, 0, -t / 2), floor))
-    parts.append(box_part((length + 2 * t, width + 2 * t, t), (length / 2, 0, height + t / 2),
-                          ceiling))
+    parts.append(
+        box_part((length + 2 * t, width + 2 * t, t), (length / 2, 0, height + t / 2), ceiling)
+    )
     half_w = width / 2
     # The corridor reuses the room wall frames with x shifted by length / 2.
     centre = np.array([length / 2, 0.0, 0.0])
@@ -1430,8 +1745,14 @@ def build_corridor(rng: np.random.Generator) -> SceneModel:
         c = centre + base - inward * t / 2 + np.array([0, 0, height / 2])
         parts.append(box_part((t, wlen, height), c, wall, yaw, offset=rng.uniform(0, 9, 3)))
         parts[-1].texture_rotation = rot_z(yaw) @ _WALL_TEXTURE
-        parts.append(box_part((0.015, wlen - 2 * t, 0.1),
-                              centre + base + inward * 0.0075 + [0, 0, 0.05], skirting, yaw))
+        parts.append(
+            box_part(
+                (0.015, wlen - 2 * t, 0.1),
+                centre + base + inward * 0.0075 + [0, 0, 0.05],
+                skirting,
+                yaw,
+            )
+        )
     for wl in (2, 3):  # long walls at y = -half_w, +half_w
         wg_local = _wall_frame(wl, length / 2, half_w)
         wg = (centre + wg_local[0], wg_local[1], wg_local[2], wg_local[3])
@@ -1440,28 +1761,50 @@ def build_corridor(rng: np.random.Generator) -> SceneModel:
         while s < length / 2 - 1.0:
             door_w = rng.uniform(0.85, 1.0)
             _add_door(rng, parts, wg, s, style, width=door_w)
-            parts.append(box_part((0.015, 0.08, 0.08),
-                                  _on_wall(wg, s + door_w / 2 + 0.2, 0.0075, 1.05), switch, wg[3]))
+            parts.append(
+                box_part(
+                    (0.015, 0.08, 0.08),
+                    _on_wall(wg, s + door_w / 2 + 0.2, 0.0075, 1.05),
+                    switch,
+                    wg[3],
+                )
+            )
             gap = rng.uniform(2.5, 4.0)
             mid = s + gap / 2
             if mid < length / 2 - 1.0:
                 if rng.uniform() < 0.75:  # poster or notice board
-                    _add_poster(rng, parts, wg, mid + rng.uniform(-0.3, 0.3),
-                                rng.uniform(1.3, 1.7), rng.uniform(0.5, 1.1),
-                                rng.uniform(0.5, 0.9), style)
+                    _add_poster(
+                        rng,
+                        parts,
+                        wg,
+                        mid + rng.uniform(-0.3, 0.3),
+                        rng.uniform(1.3, 1.7),
+                        rng.uniform(0.5, 1.1),
+                        rng.uniform(0.5, 0.9),
+                        style,
+                    )
                 if rng.uniform() < 0.5:
-                    rad = material(rng, [hsv(0, 0, 0.9), hsv(0, 0, 0.72)], TEX_STRIPES, 0.05,
-                                   0.5, 0.2)
+                    rad = material(
+                        rng, [hsv(0, 0, 0.9), hsv(0, 0, 0.72)], TEX_STRIPES, 0.05, 0.5, 0.2
+                    )
                     rw = rng.uniform(0.8, 1.2)
-                    parts.append(box_part((0.1, rw, 0.6), _on_wall(wg, mid, 0.07, 0.45), rad,
-                                          wg[3]))
+                    parts.append(
+                        box_part((0.1, rw, 0.6), _on_wall(wg, mid, 0.07, 0.45), rad, wg[3])
+                    )
                     parts[-1].texture_rotation = rot_z(wg[3]) @ _WALL_TEXTURE
             s += gap
-    lights = [Light((x, 0.0, height - 0.1), 0.3, 2.5)
-              for x in np.arange(1.5, length, rng.uniform(2.5, 3.5))]
+    lights = [
+        Light((x, 0.0, height - 0.1), 0.3, 2.5)
+        for x in np.arange(1.5, length, rng.uniform(2.5, 3.5))
+    ]
     for lt in lights:
-        parts.append(box_part((0.6, 0.3, 0.02), (lt.position_m[0], 0, height - 0.01),
-                              material(rng, [hsv(0, 0, 1.0)])))
+        parts.append(
+            box_part(
+                (0.6, 0.3, 0.02),
+                (lt.position_m[0], 0, height - 0.01),
+                material(rng, [hsv(0, 0, 1.0)]),
+            )
+        )
     meta = {
         "kind": "corridor",
         "difficulty": None,

@@ -142,8 +142,10 @@ def read_ground_poses(path: PathLike) -> GroundPoses:
     for lineno, line in enumerate(lines[1:], start=2):
         fields = line.rstrip("\r").split("\t")
         if len(fields) != len(COLUMNS):
-            raise DataError(f"{path}:{lineno}: expected {len(COLUMNS)} tab-separated fields "
-                            f"({', '.join(COLUMNS)}), found {len(fields)}")
+            raise DataError(
+                f"{path}:{lineno}: expected {len(COLUMNS)} tab-separated fields "
+                f"({', '.join(COLUMNS)}), found {len(fields)}"
+            )
         try:
             f = int(fields[0])
         except ValueError:
@@ -155,8 +157,9 @@ def read_ground_poses(path: PathLike) -> GroundPoses:
         if not all(math.isfinite(v) for v in row):
             raise DataError(f"{path}:{lineno}: non-finite value in {line!r}")
         if f < 1 or (frames and f <= frames[-1]):
-            raise DataError(f"{path}:{lineno}: frame {f} must be >= 1 and greater than the "
-                            f"previous line's")
+            raise DataError(
+                f"{path}:{lineno}: frame {f} must be >= 1 and greater than the previous line's"
+            )
         frames.append(f)
         values.append(row)
     arr = np.array(values, dtype=np.float64).reshape(-1, 4)

@@ -73,8 +73,9 @@ def _check_shape(out_shape: Any) -> tuple[int, int]:
     return h, w
 
 
-def groundtruth_from_instance_mask(instance_mask: np.ndarray, out_shape: tuple[int, int]
-                                   ) -> np.ndarray:
+def groundtruth_from_instance_mask(
+    instance_mask: np.ndarray, out_shape: tuple[int, int]
+) -> np.ndarray:
     """Exact two-state ground truth from an object instance mask.
 
     Parameters
@@ -97,8 +98,10 @@ def groundtruth_from_instance_mask(instance_mask: np.ndarray, out_shape: tuple[i
         If ``instance_mask`` is not a 2-D uint8 array or ``out_shape`` is not positive.
     """
     if not isinstance(instance_mask, np.ndarray) or instance_mask.ndim != 2:
-        raise ValueError("instance_mask: expected a 2-D (H, W) array, got "
-                         f"{getattr(instance_mask, 'shape', type(instance_mask).__name__)}")
+        raise ValueError(
+            "instance_mask: expected a 2-D (H, W) array, got "
+            f"{getattr(instance_mask, 'shape', type(instance_mask).__name__)}"
+        )
     if instance_mask.dtype != np.uint8:
         raise ValueError(f"instance_mask: expected uint8, got dtype {instance_mask.dtype}")
     h, w = _check_shape(out_shape)
@@ -107,9 +110,16 @@ def groundtruth_from_instance_mask(instance_mask: np.ndarray, out_shape: tuple[i
     return np.where(sampled > 0, SALIENT, NOT_SALIENT).astype(np.uint8)
 
 
-def groundtruth_from_boxes(depth_mm: np.ndarray, boxes: Sequence[Box], intrinsics: Intrinsics,
-                           params: SegmentationParams | None, out_shape: tuple[int, int], *,
-                           seed: int = 0, min_height_m: float = 0.015) -> np.ndarray:
+def groundtruth_from_boxes(
+    depth_mm: np.ndarray,
+    boxes: Sequence[Box],
+    intrinsics: Intrinsics,
+    params: SegmentationParams | None,
+    out_shape: tuple[int, int],
+    *,
+    seed: int = 0,
+    min_height_m: float = 0.015,
+) -> np.ndarray:
     """Approximate per-pixel ground truth from object bounding boxes and depth.
 
     This is an **automatic approximation** of the hand-made object masks of the paper
@@ -192,8 +202,9 @@ def groundtruth_from_boxes(depth_mm: np.ndarray, boxes: Sequence[Box], intrinsic
         above = sel & (hk > max(min_height_m, 0.0))
         if not above.any():
             continue
-        lab, count = _cluster_kernel(pts, above, params.cluster_distance_m,
-                                     params.cluster_distance_pixels, pix)
+        lab, count = _cluster_kernel(
+            pts, above, params.cluster_distance_m, params.cluster_distance_pixels, pix
+        )
         low = np.full(count + 1, np.inf)
         np.minimum.at(low, lab[above], hk[above] - dist[above])
         keep = low <= params.support_gap_m
@@ -237,14 +248,20 @@ def precision_recall(pred: np.ndarray, truth: np.ndarray) -> dict[str, float | i
     pred = np.asarray(pred)
     truth = np.asarray(truth)
     if pred.shape != truth.shape or pred.ndim != 2:
-        raise ValueError(f"precision_recall: pred {pred.shape} and truth {truth.shape} must be "
-                         "2-D arrays of the same shape")
-    for name, arr, allowed in (("pred", pred, (NOT_SALIENT, UNKNOWN, SALIENT)),
-                               ("truth", truth, (NOT_SALIENT, UNKNOWN, SALIENT))):
+        raise ValueError(
+            f"precision_recall: pred {pred.shape} and truth {truth.shape} must be "
+            "2-D arrays of the same shape"
+        )
+    for name, arr, allowed in (
+        ("pred", pred, (NOT_SALIENT, UNKNOWN, SALIENT)),
+        ("truth", truth, (NOT_SALIENT, UNKNOWN, SALIENT)),
+    ):
         bad = ~np.isin(arr, allowed)
         if bad.any():
-            raise ValueError(f"precision_recall: {name} holds values other than 0, 128, 255 "
-                             f"(e.g. {arr[bad][0]!r})")
+            raise ValueError(
+                f"precision_recall: {name} holds values other than 0, 128, 255 "
+                f"(e.g. {arr[bad][0]!r})"
+            )
     ev = truth != UNKNOWN
     t_sal = ev & (truth == SALIENT)
     t_not = ev & (truth == NOT_SALIENT)
@@ -279,8 +296,16 @@ def accumulate(stats: Iterable[Mapping[str, Any]]) -> dict[str, float | int]:
     dict
         The same keys as :func:`precision_recall`, computed from the summed counts.
     """
-    keys = ("salient_tp", "salient_pred", "salient_true", "not_salient_tp",
-            "not_salient_pred", "not_salient_true", "evaluated", "unknown_pred")
+    keys = (
+        "salient_tp",
+        "salient_pred",
+        "salient_true",
+        "not_salient_tp",
+        "not_salient_pred",
+        "not_salient_true",
+        "evaluated",
+        "unknown_pred",
+    )
     tot = dict.fromkeys(keys, 0)
     for s in stats:
         for k in keys:

@@ -122,15 +122,15 @@ class FeatureParams:
     twice as fast (the finest block level dominates the cost of SEEDS).
     """
 
-    width: int = 320                      # feature map width in px; height = round(H * width / W)
-    superpixels: int = 350                # requested number of superpixels
+    width: int = 320  # feature map width in px; height = round(H * width / W)
+    superpixels: int = 350  # requested number of superpixels
     offsets_px: tuple[int, ...] = (25, 50, 100)  # neighbour offsets at 320 px width
-    colour_space: str = "lab"             # "lab", "rgb" or "ycrcb"
-    method: str = "seeds"                 # "seeds" (OpenCV SEEDS) or "grid" (regular cells)
-    seeds_iterations: int = 4             # pixel-level iterations
-    seeds_levels: int = 3                 # block levels (OpenCV's sample uses 4; see below)
-    seeds_prior: int = 2                  # boundary smoothing prior, 0..5
-    seeds_histogram_bins: int = 5         # histogram bins per channel
+    colour_space: str = "lab"  # "lab", "rgb" or "ycrcb"
+    method: str = "seeds"  # "seeds" (OpenCV SEEDS) or "grid" (regular cells)
+    seeds_iterations: int = 4  # pixel-level iterations
+    seeds_levels: int = 3  # block levels (OpenCV's sample uses 4; see below)
+    seeds_prior: int = 2  # boundary smoothing prior, 0..5
+    seeds_histogram_bins: int = 5  # histogram bins per channel
 
     def __post_init__(self) -> None:
         _check_int("width", self.width, 8, 8192)
@@ -384,8 +384,14 @@ class _Segmenter:
             if p.method == "seeds":
                 seeds_grid(h, w, p)  # refuses sizes OpenCV cannot handle
                 obj = cv2.ximgproc.createSuperpixelSEEDS(
-                    w, h, 3, p.superpixels, p.seeds_levels, p.seeds_prior,
-                    p.seeds_histogram_bins, False,
+                    w,
+                    h,
+                    3,
+                    p.superpixels,
+                    p.seeds_levels,
+                    p.seeds_prior,
+                    p.seeds_histogram_bins,
+                    False,
                 )
             else:
                 obj = _grid_labels(h, w, p.superpixels)

@@ -212,8 +212,7 @@ class OdometryParams:
             fail("recovery_methods", f"expected a list of methods, got {methods!r}")
         for m in methods:
             if m not in METHODS:
-                fail("recovery_methods", f"expected methods among {', '.join(METHODS)}, "
-                                         f"got {m!r}")
+                fail("recovery_methods", f"expected methods among {', '.join(METHODS)}, got {m!r}")
         object.__setattr__(self, "recovery_methods", tuple(methods))
         its = self.iterations
         if isinstance(its, str) or not isinstance(its, tuple | list) or not its:
@@ -222,9 +221,16 @@ class OdometryParams:
             if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
                 fail("iterations", f"expected integers >= 1, got {its!r}")
         object.__setattr__(self, "iterations", tuple(int(n) for n in its))
-        positive = ("scale", "depth_max_m", "depth_diff_max_m", "depth_huber_delta_m",
-                    "intensity_huber_delta", "max_translation_m", "max_rotation_deg",
-                    "max_inlier_rmse_m")
+        positive = (
+            "scale",
+            "depth_max_m",
+            "depth_diff_max_m",
+            "depth_huber_delta_m",
+            "intensity_huber_delta",
+            "max_translation_m",
+            "max_rotation_deg",
+            "max_inlier_rmse_m",
+        )
         for key in (*positive, "min_fitness"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, int | float | np.number):
@@ -238,12 +244,17 @@ class OdometryParams:
         if not 0.0 <= self.min_fitness <= 1.0:
             fail("min_fitness", f"must be in [0, 1], got {self.min_fitness}")
         if self.scale > 1.0 or abs(1.0 / self.scale - round(1.0 / self.scale)) > 1e-6:
-            fail("scale", f"must be 1/f for an integer f >= 1 (1.0, 0.5, 0.25, ...), "
-                          f"got {self.scale}")
+            fail(
+                "scale",
+                f"must be 1/f for an integer f >= 1 (1.0, 0.5, 0.25, ...), got {self.scale}",
+            )
         if self.depth_huber_delta_m > self.depth_diff_max_m:
-            fail("depth_huber_delta_m", f"must be <= depth_diff_max_m "
-                                        f"({self.depth_diff_max_m}), got "
-                                        f"{self.depth_huber_delta_m}")
+            fail(
+                "depth_huber_delta_m",
+                f"must be <= depth_diff_max_m "
+                f"({self.depth_diff_max_m}), got "
+                f"{self.depth_huber_delta_m}",
+            )
         for key, minimum in (("max_skipped_frames", 0), ("threads", 0)):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, int | np.integer):
@@ -276,8 +287,9 @@ class OdometryParams:
         known = {f.name for f in fields(cls)}
         unknown = sorted(str(k) for k in d if k not in known)
         if unknown:
-            raise ConfigError(f"odometry.{unknown[0]}: unknown key (known: "
-                              f"{', '.join(sorted(known))})")
+            raise ConfigError(
+                f"odometry.{unknown[0]}: unknown key (known: {', '.join(sorted(known))})"
+            )
         return cls(**dict(d))
 
 
@@ -349,8 +361,8 @@ class OdometryResult:
 class _Prepared:
     """One frame at the processing resolution and its pyramid."""
 
-    levels: list[Any]       # open3d.t.geometry.RGBDImage per level, coarse to fine
-    depth_m: np.ndarray     # (h, w) float32 metres at the processing size, 0 = missing
+    levels: list[Any]  # open3d.t.geometry.RGBDImage per level, coarse to fine
+    depth_m: np.ndarray  # (h, w) float32 metres at the processing size, 0 = missing
     valid_fraction: float
     keep: list[np.ndarray]  # arrays the Open3D images may share memory with
 
@@ -403,14 +415,18 @@ class _Preparer:
         intr = self.given
         if (width, height) != (intr.width, intr.height):
             if abs(width * intr.height - height * intr.width) > 0.01 * width * intr.height:
-                raise ValueError(f"frames are {width}x{height} but the intrinsics describe "
-                                 f"{intr.width}x{intr.height} images (other aspect ratio)")
+                raise ValueError(
+                    f"frames are {width}x{height} but the intrinsics describe "
+                    f"{intr.width}x{intr.height} images (other aspect ratio)"
+                )
             intr = intr.scaled(width, height)
         n_levels = len(self.params.iterations)
         f = self.params.factor
         if height // (f << (n_levels - 1)) < 4 or width // (f << (n_levels - 1)) < 4:
-            raise ValueError(f"frames of {width}x{height} are too small for scale "
-                             f"{self.params.scale} and {n_levels} pyramid levels")
+            raise ValueError(
+                f"frames of {width}x{height} are too small for scale "
+                f"{self.params.scale} and {n_levels} pyramid levels"
+            )
         self.size = (height, width)
         self.proc = _reduce(intr, f)
         fine_to_coarse = [self.proc]
@@ -431,19 +447,22 @@ class _Preparer:
         rgb = np.asarray(rgb)
         depth_mm = np.asarray(depth_mm)
         if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
-            raise ValueError(f"frame {k + 1}: RGB must be (H, W, 3) uint8, got "
-                             f"{rgb.shape} {rgb.dtype}")
+            raise ValueError(
+                f"frame {k + 1}: RGB must be (H, W, 3) uint8, got {rgb.shape} {rgb.dtype}"
+            )
         if depth_mm.ndim != 2 or depth_mm.dtype != np.uint16:
-            raise ValueError(f"frame {k + 1}: depth must be (H, W) uint16 millimetres, got "
-                             f"{depth_mm.shape} {depth_mm.dtype}")
+            raise ValueError(
+                f"frame {k + 1}: depth must be (H, W) uint16 millimetres, got "
+                f"{depth_mm.shape} {depth_mm.dtype}"
+            )
         if rgb.shape[:2] != depth_mm.shape:
-            raise ValueError(f"frame {k + 1}: RGB is {rgb.shape[:2]} but depth is "
-                             f"{depth_mm.shape}")
+            raise ValueError(f"frame {k + 1}: RGB is {rgb.shape[:2]} but depth is {depth_mm.shape}")
         if self.size is None:
             self._setup(*depth_mm.shape)
         elif depth_mm.shape != self.size:
-            raise ValueError(f"frame {k + 1}: size {depth_mm.shape} differs from the first "
-                             f"frame's {self.size}")
+            raise ValueError(
+                f"frame {k + 1}: size {depth_mm.shape} differs from the first frame's {self.size}"
+            )
         diff_max = self.params.depth_diff_max_m
         geo = self.o3d.t.geometry
         levels: list[Any] = []
@@ -462,7 +481,8 @@ class _Preparer:
             # Colour stays uint8: Open3D's grey conversion of float32 colour also varies
             # with the buffer's placement.
             colour = np.ascontiguousarray(
-                c if f == 1 else cv2.resize(c, (w, h), interpolation=cv2.INTER_AREA))
+                c if f == 1 else cv2.resize(c, (w, h), interpolation=cv2.INTER_AREA)
+            )
             levels.append(geo.RGBDImage(geo.Image(colour), geo.Image(depth_m)))
             keep += [colour, depth_m]
             if i == 0:
@@ -479,8 +499,9 @@ class _Preparer:
         if n == 0 or not np.all(np.isfinite(T)):
             return 0.0, math.inf
         z = depth[valid]
-        pts = np.stack([self.ray_x[::step, ::step][valid] * z,
-                        self.ray_y[::step, ::step][valid] * z, z])
+        pts = np.stack(
+            [self.ray_x[::step, ::step][valid] * z, self.ray_y[::step, ::step][valid] * z, z]
+        )
         q = T[:3, :3].astype(np.float32) @ pts + T[:3, 3:4].astype(np.float32)
         front = q[2] > 1e-3
         qz = np.where(front, q[2], np.float32(1.0))
@@ -574,22 +595,35 @@ def estimate_trajectory(
     logger = logger or logging.getLogger("rliac.odometry")
     o3d = import_open3d()
     od = o3d.t.pipelines.odometry
-    o3d_method = {"hybrid": od.Method.Hybrid, "point_to_plane": od.Method.PointToPlane,
-                  "intensity": od.Method.Intensity}
+    o3d_method = {
+        "hybrid": od.Method.Hybrid,
+        "point_to_plane": od.Method.PointToPlane,
+        "intensity": od.Method.Intensity,
+    }
     criteria = [od.OdometryConvergenceCriteria(n) for n in params.iterations]
-    loss = od.OdometryLossParams(params.depth_diff_max_m, params.depth_huber_delta_m,
-                                 params.intensity_huber_delta)
+    loss = od.OdometryLossParams(
+        params.depth_diff_max_m, params.depth_huber_delta_m, params.intensity_huber_delta
+    )
     prepare = _Preparer(intrinsics, params, o3d)
 
-    def register(src: _Prepared, tgt: _Prepared, method: str,
-                 init: np.ndarray) -> np.ndarray | None:
+    def register(
+        src: _Prepared, tgt: _Prepared, method: str, init: np.ndarray
+    ) -> np.ndarray | None:
         T = o3d.core.Tensor(init)
         finest = len(src.levels) - 1
         for level, (s_img, t_img) in enumerate(zip(src.levels, tgt.levels, strict=True)):
             try:
                 T = od.rgbd_odometry_multi_scale(
-                    s_img, t_img, prepare.level_K[level], T, 1.0, params.depth_max_m,
-                    criteria[level:level + 1], o3d_method[method], loss).transformation
+                    s_img,
+                    t_img,
+                    prepare.level_K[level],
+                    T,
+                    1.0,
+                    params.depth_max_m,
+                    criteria[level : level + 1],
+                    o3d_method[method],
+                    loss,
+                ).transformation
             except RuntimeError:
                 # Open3D raises when the normal equations are singular (no or too few
                 # correspondences); a coarse level is then skipped, the finest is fatal.
@@ -598,8 +632,9 @@ def estimate_trajectory(
         out = T.numpy().astype(np.float64)
         return out if np.all(np.isfinite(out)) else None
 
-    def judge(src: _Prepared, tgt: _Prepared, T: np.ndarray | None,
-              gap: int) -> tuple[bool, float, float, str]:
+    def judge(
+        src: _Prepared, tgt: _Prepared, T: np.ndarray | None, gap: int
+    ) -> tuple[bool, float, float, str]:
         if T is None:
             return False, math.nan, math.nan, "Open3D found no solution"
         fitness, rmse = prepare.check(src, tgt, T)
@@ -654,10 +689,14 @@ def estimate_trajectory(
                 i, method, T, fitness, rmse = accepted
                 status.append("ok" if i == 0 else "recovered")
                 if i:
-                    logger.info("odometry: frame %d against frame %d: %s; recovered with %s "
-                                "from %s", k + 1, ref_idx + 1, first[2], method,
-                                "the prediction" if attempts[i][1] is predicted
-                                else "the identity")
+                    logger.info(
+                        "odometry: frame %d against frame %d: %s; recovered with %s from %s",
+                        k + 1,
+                        ref_idx + 1,
+                        first[2],
+                        method,
+                        "the prediction" if attempts[i][1] is predicted else "the identity",
+                    )
                 poses.append(poses[ref_idx] @ T)
                 velocity = T if gap == 1 else _fraction(T, 1.0 / gap)
                 ref, ref_idx = cur, k
@@ -666,11 +705,18 @@ def estimate_trajectory(
                 status.append("failed")
                 method = "constant_velocity"
                 poses.append(poses[ref_idx] @ predicted)
-                switch = (k - ref_idx > params.max_skipped_frames
-                          and cur.valid_fraction >= _MIN_REFERENCE_VALID)
-                logger.warning("odometry: frame %d against frame %d failed (%s); pose "
-                               "predicted from the previous motion%s", k + 1, ref_idx + 1,
-                               first[2], "; it becomes the reference" if switch else "")
+                switch = (
+                    k - ref_idx > params.max_skipped_frames
+                    and cur.valid_fraction >= _MIN_REFERENCE_VALID
+                )
+                logger.warning(
+                    "odometry: frame %d against frame %d failed (%s); pose "
+                    "predicted from the previous motion%s",
+                    k + 1,
+                    ref_idx + 1,
+                    first[2],
+                    "; it becomes the reference" if switch else "",
+                )
                 if switch:
                     ref, ref_idx = cur, k
             fit_list.append(fitness)
@@ -693,9 +739,15 @@ def estimate_trajectory(
         method=tuple(used),
         seconds=seconds,
     )
-    logger.info("odometry: %d frames in %.1f s (%.1f frames/s): %d ok, %d recovered, "
-                "%d failed", result.n_frames, seconds, result.frames_per_s, result.n_ok,
-                result.n_recovered, result.n_failed)
+    logger.info(
+        "odometry: %d frames in %.1f s (%.1f frames/s): %d ok, %d recovered, %d failed",
+        result.n_frames,
+        seconds,
+        result.frames_per_s,
+        result.n_ok,
+        result.n_recovered,
+        result.n_failed,
+    )
     return result
 
 
@@ -740,8 +792,7 @@ def run_odometry(
         raise ValueError(f"fps must be a positive number, got {fps!r}")
     sequences = index_dataset(dataset_root)
     if sequence not in sequences:
-        raise DataError(f"{dataset_root}: no sequence {sequence!r} (found: "
-                        f"{', '.join(sequences)})")
+        raise DataError(f"{dataset_root}: no sequence {sequence!r} (found: {', '.join(sequences)})")
     seq = sequences[sequence]
     logger.info("odometry of %s: %d frames", sequence, len(seq))
     with Progress(len(seq), f"odometry {sequence}", logger) as progress:
@@ -864,8 +915,11 @@ def estimate_up(
             depth = item[1] if isinstance(item, tuple | list) else item
             depth = np.asarray(depth)
             h, w = depth.shape
-            intr = intrinsics if (w, h) == (intrinsics.width, intrinsics.height) \
+            intr = (
+                intrinsics
+                if (w, h) == (intrinsics.width, intrinsics.height)
                 else intrinsics.scaled(w, h)
+            )
             step = max(1, round(w / 160))
             vv, uu = np.mgrid[0:h:step, 0:w:step]
             z = depth[vv, uu].astype(np.float64) * 0.001

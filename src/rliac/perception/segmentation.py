@@ -269,30 +269,42 @@ class SegmentationParams:
             value = getattr(self, f.name)
             if f.type == "bool":
                 if not isinstance(value, bool | np.bool_):
-                    raise ConfigError(f"segmentation.{f.name}: expected true or false, "
-                                      f"got {value!r}")
+                    raise ConfigError(
+                        f"segmentation.{f.name}: expected true or false, got {value!r}"
+                    )
                 continue
             if f.type == "int":
                 if isinstance(value, bool) or not isinstance(value, int | np.integer):
-                    raise ConfigError(f"segmentation.{f.name}: expected an integer, "
-                                      f"got {value!r}")
+                    raise ConfigError(f"segmentation.{f.name}: expected an integer, got {value!r}")
             elif isinstance(value, bool) or not isinstance(value, int | float | np.number):
                 raise ConfigError(f"segmentation.{f.name}: expected a number, got {value!r}")
             if not math.isfinite(value) or value < 0:
-                raise ConfigError(f"segmentation.{f.name}: must be finite and >= 0, "
-                                  f"got {value!r}")
-        positive = ("max_depth_m", "processing_width", "output_width", "normal_span",
-                    "ransac_iterations", "ransac_score_points", "plane_distance_m",
-                    "normal_angle_deg", "cluster_distance_m", "max_diagonal_m")
+                raise ConfigError(f"segmentation.{f.name}: must be finite and >= 0, got {value!r}")
+        positive = (
+            "max_depth_m",
+            "processing_width",
+            "output_width",
+            "normal_span",
+            "ransac_iterations",
+            "ransac_score_points",
+            "plane_distance_m",
+            "normal_angle_deg",
+            "cluster_distance_m",
+            "max_diagonal_m",
+        )
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ConfigError(f"segmentation.{name}: must be > 0, got {getattr(self, name)}")
         if self.min_depth_m >= self.max_depth_m:
-            raise ConfigError(f"segmentation.min_depth_m: must be < max_depth_m "
-                              f"({self.max_depth_m}), got {self.min_depth_m}")
+            raise ConfigError(
+                f"segmentation.min_depth_m: must be < max_depth_m "
+                f"({self.max_depth_m}), got {self.min_depth_m}"
+            )
         if self.min_diagonal_m >= self.max_diagonal_m:
-            raise ConfigError(f"segmentation.min_diagonal_m: must be < max_diagonal_m "
-                              f"({self.max_diagonal_m}), got {self.min_diagonal_m}")
+            raise ConfigError(
+                f"segmentation.min_diagonal_m: must be < max_diagonal_m "
+                f"({self.max_diagonal_m}), got {self.min_diagonal_m}"
+            )
         for name in ("normal_angle_deg", "horizontal_tolerance_deg", "parallel_tolerance_deg"):
             if getattr(self, name) >= 90:
                 raise ConfigError(f"segmentation.{name}: must be < 90, got {getattr(self, name)}")
@@ -321,7 +333,8 @@ class SegmentationParams:
         if unknown:
             raise ConfigError(
                 f"segmentation.{unknown[0]}: unknown key (unknown: {', '.join(unknown)}; "
-                f"known: {', '.join(sorted(known))})")
+                f"known: {', '.join(sorted(known))})"
+            )
         values = dict(d)
         for f in fields(cls):  # integral floats from YAML/JSON are accepted as integers
             v = values.get(f.name)
@@ -427,8 +440,9 @@ def _grid_shape(height: int, width: int, target_width: int) -> tuple[int, int]:
     return max(1, (2 * int(height) * w + int(width)) // (2 * int(width))), w
 
 
-def output_shape(height: int, width: int, params: SegmentationParams | None = None
-                 ) -> tuple[int, int]:
+def output_shape(
+    height: int, width: int, params: SegmentationParams | None = None
+) -> tuple[int, int]:
     """``(h, w)`` of the mask of an ``height`` x ``width`` depth image.
 
     ``w = params.output_width`` and ``h = round(height * w / width)``.
@@ -441,27 +455,34 @@ def _check_inputs(depth_mm: Any, intrinsics: Any, params: Any) -> np.ndarray:
     if not isinstance(depth_mm, np.ndarray):
         raise ValueError(f"depth_mm: expected a numpy array, got {type(depth_mm).__name__}")
     if depth_mm.ndim != 2:
-        raise ValueError(f"depth_mm: expected a 2-D (H, W) depth image, got shape "
-                         f"{depth_mm.shape}")
+        raise ValueError(f"depth_mm: expected a 2-D (H, W) depth image, got shape {depth_mm.shape}")
     if depth_mm.dtype != np.uint16:
-        raise ValueError(f"depth_mm: expected uint16 millimetres, got dtype {depth_mm.dtype} "
-                         "(convert metres with (depth_m * 1000).round().astype(np.uint16))")
+        raise ValueError(
+            f"depth_mm: expected uint16 millimetres, got dtype {depth_mm.dtype} "
+            "(convert metres with (depth_m * 1000).round().astype(np.uint16))"
+        )
     if depth_mm.shape[0] < 2 or depth_mm.shape[1] < 2:
         raise ValueError(f"depth_mm: image too small, shape {depth_mm.shape}")
     if not isinstance(intrinsics, Intrinsics):
         raise ValueError(f"intrinsics: expected an Intrinsics, got {type(intrinsics).__name__}")
     if (intrinsics.height, intrinsics.width) != depth_mm.shape:
-        raise ValueError(f"intrinsics describe {intrinsics.width}x{intrinsics.height} images "
-                         f"but depth_mm is {depth_mm.shape[1]}x{depth_mm.shape[0]}; use "
-                         "Intrinsics.scaled() for resized images")
+        raise ValueError(
+            f"intrinsics describe {intrinsics.width}x{intrinsics.height} images "
+            f"but depth_mm is {depth_mm.shape[1]}x{depth_mm.shape[0]}; use "
+            "Intrinsics.scaled() for resized images"
+        )
     if not isinstance(params, SegmentationParams):
         raise ValueError(f"params: expected SegmentationParams, got {type(params).__name__}")
     return np.ascontiguousarray(depth_mm)
 
 
-def _back_project(depth_mm: np.ndarray, rows: np.ndarray, cols: np.ndarray,
-                  intrinsics: Intrinsics, params: SegmentationParams
-                  ) -> tuple[np.ndarray, np.ndarray]:
+def _back_project(
+    depth_mm: np.ndarray,
+    rows: np.ndarray,
+    cols: np.ndarray,
+    intrinsics: Intrinsics,
+    params: SegmentationParams,
+) -> tuple[np.ndarray, np.ndarray]:
     """Points (h, w, 3) float64 (m) and validity (h, w) bool of the sampled pixels."""
     z = depth_mm[rows[:, None], cols[None, :]].astype(np.float64) * 1e-3
     valid = (z >= params.min_depth_m) & (z <= params.max_depth_m)
@@ -471,8 +492,9 @@ def _back_project(depth_mm: np.ndarray, rows: np.ndarray, cols: np.ndarray,
     return np.stack(np.broadcast_arrays(x, y, z), axis=-1), valid
 
 
-def _processing_points(depth_mm: np.ndarray, hp: int, wp: int, intrinsics: Intrinsics,
-                       params: SegmentationParams) -> tuple[np.ndarray, np.ndarray]:
+def _processing_points(
+    depth_mm: np.ndarray, hp: int, wp: int, intrinsics: Intrinsics, params: SegmentationParams
+) -> tuple[np.ndarray, np.ndarray]:
     """Points (hp, wp, 3) (m) and validity (hp, wp) of the processing grid.
 
     Each processing pixel holds the robust mean depth of its block of input pixels
@@ -482,8 +504,14 @@ def _processing_points(depth_mm: np.ndarray, hp: int, wp: int, intrinsics: Intri
     big_h, big_w = depth_mm.shape
     if (hp, wp) == (big_h, big_w):
         return _back_project(depth_mm, np.arange(big_h), np.arange(big_w), intrinsics, params)
-    z = _block_depth_kernel(depth_mm, hp, wp, params.min_depth_m * 1000.0,
-                            params.max_depth_m * 1000.0, params.jump_noise)
+    z = _block_depth_kernel(
+        depth_mm,
+        hp,
+        wp,
+        params.min_depth_m * 1000.0,
+        params.max_depth_m * 1000.0,
+        params.jump_noise,
+    )
     valid = z > 0
     u = (np.arange(wp) + 0.5) * big_w / wp - 0.5
     v = (np.arange(hp) + 0.5) * big_h / hp - 0.5
@@ -769,8 +797,14 @@ def _contact_kernel(labels, cand, plane_mask, pts, radius, dist_m, dist_pixels, 
 class _Geometry:
     """Processing-grid points, normals and per-pixel thresholds of one image."""
 
-    def __init__(self, pts: np.ndarray, valid: np.ndarray, normals: np.ndarray,
-                 pix: float, params: SegmentationParams) -> None:
+    def __init__(
+        self,
+        pts: np.ndarray,
+        valid: np.ndarray,
+        normals: np.ndarray,
+        pix: float,
+        params: SegmentationParams,
+    ) -> None:
         self.shape = valid.shape
         self.flat = np.flatnonzero(valid)
         self.p = pts.reshape(-1, 3)[self.flat]
@@ -789,8 +823,7 @@ class _Geometry:
         sl = slice(None) if idx is None else idx
         r = np.abs(self.p[sl] @ n + d)
         agree = self.nrm[sl] @ n >= self.cos_normal
-        return np.where(self.has_normal[sl], agree & (r <= self.dist[sl]),
-                        r <= 0.5 * self.dist[sl])
+        return np.where(self.has_normal[sl], agree & (r <= self.dist[sl]), r <= 0.5 * self.dist[sl])
 
     def image(self, flags: np.ndarray) -> np.ndarray:
         out = np.zeros(self.shape[0] * self.shape[1], bool)
@@ -811,14 +844,22 @@ class _Geometry:
         cos_view = np.maximum(np.abs(self.ray @ n), 0.2)
         area_pt = self.pixel_area / cos_view
         lab_pts = lab.reshape(-1)[self.flat]
-        areas = np.bincount(lab_pts, weights=np.where(lab_pts > 0, area_pt, 0.0),
-                            minlength=count + 1)
+        areas = np.bincount(
+            lab_pts, weights=np.where(lab_pts > 0, area_pt, 0.0), minlength=count + 1
+        )
         best = int(np.argmax(areas[1:])) + 1
         return float(areas[best]), lab == best
 
 
-def _refine(g: _Geometry, n: np.ndarray, d: float, up: np.ndarray | None, mode: str,
-            avail: np.ndarray, cos_parallel: float) -> tuple[np.ndarray, float, np.ndarray]:
+def _refine(
+    g: _Geometry,
+    n: np.ndarray,
+    d: float,
+    up: np.ndarray | None,
+    mode: str,
+    avail: np.ndarray,
+    cos_parallel: float,
+) -> tuple[np.ndarray, float, np.ndarray]:
     """Least-squares refinement of (n, d) on its inliers among ``avail`` points."""
     for _ in range(2):
         inl = avail & g.inliers(n, d)
@@ -846,9 +887,15 @@ def _refine(g: _Geometry, n: np.ndarray, d: float, up: np.ndarray | None, mode: 
     return n, d, avail & g.inliers(n, d)
 
 
-def _hypotheses(g: _Geometry, cand: np.ndarray, rng: np.random.Generator, k: int,
-                mode: str, up: np.ndarray | None, params: SegmentationParams
-                ) -> tuple[np.ndarray, np.ndarray]:
+def _hypotheses(
+    g: _Geometry,
+    cand: np.ndarray,
+    rng: np.random.Generator,
+    k: int,
+    mode: str,
+    up: np.ndarray | None,
+    params: SegmentationParams,
+) -> tuple[np.ndarray, np.ndarray]:
     """``k`` plane hypotheses (normals (m, 3), offsets (m,)) from the candidate points."""
     p = g.p[cand]
     if mode == "parallel":
@@ -879,25 +926,45 @@ def _hypotheses(g: _Geometry, cand: np.ndarray, rng: np.random.Generator, k: int
     return normals, -np.einsum("ij,ij->i", normals, a)
 
 
-def _search_plane(g: _Geometry, cand: np.ndarray, avail: np.ndarray,
-                  rng: np.random.Generator, mode: str, up: np.ndarray | None,
-                  params: SegmentationParams) -> tuple[np.ndarray, float, np.ndarray] | None:
+def _search_plane(
+    g: _Geometry,
+    cand: np.ndarray,
+    avail: np.ndarray,
+    rng: np.random.Generator,
+    mode: str,
+    up: np.ndarray | None,
+    params: SegmentationParams,
+) -> tuple[np.ndarray, float, np.ndarray] | None:
     """Best plane of ``mode`` among candidate points ``cand`` (indices); None if none."""
     normals, offsets = _hypotheses(g, cand, rng, params.ransac_iterations, mode, up, params)
     if len(normals) == 0:
         return None
     m = min(len(cand), params.ransac_score_points)
     score_idx = cand if m == len(cand) else cand[rng.choice(len(cand), m, replace=False)]
-    score = _score_kernel(g.p[score_idx], g.nrm[score_idx], g.has_normal[score_idx],
-                          g.dist[score_idx], np.ascontiguousarray(normals), offsets,
-                          g.cos_normal)
+    score = _score_kernel(
+        g.p[score_idx],
+        g.nrm[score_idx],
+        g.has_normal[score_idx],
+        g.dist[score_idx],
+        np.ascontiguousarray(normals),
+        offsets,
+        g.cos_normal,
+    )
     best = int(np.argmax(score))
-    return _refine(g, normals[best], float(offsets[best]), up, mode, avail,
-                   math.cos(math.radians(params.parallel_tolerance_deg)))
+    return _refine(
+        g,
+        normals[best],
+        float(offsets[best]),
+        up,
+        mode,
+        avail,
+        math.cos(math.radians(params.parallel_tolerance_deg)),
+    )
 
 
-def _find_planes(g: _Geometry, rng: np.random.Generator, params: SegmentationParams
-                 ) -> tuple[list[Plane], list[np.ndarray], np.ndarray | None]:
+def _find_planes(
+    g: _Geometry, rng: np.random.Generator, params: SegmentationParams
+) -> tuple[list[Plane], list[np.ndarray], np.ndarray | None]:
     """Support planes then walls; returns planes, their inlier flags and the up vector."""
     npts = len(g.p)
     total = g.shape[0] * g.shape[1]
@@ -939,8 +1006,9 @@ def _find_planes(g: _Geometry, rng: np.random.Generator, params: SegmentationPar
         if up is None:
             up = n.copy()
         kind = KIND_FLOOR if d >= params.floor_min_distance_m else KIND_SUPPORT
-        planes.append(Plane(kind, (float(n[0]), float(n[1]), float(n[2])), float(d),
-                            int(inl.sum()), area))
+        planes.append(
+            Plane(kind, (float(n[0]), float(n[1]), float(n[2])), float(d), int(inl.sum()), area)
+        )
         flags.append(inl)
         avail &= ~inl
     # --- walls
@@ -967,13 +1035,24 @@ def _find_planes(g: _Geometry, rng: np.random.Generator, params: SegmentationPar
             pool &= ~inl
             continue
         area, region = g.largest_region(inl, n)
-        touches = (region[: m + 1].any() or region[hp - 1 - m:].any()
-                   or region[:, : m + 1].any() or region[:, wp - 1 - m:].any())
+        touches = (
+            region[: m + 1].any()
+            or region[hp - 1 - m :].any()
+            or region[:, : m + 1].any()
+            or region[:, wp - 1 - m :].any()
+        )
         if area < params.min_wall_area_m2 or not touches:
             pool &= ~inl
             continue
-        planes.append(Plane(KIND_WALL, (float(n[0]), float(n[1]), float(n[2])), float(d),
-                            int(inl.sum()), g.area(inl, n)))
+        planes.append(
+            Plane(
+                KIND_WALL,
+                (float(n[0]), float(n[1]), float(n[2])),
+                float(d),
+                int(inl.sum()),
+                g.area(inl, n),
+            )
+        )
         flags.append(inl)
         avail &= ~inl
         walls += 1
@@ -993,9 +1072,13 @@ def _gravity_basis(up: np.ndarray | None) -> np.ndarray:
     return np.stack([e1, e2, up])
 
 
-def segment_with_planes(depth_mm: np.ndarray, intrinsics: Intrinsics,
-                        params: SegmentationParams | None = None, *, seed: int = 0
-                        ) -> SegmentationResult:
+def segment_with_planes(
+    depth_mm: np.ndarray,
+    intrinsics: Intrinsics,
+    params: SegmentationParams | None = None,
+    *,
+    seed: int = 0,
+) -> SegmentationResult:
     """Segment a depth image and return the mask with the planes found.
 
     Parameters
@@ -1027,8 +1110,15 @@ def segment_with_planes(depth_mm: np.ndarray, intrinsics: Intrinsics,
     hp, wp = _grid_shape(big_h, big_w, min(params.processing_width, big_w))
     pts, valid = _processing_points(depth_mm, hp, wp, intrinsics, params)
     pix = float(big_w / wp / intrinsics.fx)  # processing pixel size at 1 m (m)
-    normals = _normals_kernel(pts, valid, params.normal_window, params.normal_span,
-                              params.jump_slope, params.jump_noise, pix)
+    normals = _normals_kernel(
+        pts,
+        valid,
+        params.normal_window,
+        params.normal_span,
+        params.jump_slope,
+        params.jump_noise,
+        pix,
+    )
     g = _Geometry(pts, valid, normals, pix, params)
 
     labels = np.full((hp, wp), UNKNOWN, np.uint8)
@@ -1045,8 +1135,9 @@ def segment_with_planes(depth_mm: np.ndarray, intrinsics: Intrinsics,
 
     # --- clusters of the remaining points
     rest = g.image(~assigned)
-    cluster, count = _cluster_kernel(pts, rest, params.cluster_distance_m,
-                                     params.cluster_distance_pixels, pix)
+    cluster, count = _cluster_kernel(
+        pts, rest, params.cluster_distance_m, params.cluster_distance_pixels, pix
+    )
     salient = np.zeros(count + 1, bool)
     support_of = np.full(count + 1, -1, np.int64)
     if count:
@@ -1054,29 +1145,60 @@ def segment_with_planes(depth_mm: np.ndarray, intrinsics: Intrinsics,
         q = pts @ basis.T
         npix, lo, hi, border = _cluster_stats(cluster, count, q, params.border_margin)
         diag = np.sqrt(((hi - lo) ** 2).sum(axis=1))
-        cand = ((npix >= params.min_cluster_pixels) & ~border
-                & (diag >= params.min_diagonal_m) & (diag <= params.max_diagonal_m))
+        cand = (
+            (npix >= params.min_cluster_pixels)
+            & ~border
+            & (diag >= params.min_diagonal_m)
+            & (diag <= params.max_diagonal_m)
+        )
         cand[0] = False
         if cand.any():
-            salient, support_of = _objects(pts, cluster, count, cand, planes, plane_index,
-                                           valid, params, pix)
+            salient, support_of = _objects(
+                pts, cluster, count, cand, planes, plane_index, valid, params, pix
+            )
     objects = salient[cluster] & (cluster > 0)
     labels[objects] = SALIENT
     if params.object_margin > 0 and objects.any():
-        ring = ndimage.binary_dilation(objects, iterations=int(params.object_margin),
-                                       structure=np.ones((3, 3), bool))
+        ring = ndimage.binary_dilation(
+            objects, iterations=int(params.object_margin), structure=np.ones((3, 3), bool)
+        )
         labels[ring & (labels == NOT_SALIENT)] = UNKNOWN
 
-    mask = _to_output(depth_mm, intrinsics, params, pts, valid, labels, plane_index, planes,
-                      cluster, support_of, pix)
-    return SegmentationResult(mask=mask, planes=planes, up=up, processing_labels=labels,
-                              plane_index=plane_index, cluster_index=cluster,
-                              salient_clusters=salient)
+    mask = _to_output(
+        depth_mm,
+        intrinsics,
+        params,
+        pts,
+        valid,
+        labels,
+        plane_index,
+        planes,
+        cluster,
+        support_of,
+        pix,
+    )
+    return SegmentationResult(
+        mask=mask,
+        planes=planes,
+        up=up,
+        processing_labels=labels,
+        plane_index=plane_index,
+        cluster_index=cluster,
+        salient_clusters=salient,
+    )
 
 
-def _objects(pts: np.ndarray, cluster: np.ndarray, count: int, cand: np.ndarray,
-             planes: list[Plane], plane_index: np.ndarray, valid: np.ndarray,
-             params: SegmentationParams, pix: float) -> tuple[np.ndarray, np.ndarray]:
+def _objects(
+    pts: np.ndarray,
+    cluster: np.ndarray,
+    count: int,
+    cand: np.ndarray,
+    planes: list[Plane],
+    plane_index: np.ndarray,
+    valid: np.ndarray,
+    params: SegmentationParams,
+    pix: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """Which candidate clusters stand on a support; (salient (n+1,), support (n+1,))."""
     salient = np.zeros(count + 1, bool)
     support_of = np.full(count + 1, -1, np.int64)
@@ -1092,8 +1214,9 @@ def _objects(pts: np.ndarray, cluster: np.ndarray, count: int, cand: np.ndarray,
     npix = np.bincount(cl, minlength=count + 1).astype(np.float64)
     best_gap = np.full(count + 1, np.inf)
     for k, plane in enumerate(planes):
-        if plane.kind == KIND_WALL or (plane.kind == KIND_FLOOR
-                                       and not params.floor_supports_objects):
+        if plane.kind == KIND_WALL or (
+            plane.kind == KIND_FLOOR and not params.floor_supports_objects
+        ):
             continue
         h = p @ np.asarray(plane.normal) + plane.offset
         low = np.full(count + 1, np.inf)
@@ -1101,11 +1224,24 @@ def _objects(pts: np.ndarray, cluster: np.ndarray, count: int, cand: np.ndarray,
         top = np.full(count + 1, -np.inf)
         np.maximum.at(top, cl, h)
         below = np.bincount(cl, weights=(h < -dist).astype(np.float64), minlength=count + 1)
-        touch = _contact_kernel(cluster, cand, plane_index == k, pts, params.support_adjacency,
-                                params.cluster_distance_m, params.cluster_distance_pixels, pix)
-        ok = (cand & touch & (low <= params.support_gap_m) & (top >= params.min_height_m)
-              & (top <= params.max_height_m)
-              & (below <= params.max_below_fraction * npix))
+        touch = _contact_kernel(
+            cluster,
+            cand,
+            plane_index == k,
+            pts,
+            params.support_adjacency,
+            params.cluster_distance_m,
+            params.cluster_distance_pixels,
+            pix,
+        )
+        ok = (
+            cand
+            & touch
+            & (low <= params.support_gap_m)
+            & (top >= params.min_height_m)
+            & (top <= params.max_height_m)
+            & (below <= params.max_below_fraction * npix)
+        )
         better = ok & (np.abs(low) < best_gap)
         best_gap[better] = np.abs(low[better])
         support_of[better] = k
@@ -1134,10 +1270,19 @@ def _hole_pixels(cluster: np.ndarray, which: np.ndarray, valid: np.ndarray) -> n
     return out
 
 
-def _to_output(depth_mm: np.ndarray, intrinsics: Intrinsics, params: SegmentationParams,
-               pts: np.ndarray, valid: np.ndarray, labels: np.ndarray, plane_index: np.ndarray,
-               planes: list[Plane], cluster: np.ndarray, support_of: np.ndarray,
-               pix: float) -> np.ndarray:
+def _to_output(
+    depth_mm: np.ndarray,
+    intrinsics: Intrinsics,
+    params: SegmentationParams,
+    pts: np.ndarray,
+    valid: np.ndarray,
+    labels: np.ndarray,
+    plane_index: np.ndarray,
+    planes: list[Plane],
+    cluster: np.ndarray,
+    support_of: np.ndarray,
+    pix: float,
+) -> np.ndarray:
     """Transfer processing-grid labels to the output grid, checking each pixel's depth."""
     big_h, big_w = depth_mm.shape
     hp, wp = labels.shape
@@ -1145,19 +1290,59 @@ def _to_output(depth_mm: np.ndarray, intrinsics: Intrinsics, params: Segmentatio
     normals = np.array([pl.normal for pl in planes] or [(0.0, 0.0, 0.0)], np.float64)
     offsets = np.array([pl.offset for pl in planes] or [0.0], np.float64)
     k = max(1.0, max(hp / ho, wp / wo))
-    return _output_kernel(depth_mm, nearest_indices(big_h, ho), nearest_indices(big_w, wo),
-                          nearest_indices(hp, ho), nearest_indices(wp, wo),
-                          intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy,
-                          params.min_depth_m, params.max_depth_m, pts, valid, labels,
-                          plane_index, cluster, support_of, normals, offsets,
-                          params.plane_distance_m, params.plane_distance_quadratic,
-                          k * params.jump_slope * pix, params.jump_noise)
+    return _output_kernel(
+        depth_mm,
+        nearest_indices(big_h, ho),
+        nearest_indices(big_w, wo),
+        nearest_indices(hp, ho),
+        nearest_indices(wp, wo),
+        intrinsics.fx,
+        intrinsics.fy,
+        intrinsics.cx,
+        intrinsics.cy,
+        params.min_depth_m,
+        params.max_depth_m,
+        pts,
+        valid,
+        labels,
+        plane_index,
+        cluster,
+        support_of,
+        normals,
+        offsets,
+        params.plane_distance_m,
+        params.plane_distance_quadratic,
+        k * params.jump_slope * pix,
+        params.jump_noise,
+    )
 
 
 @numba.njit(cache=True)
-def _output_kernel(depth_mm, rows, cols, prow, pcol, fx, fy, cx, cy, zmin, zmax, pts, valid,
-                   labels, plane_index, cluster, support_of, normals, offsets, dist_a, dist_b,
-                   jump_a, jump_b):
+def _output_kernel(
+    depth_mm,
+    rows,
+    cols,
+    prow,
+    pcol,
+    fx,
+    fy,
+    cx,
+    cy,
+    zmin,
+    zmax,
+    pts,
+    valid,
+    labels,
+    plane_index,
+    cluster,
+    support_of,
+    normals,
+    offsets,
+    dist_a,
+    dist_b,
+    jump_a,
+    jump_b,
+):
     """Output mask: each output pixel's depth sample checked against its processing pixel.
 
     No depth, a depth discontinuity with the processing pixel, a plane pixel farther
@@ -1199,8 +1384,13 @@ def _output_kernel(depth_mm, rows, cols, prow, pcol, fx, fy, cx, cy, zmin, zmax,
     return out
 
 
-def segment(depth_mm: np.ndarray, intrinsics: Intrinsics,
-            params: SegmentationParams | None = None, *, seed: int = 0) -> np.ndarray:
+def segment(
+    depth_mm: np.ndarray,
+    intrinsics: Intrinsics,
+    params: SegmentationParams | None = None,
+    *,
+    seed: int = 0,
+) -> np.ndarray:
     """Three-state segmentation mask of a depth image (see the module docstring).
 
     Parameters

@@ -59,8 +59,14 @@ __all__ = [
 ]
 
 QC_COLUMNS = (
-    "sequence", "frames", "ate_rmse_m", "ate_aligned_rmse_m", "rpe_trans_m", "rpe_rot_deg",
-    "failed", "recovered",
+    "sequence",
+    "frames",
+    "ate_rmse_m",
+    "ate_aligned_rmse_m",
+    "rpe_trans_m",
+    "rpe_rot_deg",
+    "failed",
+    "recovered",
 )
 
 PathLike = str | os.PathLike[str]
@@ -115,8 +121,9 @@ def umeyama_alignment(
     src = np.asarray(source, dtype=np.float64)
     dst = np.asarray(target, dtype=np.float64)
     if src.shape != dst.shape or src.ndim != 2 or src.shape[1] != 3 or len(src) == 0:
-        raise ValueError(f"source and target must be matching (N, 3), got {src.shape} and "
-                         f"{dst.shape}")
+        raise ValueError(
+            f"source and target must be matching (N, 3), got {src.shape} and {dst.shape}"
+        )
     mu_s, mu_d = src.mean(axis=0), dst.mean(axis=0)
     xs, xd = src - mu_s, dst - mu_d
     cov = xd.T @ xs / len(src)
@@ -190,7 +197,7 @@ def relative_pose_error(
     err = np.linalg.inv(rel_e) @ rel_g
     trans = np.linalg.norm(err[:, :3, 3], axis=1)
     rot = _angle_deg(err[:, :3, :3])
-    return float(np.sqrt(np.mean(trans ** 2))), float(np.sqrt(np.mean(rot ** 2)))
+    return float(np.sqrt(np.mean(trans**2))), float(np.sqrt(np.mean(rot**2)))
 
 
 @dataclass(frozen=True)
@@ -255,8 +262,9 @@ def truth_ground_plane(truth: np.ndarray, world_from_first_camera: np.ndarray) -
     return ground_plane_poses(W0 @ _poses(truth, "truth"), up=(0.0, 0.0, 1.0))
 
 
-def qc_row(sequence: str, estimated: np.ndarray, truth: np.ndarray,
-           result: Any | None = None) -> dict[str, Any]:
+def qc_row(
+    sequence: str, estimated: np.ndarray, truth: np.ndarray, result: Any | None = None
+) -> dict[str, Any]:
     """One QC table row; ``result`` (an ``OdometryResult``) gives the step counts."""
     e = trajectory_errors(estimated, truth)
     return {
@@ -361,8 +369,18 @@ def plot_top_view(
         ax.plot(xyt[-1, 0], xyt[-1, 1], "s", color=colour, ms=5)
         step = max(1, math.ceil(len(xyt) / max(1, arrows)))
         sel = xyt[::step]
-        ax.quiver(sel[:, 0], sel[:, 1], np.cos(sel[:, 2]), np.sin(sel[:, 2]), color=colour,
-                  angles="xy", scale_units="xy", scale=1.0 / length, width=0.004, alpha=0.8)
+        ax.quiver(
+            sel[:, 0],
+            sel[:, 1],
+            np.cos(sel[:, 2]),
+            np.sin(sel[:, 2]),
+            color=colour,
+            angles="xy",
+            scale_units="xy",
+            scale=1.0 / length,
+            width=0.004,
+            alpha=0.8,
+        )
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
