@@ -144,21 +144,20 @@ def test_ci_data_stage_is_deterministic_across_cores(ci_data, tmp_path):
     assert [k for k in a if a[k] != b[k]] == []
 
 
+def _remake(work: Path, target: str, check: bool = False):
+    """Ask the CI experiment in ``work`` for one output by its path, with 1 core."""
+    return run_snakemake(
+        work, target, "--cores", "1", "--configfile", str(REPO / "config" / "ci.yaml"), check=check
+    )
+
+
 def test_rerun_one_sequence_by_its_output_path(ci_data, tmp_path):
     work = tmp_path / "w"
     shutil.copytree(ci_data / "results", work / "results")
     target = work / "results/ci/data/rgbd-scenes/room2/room2_1"
     before = tree_digest(target)
     shutil.rmtree(target)
-    proc = run_snakemake(
-        work,
-        "results/ci/data/rgbd-scenes/room2/room2_1",
-        "--cores",
-        "1",
-        "--configfile",
-        str(REPO / "config" / "ci.yaml"),
-        check=True,
-    )
+    proc = _remake(work, "results/ci/data/rgbd-scenes/room2/room2_1", check=True)
     assert "synthesize_sequence" in proc.stdout + proc.stderr
     assert tree_digest(target) == before
 
@@ -223,15 +222,7 @@ def test_rerun_one_cache_by_its_output_path(ci_data, tmp_path):
     with pytest.raises(DataError, match="room1_1.mcap"):
         read_cache(target)
     target.unlink()  # ...is remade by its own rule alone
-    proc = run_snakemake(
-        work,
-        "results/ci/cache/room1_1.mcap",
-        "--cores",
-        "1",
-        "--configfile",
-        str(REPO / "config" / "ci.yaml"),
-        check=True,
-    )
+    proc = _remake(work, "results/ci/cache/room1_1.mcap", check=True)
     out = proc.stdout + proc.stderr
     assert "rule cache:" in out or "localrule cache:" in out
     assert "rule features:" not in out and "localrule features:" not in out
@@ -282,15 +273,7 @@ def test_rerun_one_simulation_by_its_output_path(ci_data, tmp_path):
     target = work / "results/ci/runs/long/rnd_learn/progress/seed1.tsv"
     before = target.read_bytes()
     target.unlink()
-    proc = run_snakemake(
-        work,
-        "results/ci/runs/long/rnd_learn/progress/seed1.tsv",
-        "--cores",
-        "1",
-        "--configfile",
-        str(REPO / "config" / "ci.yaml"),
-        check=True,
-    )
+    proc = _remake(work, "results/ci/runs/long/rnd_learn/progress/seed1.tsv", check=True)
     out = proc.stdout + proc.stderr
     assert "1 of 1 steps (100%) done" in out
     assert target.read_bytes() == before
@@ -324,15 +307,7 @@ def test_rerun_only_one_figure_by_its_output_path(ci_data, tmp_path):
     png = work / "results/ci/figures/fig9_motivations.png"
     before = png.read_bytes()
     png.unlink()
-    proc = run_snakemake(
-        work,
-        "results/ci/figures/fig9_motivations.png",
-        "--cores",
-        "1",
-        "--configfile",
-        str(REPO / "config" / "ci.yaml"),
-        check=True,
-    )
+    proc = _remake(work, "results/ci/figures/fig9_motivations.png", check=True)
     out = proc.stdout + proc.stderr
     assert "1 of 1 steps (100%) done" in out and "results_figure" in out
     assert png.read_bytes() == before
@@ -343,14 +318,7 @@ def test_a_corrupt_run_table_stops_the_results_with_its_name(ci_data, tmp_path):
     bad = work / "results/ci/runs/short/iac/progress/seed0.tsv"
     bad.write_text("step\ttime_s\n0\tnot-a-number\n")
     claims = work / "results/ci/tables/claims.tsv"
-    proc = run_snakemake(
-        work,
-        "results/ci/tables/claims.tsv",
-        "--cores",
-        "1",
-        "--configfile",
-        str(REPO / "config" / "ci.yaml"),
-    )
+    proc = _remake(work, "results/ci/tables/claims.tsv")
     assert proc.returncode != 0
     out = proc.stdout + proc.stderr
     assert "runs/short/iac/progress/seed0.tsv" in out
