@@ -449,13 +449,9 @@ def _cmd_results(args) -> int:
             paths, sim, res, config["seed"], out / "claims.tsv", out / "claims.html", logger=log
         )
     else:
-        names = {
-            "fig6": "fig6_error_per_room",
-            "fig7": "fig7_error_vs_time",
-            "fig8": "fig8_error_vs_frames",
-            "fig9": "fig9_motivations",
-        }
-        stem = out / names[args.what]
+        from rliac.layout import FIGURE_STEMS
+
+        stem = out / FIGURE_STEMS[args.what]
         jobs.figure_job(
             args.what,
             paths,

@@ -40,3 +40,12 @@ def real_dataset_search_root(config: dict[str, Any]) -> Path:
     """Folder searched for the RGB-D Scenes v1 scene folders (given, or the download)."""
     ds = config["dataset"]
     return Path(ds["root"]) if ds.get("root") else Path(ds["download_dir"])
+
+
+# the paper's result figures: id -> file stem under results/<experiment>/figures/
+FIGURE_STEMS: dict[str, str] = {
+    "fig6": "fig6_error_per_room",
+    "fig7": "fig7_error_vs_time",
+    "fig8": "fig8_error_vs_frames",
+    "fig9": "fig9_motivations",
+}

@@ -146,12 +146,7 @@ FIGURE_RUNS = {
     "fig8": runs_of(motivations=["progress"]),
     "fig9": runs_of(strategies=[SIM["motivation_strategy"]]),
 }
-FIGURE_NAMES = {
-    "fig6": "fig6_error_per_room",
-    "fig7": "fig7_error_vs_time",
-    "fig8": "fig8_error_vs_frames",
-    "fig9": "fig9_motivations",
-}
+FIGURE_NAMES = layout.FIGURE_STEMS
 TABLES = f"{RESULTS}/tables"
 
 
