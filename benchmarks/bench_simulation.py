@@ -1,42 +1,47 @@
-"""Time of one default-horizon exploration run, and of its parts.
+"""Time of one default-horizon exploration run per strategy, against a baseline revision.
 
-Uses the outputs of the default experiment (run `snakemake --cores 2` first, or at
-least `snakemake results/default/runs/short/rliac_backward/progress/seed0.tsv`):
-the short-corridor graph, the region tables and the learning samples.  Prints the
-wall time of one run of each strategy (goal: <= 20 s on one core) and, as a baseline
-measured in the same run, the same RL-IAC run with the planner in `exact` mode (value
-iteration instead of the 1000 simulated episodes), so the ratio shows what the
-paper's planner costs.
+Uses the outputs of an experiment (run `snakemake --cores 2` first, or at least
+`snakemake results/default/graphs/short.json results/default/samples/...`): the graph,
+the region tables and the learning samples.  For every strategy it times one run
+(motivation `progress`, the config's horizon) with this checkout's code and, in the
+same invocation, with the code of a baseline git revision (``--baseline``, default
+``HEAD``: the last commit), each in its own single-threaded Python process, and prints
+the wall times, the frames learnt and the ratio.  With ``--baseline none`` it times
+this checkout only, with the `exact` planner as the baseline (what the paper's
+planner costs).
 
     python benchmarks/bench_simulation.py [--experiment default] [--graph short]
+        [--baseline REV|none] [--seeds 3] [--strategies rnd iac ...]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
+import subprocess
+import sys
+import tarfile
+import tempfile
 import time
 from pathlib import Path
 
-from rliac.config import load_config
-from rliac.explore.simulate import SimulationParams, prepare, simulate
-from rliac.formats.graph import read_graph
-from rliac.formats.regions import read_regions
-from rliac.formats.samples import read_samples
+REPO = Path(__file__).resolve().parents[1]
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--experiment", default="default")
-    ap.add_argument("--graph", default="short")
-    ap.add_argument("--config", default="config/config.yaml")
-    ap.add_argument("--budget", type=float, help="simulated seconds (default: the config's)")
-    args = ap.parse_args()
+def _worker(args: argparse.Namespace) -> None:
+    """Time the runs with the ``rliac`` found first on ``sys.path``; print JSON."""
+    import numpy as np
+
+    from rliac.config import load_config
+    from rliac.explore.simulate import SimulationParams, prepare, simulate
+    from rliac.formats.graph import read_graph
+    from rliac.formats.regions import read_regions
+    from rliac.formats.samples import read_samples
+
     cfg = load_config(args.config)
-    res = Path("results") / args.experiment
-    graph_path = res / "graphs" / f"{args.graph}.json"
-    if not graph_path.exists():
-        raise SystemExit(f"{graph_path} is missing: run the workflow first (see the docstring)")
-    graph = read_graph(graph_path)
+    res = Path(args.results) / args.experiment
+    graph = read_graph(res / "graphs" / f"{args.graph}.json")
     tables, samples = {}, {}
     for p in sorted((res / "perception" / "regions").glob("*_regions.tsv")):
         seq = p.name[: -len("_regions.tsv")]
@@ -47,9 +52,8 @@ def main() -> None:
     if args.budget:
         sim["time_budget_s"] = args.budget
     params = SimulationParams.from_config(sim)
-    print(f"{args.graph} corridor: {graph.n_regions()} regions, budget {params.time_budget_s} s")
 
-    def run(strategy: str, planner: dict) -> tuple[float, int]:
+    def run(strategy: str, planner: dict, seed: int) -> tuple[float, int]:
         t0 = time.perf_counter()
         table, _ = simulate(
             graph,
@@ -57,7 +61,7 @@ def main() -> None:
             evaluation,
             strategy,
             "progress",
-            0,
+            seed,
             params,
             learner_config=cfg["learner"],
             progress_config=cfg["progress"],
@@ -65,15 +69,98 @@ def main() -> None:
         )
         return time.perf_counter() - t0, int(table.frames.iloc[-1])
 
-    run("rnd", cfg["planner"])  # warm up (numba compilation, imports)
-    exact = {**cfg["planner"], "mode": "exact"}
-    base_s, base_frames = run("rliac_backward", exact)
-    print(f"{'run':<34} {'seconds':>8} {'frames':>7} {'x baseline':>10}")
-    print(f"{'baseline: rliac_backward, exact':<34} {base_s:8.2f} {base_frames:7d} {1.0:10.2f}")
-    for strategy in cfg["simulation"]["strategies"]:
-        s, frames = run(strategy, cfg["planner"])
-        print(f"{strategy:<34} {s:8.2f} {frames:7d} {s / base_s:10.2f}")
-    print("goal: <= 20 s per default-horizon run on one core")
+    run("rliac_backward", cfg["planner"], 0)  # warm up (numba compilation, imports)
+    out = {}
+    for strategy in args.strategies:
+        planner = dict(cfg["planner"])
+        if strategy == "exact":
+            strategy, planner["mode"] = "rliac_backward", "exact"
+            key = "rliac_backward (exact planner)"
+        else:
+            key = strategy
+        times, frames = [], []
+        for seed in range(args.seeds):
+            s, f = run(strategy, planner, seed)
+            times.append(s)
+            frames.append(f)
+        out[key] = {"median_s": float(np.median(times)), "frames": float(np.mean(frames))}
+    print(json.dumps(out))
+
+
+def _export(rev: str, dest: Path) -> Path:
+    """The package and schema of git revision ``rev`` under ``dest``; returns its ``src``."""
+    data = subprocess.run(
+        ["git", "-C", str(REPO), "archive", "--format=tar", rev, "src", "workflow/schemas"],
+        check=True,
+        capture_output=True,
+    ).stdout
+    tar_path = dest / "rev.tar"
+    tar_path.write_bytes(data)
+    with tarfile.open(tar_path) as tar:
+        tar.extractall(dest, filter="tar")
+    return dest / "src"
+
+
+def _measure(src: Path | None, args: argparse.Namespace, strategies: list[str]) -> dict:
+    env = dict(os.environ, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1", PYTHONHASHSEED="0")
+    if src is not None:
+        env["PYTHONPATH"] = str(src)
+    cmd = [sys.executable, __file__, "--worker", "--strategies", *strategies]
+    for key in ("experiment", "graph", "config", "results", "seeds", "budget"):
+        value = getattr(args, key)
+        if value is not None:
+            cmd += [f"--{key}", str(value)]
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=REPO)
+    if proc.returncode != 0:
+        raise SystemExit(f"benchmark worker failed ({src or 'this checkout'}):\n{proc.stderr}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--experiment", default="default")
+    ap.add_argument("--graph", default="short")
+    ap.add_argument("--config", default="config/config.yaml")
+    ap.add_argument("--results", default="results", help="folder holding <experiment>/")
+    ap.add_argument("--budget", type=float, help="simulated seconds (default: the config's)")
+    ap.add_argument("--seeds", type=int, default=3, help="runs per strategy (the median)")
+    ap.add_argument("--baseline", default="HEAD", help="git revision, or 'none'")
+    ap.add_argument(
+        "--strategies",
+        nargs="+",
+        default=["rnd", "iac", "rnd_learn", "rliac_forward", "rliac_backward", "rliac_time_aware"],
+    )
+    ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.worker:
+        _worker(args)
+        return
+    graph = Path(args.results) / args.experiment / "graphs" / f"{args.graph}.json"
+    if not (REPO / graph).exists() and not graph.exists():
+        raise SystemExit(f"{graph} is missing: run the workflow first (see the docstring)")
+    print(f"{args.experiment}, {args.graph} corridor, {args.seeds} seed(s) per strategy")
+    if args.baseline == "none":
+        now = _measure(None, args, ["exact", *args.strategies])
+        base_s = now.pop("rliac_backward (exact planner)")["median_s"]
+        print(f"{'run':<24} {'median s':>9} {'frames':>7} {'x exact':>8}")
+        for key, v in now.items():
+            print(f"{key:<24} {v['median_s']:9.2f} {v['frames']:7.0f} {v['median_s'] / base_s:8.2f}")
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        src = _export(args.baseline, Path(tmp))
+        base = _measure(src, args, args.strategies)
+        now = _measure(None, args, args.strategies)
+    print(
+        f"{'strategy':<20} {'baseline s':>10} {'frames':>7} {'now s':>8} {'frames':>7} "
+        f"{'now / baseline':>14}"
+    )
+    for key in args.strategies:
+        b, n = base[key], now[key]
+        print(
+            f"{key:<20} {b['median_s']:10.2f} {b['frames']:7.0f} {n['median_s']:8.2f} "
+            f"{n['frames']:7.0f} {n['median_s'] / b['median_s']:14.2f}"
+        )
+    print(f"baseline: {args.baseline}; medians of {args.seeds} run(s), one core each")
 
 
 if __name__ == "__main__":

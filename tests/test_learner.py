@@ -37,7 +37,8 @@ def small_forest(**kw) -> OnlineRandomForest:
 # ----------------------------------------------------------------- contract
 def test_defaults_follow_the_paper():
     f = OnlineRandomForest()
-    assert f.n_estimators == 30 and f.max_depth == 10 and f.max_features == 4
+    assert f.n_estimators == 30 and f.max_depth == 10 and f.max_features is None
+    assert f.one_class_start == "wait"
     assert f.min_samples_split == 10 and f.trees_per_update == 4 and f.subsample == 0.8
     assert f.buffer_size is None and f.tree == "hist"
 
@@ -152,9 +153,31 @@ def test_reservoir_caps_the_buffer_with_algorithm_r(rng):
 
 
 @pytest.mark.parametrize("label", [0, 1])
+def test_one_class_start_waits_for_both_classes(rng, label):
+    X, y = make_batch(rng, 100)
+    f = small_forest().partial_fit(X, np.full(100, label))
+    assert f.waiting_ and not hasattr(f, "estimators_") and f.n_buffer_ == 100
+    assert len(f.last_updated_) == 0
+    p = f.predict_proba(make_batch(rng, 20)[0])
+    assert p.shape == (20, 2) and np.all(p[:, 1] == 0.0)  # "not salient" until then
+    f.partial_fit(X[:10], np.full(10, label))  # still one class: still waiting
+    assert f.waiting_ and f.n_buffer_ == 110
+    f.partial_fit(X, y)  # both classes now: every tree is trained on the whole buffer
+    assert not f.waiting_ and len(f.estimators_) == f.n_estimators
+    assert list(f.last_updated_) == list(range(f.n_estimators)) and f.n_updates_ == 1
+    assert f.n_buffer_ == 210
+    # the same as a forest that saw both classes at once, from the same samples
+    g = small_forest().partial_fit(
+        np.concatenate([X, X[:10], X]), np.concatenate([np.full(110, label), y])
+    )
+    Xt = make_batch(rng, 200)[0]
+    assert np.array_equal(f.predict_proba(Xt), g.predict_proba(Xt))
+
+
+@pytest.mark.parametrize("label", [0, 1])
 def test_one_class_data_predicts_that_class(rng, label):
     X, _ = make_batch(rng, 100)
-    f = small_forest().partial_fit(X, np.full(100, label))
+    f = small_forest(one_class_start="train").partial_fit(X, np.full(100, label))
     p = f.predict_proba(make_batch(rng, 20)[0])
     assert p.shape == (20, 2) and p.dtype == np.float64
     assert np.all(p[:, 1] == label) and np.all(p[:, 0] == 1 - label)

@@ -272,7 +272,7 @@ def test_unknown_rows_and_unfitted_learner():
     X, y = frame([1, 2, 3], [S, U, N])
     assert t.before_update(0, X, y, Unfitted()) == 1.0  # predicts 0: the positive is missed
     t.after_update(0, Unfitted())
-    assert t.uncertainty(0) == -0.5
+    assert t.uncertainty(0) == 0.0  # a constant map (all 0) is not uncertain
     t.before_update(0, X, y, Threshold(cut=0.5))  # unknown row predicted salient: ignored
     t.after_update(0, None)
     assert t.errors(0)[-1] == pytest.approx(1 - 2 / 3)  # tp 1, fp 1 (the N row)
@@ -291,9 +291,9 @@ def test_novelty_is_one_over_frames():
 
 
 @pytest.mark.parametrize("value, expected", [(0.5, 0.0), (0.0, -0.5), (1.0, -0.5), (0.8, -0.3)])
-def test_uncertainty_of_constant_learners(value, expected):
-    t = ProgressTracker([0], mode="backward")
-    assert t.motivation("uncertainty", 0) == 0.0  # before any measurement
+def test_paper_uncertainty_of_constant_learners(value, expected):
+    t = ProgressTracker([0], mode="backward", uncertainty="paper")
+    assert t.motivation("uncertainty", 0) == 0.0  # before any measurement: the form's top
     L = Constant(value)
     for values in ([1, 2], [3, 4, 5]):
         t.before_update(0, *frame(values, [0] * len(values)), L)
@@ -301,10 +301,70 @@ def test_uncertainty_of_constant_learners(value, expected):
     assert t.motivation("uncertainty", 0) == pytest.approx(expected)
 
 
-def test_uncertainty_averages_frames_not_pixels():
+def test_paper_uncertainty_averages_frames_not_pixels():
     s = np.array([0.5, 0.0, 0.0, 0.0])  # frame 1: one pixel at 0; frame 2: three at -0.5
-    assert frame_uncertainty(s, np.array([0, 1, 4])) == pytest.approx(-0.25)
-    assert frame_uncertainty(s, np.array([0, 0, 1, 4])) == pytest.approx(-0.25)
+    assert frame_uncertainty(s, np.array([0, 1, 4]), "paper") == pytest.approx(-0.25)
+    assert frame_uncertainty(s, np.array([0, 0, 1, 4]), "paper") == pytest.approx(-0.25)
+
+
+def test_authors_uncertainty_normalises_each_map():
+    # map 1: 0.2, 0.4, 0.6 -> normalised 0, 0.5, 1 -> 1 - 2|e - 0.5| = 0, 1, 0: mean 1/3
+    # map 2: constant 0.7 -> 0 (nothing uncertain); map 3: 0.1, 0.3 -> 0, 1 -> 0
+    s = np.array([0.2, 0.4, 0.6, 0.7, 0.7, 0.1, 0.3])
+    assert frame_uncertainty(s, np.array([0, 3])) == pytest.approx(1 / 3)
+    assert frame_uncertainty(s, np.array([0, 3, 5])) == pytest.approx(1 / 6)
+    assert frame_uncertainty(s, np.array([0, 3, 5, 7])) == pytest.approx(1 / 9)
+    assert frame_uncertainty(s, np.array([0, 0, 3])) == pytest.approx(1 / 3)  # empty skipped
+    # the scale of a map does not matter, its spread between its extremes does
+    assert frame_uncertainty(s[:3] * 0.01, np.array([0, 3])) == pytest.approx(1 / 3)
+    with pytest.raises(ValueError):
+        frame_uncertainty(s, np.array([0, 7]), "other")
+
+
+@pytest.mark.parametrize("value", [0.0, 0.5, 0.8])
+def test_authors_uncertainty_of_constant_learners_is_zero(value):
+    t = ProgressTracker([0, 1], mode="backward")
+    assert t.motivation_values("uncertainty").tolist() == [1.0, 1.0]  # unmeasured: the top
+    L = Constant(value)
+    t.before_update(0, *frame([1, 2, 3], [0, 0, 0]), L)
+    t.after_update(0, L)
+    assert t.motivation_values("uncertainty").tolist() == [0.0, 1.0]
+
+
+def test_undefined_f1_zero_or_repeat():
+    X, y = frame([1, 2], [0, 0])  # no salient label
+    for rule, expected in (("zero", [1.0, 1.0]), ("repeat", [1.0, 0.0, 0.0])):
+        t = ProgressTracker([0], mode="forward", undefined_f1=rule)
+        if rule == "repeat":
+            Xs, ys = frame([2, 1], [1, 0])
+            t.before_update(0, Xs, ys, Threshold(cut=1.5))  # the salient row found: F1 = 1
+            t.after_update(0, None)
+        t.before_update(0, X, y, Constant(0.0))  # F1 undefined
+        t.after_update(0, None)
+        t.before_update(0, X, y, Constant(0.0))
+        t.after_update(0, None)
+        if rule == "zero":
+            assert t.errors(0) == expected
+        else:
+            assert t.errors(0) == [0.0, 0.0, 0.0]
+    t = ProgressTracker([0], mode="forward", undefined_f1="repeat")
+    t.before_update(0, X, y, Constant(0.0))  # no previous error: 1
+    t.after_update(0, None)
+    assert t.errors(0) == [1.0]
+    with pytest.raises(ConfigError):
+        ProgressTracker.from_config({"undefined_f1": "nan"}, [0])
+
+
+def test_a_frame_grabbed_again_is_not_stored_twice():
+    t = ProgressTracker([0], mode="backward", random_state=0)
+    L = Constant(0.2)
+    for fid in (7, 7, 8, 7):
+        t.before_update(0, *frame([fid, fid + 1], [1, 0]), L, frame_id=fid)
+        t.after_update(0, L)
+    assert t.monitors[0].frame_ids == [7, 8]
+    assert len(t.monitors[0].frames) == 2
+    assert t.n_frames(0) == 4  # every learn counts as a frame learnt
+    assert len(t.errors(0)) == 4
 
 
 def test_error_and_progress_motivations():
@@ -417,4 +477,4 @@ def test_backward_tracking_of_the_online_forest():
         assert set(measured) == set(range(min(i + 1, 3)))
     assert [len(t.errors(r)) for r in range(3)] == [12, 11, 10]
     assert all(t.errors(r)[-1] < 0.2 for r in range(3))
-    assert all(-0.5 <= t.uncertainty(r) <= 0 for r in range(3))
+    assert all(0 <= t.uncertainty(r) <= 1 for r in range(3))

@@ -10,7 +10,11 @@ score in [0, 1].  :class:`OnlineRandomForest` follows the authors' implementatio
   sample buffer (optionally capped with reservoir sampling, see ``buffer_size``);
 * the **first** update trains all ``n_estimators`` trees, each on its own random
   ``subsample`` fraction of the buffer drawn without replacement (as the authors'
-  code does; not a bootstrap);
+  code does; not a bootstrap).  As in the authors' code, the first update waits
+  for a buffer holding both classes (``one_class_start="wait"``): until then the
+  samples are buffered, no tree is trained and the forest predicts "not salient"
+  everywhere (``"train"`` trains the trees on one class at once instead: 30 constant
+  trees that the next updates replace 4 at a time);
 * every **later** update retrains ``trees_per_update`` randomly chosen trees (4 of 30
   in the paper's setup), each on a fresh random ``subsample`` fraction (80 %) of the
   whole buffer; the other trees are left untouched;
@@ -20,7 +24,12 @@ score in [0, 1].  :class:`OnlineRandomForest` follows the authors' implementatio
   tie, scikit-learn's rule).
 
 Three kinds of trees are available (``tree``); all use ``max_depth``,
-``max_features`` candidate features per node and ``min_samples_split``:
+``max_features`` candidate features per node and ``min_samples_split``.  The default
+``max_features=None`` searches all features at every split, as the authors' forest
+does: it is built from plain OpenCV decision trees, which ignore the "4 active
+variables" of its forest parameters, so its trees differ only by their random
+subsample (bagging).  ``max_features=4`` is the classical random-forest reading of
+that setting.
 
 ``"hist"``    (default) a random forest tree grown on 256-level features: at every
               node, the best Gini split of each candidate feature over all 255
@@ -87,6 +96,7 @@ except ImportError:  # scikit-learn < 1.6
 from rliac.errors import ConfigError
 
 TREE_KINDS = ("hist", "random", "extra")
+ONE_CLASS_STARTS = ("wait", "train")
 """Values of ``tree``."""
 
 _SKLEARN_TREES = {"random": DecisionTreeClassifier, "extra": ExtraTreeClassifier}
@@ -383,6 +393,11 @@ def _check_param(name: str, value: Any) -> None:
     elif name == "buffer_size":
         if value is not None and (not _is_int(value) or value < 1):
             raise ValueError(f"expected an integer >= 1 or null, got {value!r}")
+    elif name == "one_class_start":
+        if value not in ONE_CLASS_STARTS:
+            raise ValueError(
+                f"expected one of {', '.join(map(repr, ONE_CLASS_STARTS))}, got {value!r}"
+            )
     elif name == "tree":
         if value not in TREE_KINDS:
             raise ValueError(f"expected one of {', '.join(map(repr, TREE_KINDS))}, got {value!r}")
@@ -439,9 +454,10 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         Number of trees.
     max_depth : int or None, default 10
         Maximum depth of every tree (None: unlimited).
-    max_features : int, float, "sqrt", "log2" or None, default 4
+    max_features : int, float, "sqrt", "log2" or None, default None
         Candidate features drawn at each node (scikit-learn's meaning); an integer
-        larger than the number of features is clipped to it.
+        larger than the number of features is clipped to it; None: all of them (the
+        authors' trees).
     min_samples_split : int, default 10
         A node with fewer samples is a leaf.
     trees_per_update : int, default 4
@@ -455,6 +471,10 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         chosen stored one with probability ``buffer_size / (k + 1)`` (reservoir
         sampling, "algorithm R"), so the buffer stays a uniform sample of everything
         seen.  The draws use the estimator's generator.
+    one_class_start : {"wait", "train"}, default "wait"
+        ``"wait"``: the first update is postponed until the buffer holds both classes
+        (meanwhile the forest predicts 0); ``"train"``: the first call trains all trees
+        whatever the labels.
     tree : {"hist", "random", "extra"}, default "hist"
         Kind of tree, see the module documentation: ``"hist"`` best splits on
         256-level features (the default, for speed), ``"random"``
@@ -476,6 +496,9 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
     classes_ : ndarray of shape (2,)
         Always ``[0, 1]`` (0 = not salient, 1 = salient), even if only one class has
         been seen: a tree trained on a single class predicts that class.
+    waiting_ : bool
+        True while the first update waits for both classes (``one_class_start="wait"``):
+        no tree exists and every saliency is 0.
     n_features_in_ : int
         Number of features of the samples.
     n_samples_seen_ : int
@@ -506,11 +529,12 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         self,
         n_estimators: int = 30,
         max_depth: int | None = 10,
-        max_features: int | float | str | None = 4,
+        max_features: int | float | str | None = None,
         min_samples_split: int = 10,
         trees_per_update: int = 4,
         subsample: float = 0.8,
         buffer_size: int | None = None,
+        one_class_start: str = "wait",
         tree: str = "hist",
         vote_cache: int = 64,
         random_state: Any = None,
@@ -522,6 +546,7 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         self.trees_per_update = trees_per_update
         self.subsample = subsample
         self.buffer_size = buffer_size
+        self.one_class_start = one_class_start
         self.tree = tree
         self.vote_cache = vote_cache
         self.random_state = random_state
@@ -624,7 +649,7 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         self._validate_parameters()
         if classes is not None and not np.array_equal(np.unique(np.asarray(classes)), CLASSES):
             raise ValueError(f"classes must be [0, 1], got {classes!r}")
-        first = not hasattr(self, "estimators_")
+        first = not hasattr(self, "_buf_X_")
         X_arr = np.asarray(X)
         y_arr = np.asarray(y)
         if X_arr.ndim != 2:
@@ -663,7 +688,15 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         self._append(self._prepare(X_arr), y8)
 
         rng = self.random_state_
-        if first:
+        untrained = not hasattr(self, "estimators_")
+        if untrained and self.one_class_start == "wait":
+            buf = self.buffer_y_
+            self.waiting_ = not (np.any(buf == 0) and np.any(buf == 1))
+            if self.waiting_:
+                self.last_updated_ = np.zeros(0, dtype=np.int64)
+                return self
+        self.waiting_ = False
+        if untrained:
             self.estimators_ = [None] * self.n_estimators
             self._compact_ = [None] * self.n_estimators
             chosen = np.arange(self.n_estimators)
@@ -828,10 +861,12 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         Raises
         ------
         sklearn.exceptions.NotFittedError
-            Before the first update.
+            Before the first call to :meth:`partial_fit`.
         ValueError
             If ``X`` is not 2-D, has another number of features or non-finite values.
         """
+        if getattr(self, "waiting_", False):
+            return np.zeros(self._check_predict_X(X).shape[0], dtype=np.int32)
         check_is_fitted(self, "estimators_")
         Xp = self._prepare(self._check_predict_X(X))
         n = Xp.shape[0]
@@ -878,9 +913,10 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         Raises
         ------
         sklearn.exceptions.NotFittedError
-            Before the first update.
+            Before the first call to :meth:`partial_fit`.
         """
-        return self.tree_votes(X) / float(len(self.estimators_))
+        votes = self.tree_votes(X)
+        return votes / float(len(getattr(self, "estimators_", ())) or self.n_estimators)
 
     def predict_proba(self, X: np.ndarray) -> np.ndarray:
         """Class probabilities: column 1 is the saliency (fraction of salient votes).
@@ -897,7 +933,7 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         Raises
         ------
         sklearn.exceptions.NotFittedError
-            Before the first update.
+            Before the first call to :meth:`partial_fit`.
         """
         s = self.saliency(X)
         return np.column_stack([1.0 - s, s])

@@ -54,11 +54,20 @@ Intrinsic motivations (Section IV-C)
     (:data:`MOTIVATIONS`); its ``value(tracker, region)`` is the reward of learning in
     the region (Eq. 5).  ``progress``: ``LP_i``; ``error``: the latest error ``Err_i``
     (1.0 before any); ``novelty``: ``1 / t_i`` with ``t_i`` the frames learnt in the
-    region (1.0 when ``t_i = 0``); ``uncertainty``: the mean over the region's frames
-    of the pixel mean of ``-|E - 0.5|`` (0 = saliency 0.5 everywhere, the fuzziest;
-    -0.5 = all 0 or 1), measured with the current learner on the stored history in
-    backward mode, on the new frame before the update in forward mode; 0.0 before any
-    measurement.
+    region (1.0 when ``t_i = 0``); ``uncertainty``: how fuzzy the learner's saliency
+    maps of the region are (:func:`frame_uncertainty`), measured with the current
+    learner on the stored history in backward mode, on the new frame before the
+    update in forward mode.  Its default form is the authors' (each map min-max
+    normalised, then ``mean(1 - 2|E - 0.5|)``, in [0, 1]; 1 before any measurement);
+    ``uncertainty="paper"`` is the formula printed in Section IV-C, ``mean(-|E -
+    0.5|)``, which is never positive: with the reward 0 of every move the planner
+    then prefers moving to learning everywhere, and the robot stops learning.
+
+Undefined F1
+    When a region's labels hold no salient pixel and the learner predicts none, F1 is
+    undefined; by default (``undefined_f1="zero"``) it counts as 0 (error 1, the
+    paper's footnote 2); ``"repeat"`` repeats the region's previous error (1 before
+    any), as the authors' code does with its NaN.
 
 The authors' code (``variant="authors"``) differs from the paper: errors are smoothed
 by a trailing moving average of 30 before the regression, the regression covers the
@@ -96,6 +105,12 @@ from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN
 MODES = ("forward", "backward")
 """Values of ``ProgressTracker(mode=...)``."""
 
+UNDEFINED_F1 = ("zero", "repeat")
+"""Values of ``ProgressTracker(undefined_f1=...)``: what a region error is when F1 is
+undefined (no salient label and no salient prediction).  ``"zero"``: F1 = 0, error 1
+(the paper's footnote 2); ``"repeat"``: the region repeats its previous error, 1 before
+any (the authors' code, where the F1 is NaN)."""
+
 
 @dataclass(frozen=True)
 class Variant:
@@ -124,7 +139,7 @@ def _pool(a: Any) -> np.ndarray:
     return np.ravel(np.asarray(a))
 
 
-def f1_error(saliency: Any, labels: Any) -> float:
+def f1_error(saliency: Any, labels: Any, undefined: float = 1.0) -> float:
     """Region error ``1 - F1`` of a saliency estimate against a three-state mask (Eq. 1, 4).
 
     Parameters
@@ -170,7 +185,7 @@ def f1_error(saliency: Any, labels: Any) -> float:
     fn = int(np.count_nonzero(~pred & pos))
     denom = 2 * tp + fp + fn
     if denom == 0:
-        return 1.0
+        return float(undefined)
     return 1.0 - 2.0 * tp / denom
 
 
@@ -291,28 +306,60 @@ def learner_saliency(learner: Any, X: np.ndarray) -> np.ndarray:
     raise ValueError(f"predict_proba returned shape {proba.shape}; expected (n,) or (n, 2)")
 
 
-def frame_uncertainty(saliency: np.ndarray, bounds: np.ndarray) -> float:
-    """Mean over frames of the pixel mean of ``-|E - 0.5|`` (Section IV-C).
+UNCERTAINTY_FORMS = ("authors", "paper")
+"""Values of ``ProgressTracker(uncertainty=...)``, see :func:`frame_uncertainty`."""
+
+UNCERTAINTY_UNMEASURED = {"authors": 1.0, "paper": 0.0}
+"""Uncertainty of a region before any measurement: the top of each form's range."""
+
+
+def frame_uncertainty(saliency: np.ndarray, bounds: np.ndarray, form: str = "authors") -> float:
+    """Uncertainty of a set of saliency maps: the mean over the maps of a per-map value.
+
+    ``form="authors"`` (the default, the authors' ``getUncertainty``): each map ``E`` is
+    min-max normalised over all its pixels, ``E' = (E - min E) / (max E - min E)``, and
+    its uncertainty is ``mean(1 - 2 |E' - 0.5|)`` in [0, 1] (1: every pixel halfway
+    between the map's extremes; a constant map gives 0: nothing is uncertain in it).
+
+    ``form="paper"`` (the formula printed in Section IV-C): ``mean(-|E - 0.5|)`` in
+    [-0.5, 0].  It is never positive, so with the reward 0 of every move (Eq. 5) the
+    planner prefers moving to learning everywhere; kept for comparison.
 
     Parameters
     ----------
     saliency : ndarray of shape (N,), float
-        Saliency of the pooled pixels of the frames.
+        Saliency of the pooled pixels of the maps.
     bounds : ndarray of shape (k + 1,), int
-        Frame ``j`` is ``saliency[bounds[j]:bounds[j + 1]]``; empty frames are skipped.
+        Map ``j`` is ``saliency[bounds[j]:bounds[j + 1]]``; empty maps are skipped.
+    form : {"authors", "paper"}
 
     Returns
     -------
     float
-        In [-0.5, 0]; 0.0 if there is no pixel.
+        In [0, 1] (authors) or [-0.5, 0] (paper); the form's unmeasured value
+        (:data:`UNCERTAINTY_UNMEASURED`) if there is no pixel.
     """
-    values = -np.abs(np.asarray(saliency, dtype=np.float64) - 0.5)
+    if form not in UNCERTAINTY_FORMS:
+        raise ValueError(f"form must be one of {', '.join(UNCERTAINTY_FORMS)}, got {form!r}")
+    e = np.asarray(saliency, dtype=np.float64)
+    bounds = np.asarray(bounds, dtype=np.int64)
     sizes = np.diff(bounds)
     keep = sizes > 0
     if not keep.any():
-        return 0.0
-    sums = np.add.reduceat(values, bounds[:-1][keep]) if values.size else np.zeros(0)
-    return float(np.mean(sums / sizes[keep]))
+        return UNCERTAINTY_UNMEASURED[form]
+    starts = bounds[:-1][keep]
+    sizes = sizes[keep]
+    if form == "paper":
+        sums = np.add.reduceat(-np.abs(e - 0.5), starts)
+        return float(np.mean(sums / sizes))
+    values = []
+    for start, size in zip(starts, sizes, strict=True):
+        m = e[start : start + size]
+        lo, hi = m.min(), m.max()
+        values.append(
+            float(np.mean(1.0 - 2.0 * np.abs((m - lo) / (hi - lo) - 0.5))) if hi > lo else 0.0
+        )
+    return float(np.mean(values))
 
 
 # ------------------------------------------------------------ meta-learners
@@ -336,9 +383,12 @@ class RegionMonitor:
     n_frames : int
         ``t_i``: frames learnt in the region.
     uncertainty : float or None
-        Latest measured uncertainty (``-|E - 0.5|`` averaged), None before any.
+        Latest measured uncertainty (:func:`frame_uncertainty`), None before any.
     frames : list of (ndarray (n, d), ndarray (n,) uint8)
         Stored frames: features and mask-encoded labels.
+    frame_ids : list of hashable or None
+        The identifier given with each stored frame (None when not given); a frame
+        whose identifier is already stored is not stored again.
     """
 
     def __init__(self, region: Hashable, learner: Hashable, history_size: int = 10) -> None:
@@ -351,6 +401,7 @@ class RegionMonitor:
         self.n_frames = 0
         self.uncertainty: float | None = None
         self.frames: list[tuple[np.ndarray, np.ndarray]] = []
+        self.frame_ids: list[Hashable | None] = []
         self._pooled: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def __repr__(self) -> str:
@@ -359,8 +410,17 @@ class RegionMonitor:
             f"n_frames={self.n_frames}, errors={len(self.errors)}, stored={len(self.frames)})"
         )
 
-    def add_frame(self, X: np.ndarray, labels: np.ndarray, rng: np.random.Generator) -> int:
+    def add_frame(
+        self,
+        X: np.ndarray,
+        labels: np.ndarray,
+        rng: np.random.Generator,
+        frame_id: Hashable | None = None,
+    ) -> int | None:
         """Store a frame; when full, it replaces a uniformly chosen stored frame.
+
+        A frame whose ``frame_id`` (not None) is already stored is not stored again
+        (the same RGB-D input grabbed twice adds nothing to the history).
 
         Parameters
         ----------
@@ -370,19 +430,26 @@ class RegionMonitor:
             Mask-encoded labels (copied).
         rng : numpy.random.Generator
             Source of the replaced slot.
+        frame_id : hashable or None
+            Identifier of the frame (e.g. its index in the sequence).
 
         Returns
         -------
-        int
-            Index in :attr:`frames` where the frame was stored.
+        int or None
+            Index in :attr:`frames` where the frame was stored; None if it was
+            already stored.
         """
+        if frame_id is not None and frame_id in self.frame_ids:
+            return None
         frame = (np.array(X, copy=True), np.array(labels, dtype=np.uint8, copy=True))
         if len(self.frames) < self.history_size:
             self.frames.append(frame)
+            self.frame_ids.append(frame_id)
             slot = len(self.frames) - 1
         else:
             slot = int(rng.integers(self.history_size))
             self.frames[slot] = frame
+            self.frame_ids[slot] = frame_id
         self._pooled = None
         return slot
 
@@ -430,6 +497,12 @@ def _check_tracker_param(name: str, value: Any) -> None:
     elif name == "mode":
         if value not in MODES:
             raise ValueError(f"expected one of {', '.join(MODES)}, got {value!r}")
+    elif name == "uncertainty":
+        if value not in UNCERTAINTY_FORMS:
+            raise ValueError(f"expected one of {', '.join(UNCERTAINTY_FORMS)}, got {value!r}")
+    elif name == "undefined_f1":
+        if value not in UNDEFINED_F1:
+            raise ValueError(f"expected one of {', '.join(UNDEFINED_F1)}, got {value!r}")
 
 
 class ProgressTracker:
@@ -453,6 +526,10 @@ class ProgressTracker:
         paper).
     variant : {"paper", "authors"}, default "paper"
         See the module table.
+    uncertainty : {"authors", "paper"}, default "authors"
+        Form of the uncertainty motivation (:func:`frame_uncertainty`).
+    undefined_f1 : {"zero", "repeat"}, default "zero"
+        The error recorded when F1 is undefined (:data:`UNDEFINED_F1`).
     random_state : int, numpy Generator or None
         Seed of the generator choosing which stored frame a new one replaces.
 
@@ -472,6 +549,8 @@ class ProgressTracker:
         min_samples: int = 3,
         rmax_lp: float | None = None,
         variant: str = "paper",
+        uncertainty: str = "authors",
+        undefined_f1: str = "zero",
         random_state: Any = None,
     ) -> None:
         given = {
@@ -481,6 +560,8 @@ class ProgressTracker:
             "rmax_lp": rmax_lp,
             "variant": variant,
             "mode": mode,
+            "uncertainty": uncertainty,
+            "undefined_f1": undefined_f1,
         }
         for name, value in given.items():
             try:
@@ -490,6 +571,8 @@ class ProgressTracker:
         preset = VARIANTS[variant]
         self.variant = variant
         self.mode = mode
+        self.uncertainty_form = uncertainty
+        self.undefined_f1 = undefined_f1
         self.tau = preset.tau if tau is None else int(tau)
         self.history_size = int(history_size)
         self.min_samples = int(min_samples)
@@ -521,6 +604,8 @@ class ProgressTracker:
         "rmax_lp",
         "variant",
         "mode",
+        "uncertainty",
+        "undefined_f1",
     )
 
     @classmethod
@@ -538,8 +623,9 @@ class ProgressTracker:
         ----------
         d : mapping or None
             Keys among ``tau``, ``history_size``, ``min_samples``, ``rmax_lp``,
-            ``variant`` and ``mode``; missing keys take the defaults (``null`` for
-            ``tau`` / ``rmax_lp`` means the variant's value).
+            ``variant``, ``mode``, ``uncertainty`` and ``undefined_f1``; missing
+            keys take the defaults (``null`` for ``tau`` / ``rmax_lp`` means the
+            variant's value).
         region_learners : see :class:`ProgressTracker`
         mode : str or None
             Overrides ``d["mode"]`` (default "backward") when given.
@@ -583,19 +669,40 @@ class ProgressTracker:
         """Regions sharing the learner id ``learner``, in order."""
         return [r for r, m in self.monitors.items() if m.learner == learner]
 
-    @staticmethod
-    def _measure(learner: Any, X: np.ndarray, labels: np.ndarray, bounds: np.ndarray):
+    def _measure(
+        self,
+        mon: RegionMonitor,
+        learner: Any,
+        X: np.ndarray,
+        labels: np.ndarray,
+        bounds: np.ndarray,
+    ) -> tuple[float, float]:
+        """Error (with the ``undefined_f1`` rule) and uncertainty of frames of ``mon``."""
         s = learner_saliency(learner, X)
-        return f1_error(s, labels), frame_uncertainty(s, bounds)
+        err = f1_error(s, labels, undefined=np.nan)
+        if np.isnan(err):
+            if self.undefined_f1 == "repeat" and mon.errors:
+                err = mon.errors[-1]
+            else:
+                err = 1.0
+        return err, frame_uncertainty(s, bounds, self.uncertainty_form)
 
-    def before_update(self, region: Hashable, X: Any, y: Any, learner: Any) -> float | None:
+    def before_update(
+        self,
+        region: Hashable,
+        X: Any,
+        y: Any,
+        learner: Any,
+        frame_id: Hashable | None = None,
+    ) -> float | None:
         """Record that a frame of ``region`` is about to be learnt (call before training).
 
         Counts the frame (``t_i += 1``).  Forward mode: measures the frame's error and
         uncertainty with ``learner`` as it is *before* the update and appends the
         error to the region's history (a frame without labelled pixel has error 1).
         Backward mode: stores the frame in the region's history (random replacement
-        when full; frames without rows are not stored).  Must be followed by
+        when full; frames without rows, and a frame whose ``frame_id`` is already
+        stored, are not stored).  Must be followed by
         :meth:`after_update` for the same region.
 
         Parameters
@@ -607,6 +714,9 @@ class ProgressTracker:
             Their labels, {0, 1} or 255 / 0 / 128 (see :func:`as_mask_labels`).
         learner : object with ``predict_proba``
             The region's learner.
+        frame_id : hashable or None
+            Identifier of the frame in its region (backward mode: a frame grabbed
+            again is not stored twice).
 
         Returns
         -------
@@ -636,13 +746,13 @@ class ProgressTracker:
         result = None
         if self.mode == "forward":
             bounds = np.array([0, X_arr.shape[0]])
-            err, unc = self._measure(learner, X_arr, labels, bounds)
+            err, unc = self._measure(mon, learner, X_arr, labels, bounds)
             mon.errors.append(err)
             if X_arr.shape[0]:
                 mon.uncertainty = unc
             result = err
         elif X_arr.shape[0]:
-            mon.add_frame(X_arr, labels, self._rng)
+            mon.add_frame(X_arr, labels, self._rng, frame_id)
         mon.n_frames += 1
         self._pending = region
         self._has_pending = True
@@ -688,7 +798,7 @@ class ProgressTracker:
             if mon.learner != key or not mon.frames:
                 continue
             X, labels, bounds = mon.history()
-            err, unc = self._measure(learner, X, labels, bounds)
+            err, unc = self._measure(mon, learner, X, labels, bounds)
             mon.errors.append(err)
             mon.uncertainty = unc
             measured[r] = err
@@ -855,16 +965,19 @@ class NoveltyMotivation(Motivation):
 
 @register_motivation("uncertainty")
 class UncertaintyMotivation(Motivation):
-    """``Unc_i``: mean over the region's frames of the pixel mean of ``-|E - 0.5|``; 0.0 before any.
+    """``Unc_i``: the uncertainty of the region's saliency maps (:func:`frame_uncertainty`).
 
-    Higher (closer to 0) means fuzzier saliency maps.  Measured whenever the region's
-    errors are (see the module documentation), so in backward mode it is the current
-    learner's value on the stored history.
+    Higher means fuzzier maps.  Measured whenever the region's errors are (see the
+    module documentation), so in backward mode it is the current learner's value on
+    the stored history.  Before any measurement a region gets the top of the form's
+    range (:data:`UNCERTAINTY_UNMEASURED`: 1 for ``"authors"``, as the authors' code
+    starts every region at 1; 0 for ``"paper"``), as error and novelty start at
+    theirs, so that every region is tried.
     """
 
     def value(self, tracker: ProgressTracker, region: Hashable) -> float:
         unc = tracker.uncertainty(region)
-        return 0.0 if unc is None else unc
+        return UNCERTAINTY_UNMEASURED[tracker.uncertainty_form] if unc is None else unc
 
 
 __all__ = [
@@ -877,6 +990,9 @@ __all__ = [
     "ProgressMotivation",
     "ProgressTracker",
     "RegionMonitor",
+    "UNCERTAINTY_FORMS",
+    "UNCERTAINTY_UNMEASURED",
+    "UNDEFINED_F1",
     "UncertaintyMotivation",
     "Variant",
     "as_mask_labels",

@@ -16,8 +16,17 @@ before asking again.
                       planner discounts per simulated second (gamma^dt), so travel time
                       is a real cost (:mod:`rliac.explore.planner`, mode ``time_aware``).
 
-For every strategy a fraction ``epsilon`` (0.1) of the decisions go to a random region
-instead (the paper's epsilon-greedy move).
+RND, IAC and RND+learn go to a *position* in the target region, as the paper says:
+the last move of the path draws it, and when the target is the region the robot is
+in, a ``stay`` does (a new position inside the region), unless the world's learn
+grabs a fresh frame anyway (``simulation.learn_grabs``, :mod:`rliac.explore.environment`).
+
+Random choices (``simulation`` section): RL-IAC's epsilon-greedy move takes a fraction
+``epsilon`` (0.1) of its decisions; ``epsilon_move`` says what it is: ``"action"`` (the
+default) one uniformly random displacement action (up/down/left/right/stay, a
+disallowed one being stay), or ``"trip"`` a shortest-path trip to a uniformly random
+region, then learn.  IAC picks a random target instead of the one of highest
+progress with probability ``iac_epsilon`` (the paper: none, 0).
 
 Adding a strategy: one class with ``@register_strategy("name")`` and a ``plan`` method,
 and the name in the configuration's ``simulation.strategies``.
@@ -26,15 +35,15 @@ and the name in the configuration's ``simulation.strategies``.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 
-from rliac.explore.planner import LEARN, Planner, PlannerParams
+from rliac.explore.environment import SimulationParams, View
+from rliac.explore.planner import ACTIONS, LEARN, MOVES, STAY, Planner, PlannerParams
 
-MOVE_INDEX = {"up": 0, "down": 1, "left": 2, "right": 3, "stay": 4}
-ACTION_NAMES = ("up", "down", "left", "right", "stay", "learn")
+MOVE_INDEX = {name: k for k, name in enumerate(ACTIONS[:MOVES])}
+ACTION_NAMES = ACTIONS
 
 STRATEGIES: dict[str, type[Strategy]] = {}
 
@@ -50,19 +59,6 @@ def register_strategy(name: str) -> Callable[[type[Strategy]], type[Strategy]]:
         return cls
 
     return deco
-
-
-@dataclass
-class View:
-    """What a strategy may look at when it decides."""
-
-    region: int  # where the robot is
-    neighbours: np.ndarray  # (S, 5) int: next region per move (itself if not allowed)
-    travel_time_s: np.ndarray  # (S, 5) float
-    next_hop: np.ndarray  # (S, S) int: first region on the shortest path s -> t
-    motivation: np.ndarray  # (S,) float: intrinsic motivation of each region
-    progress: np.ndarray  # (S,) float: learning progress of each region
-    rng: np.random.Generator
 
 
 def path_moves(view: View, target: int) -> list[tuple[int, int]]:
@@ -93,7 +89,19 @@ def argmax_random_tie(values: np.ndarray, rng: np.random.Generator) -> int:
 
 
 class Strategy:
-    """Base class: ``plan(view) -> list of action indices`` (0-4 moves, 5 learn)."""
+    """Base class: ``plan(view) -> list of action indices`` (0-4 moves, 5 learn).
+
+    Parameters
+    ----------
+    neighbours, travel_time_s : (S, 5) arrays
+        The navigation graph (next region and travel time of every move).
+    params : SimulationParams or None
+        The run's parameters (``epsilon``, ``epsilon_move``, ``iac_epsilon``).
+    planner : mapping or None
+        The ``planner`` configuration section (RL-IAC).
+    seed : int
+        Seed of the strategy's own generator, if it needs one besides ``view.rng``.
+    """
 
     name: ClassVar[str] = ""
     progress_mode: ClassVar[str] = "backward"  # how the meta-learners measure progress
@@ -103,16 +111,17 @@ class Strategy:
         neighbours: np.ndarray,
         travel_time_s: np.ndarray,
         *,
-        epsilon: float = 0.1,
+        params: SimulationParams | None = None,
         planner: dict[str, Any] | None = None,
         seed: int = 0,
     ) -> None:
-        self.epsilon = epsilon
+        self.params = SimulationParams() if params is None else params
 
     def plan(self, view: View) -> list[int]:
         raise NotImplementedError
 
     def _go_and_learn(self, view: View, target: int, *, learn_on_way: bool) -> list[int]:
+        """Moves along the shortest path to a position in ``target``, then learn."""
         plan: list[int] = []
         visited = {view.region}
         for move, region in path_moves(view, target):
@@ -120,6 +129,8 @@ class Strategy:
             if learn_on_way and region != target and region not in visited:
                 plan.append(LEARN)
             visited.add(region)
+        if not plan and view.learn_grabs != "fresh":
+            plan.append(STAY)  # a new position inside the region the robot is in
         plan.append(LEARN)
         return plan
 
@@ -134,7 +145,7 @@ class Random(Strategy):
 
 @register_strategy("iac")
 class IAC(Strategy):
-    """IAC: the region of highest learning progress (random with probability epsilon).
+    """IAC: the region of highest learning progress (random with probability ``iac_epsilon``).
 
     Its progress is measured forward, as in the classical IAC the paper compares with.
     """
@@ -142,7 +153,8 @@ class IAC(Strategy):
     progress_mode = "forward"
 
     def plan(self, view: View) -> list[int]:
-        if view.rng.random() < self.epsilon:
+        eps = self.params.iac_epsilon
+        if eps > 0 and view.rng.random() < eps:
             target = random_region(view)
         else:
             target = argmax_random_tie(view.motivation, view.rng)
@@ -160,7 +172,8 @@ class RandomLearn(Strategy):
 @register_strategy("rliac_backward")
 class RLIAC(Strategy):
     """RL-IAC: one action at a time, greedy on the Q matrix of the planner (Eq. 5-7),
-    re-planned after every action; with probability epsilon, a random region instead."""
+    re-planned after every action; with probability ``epsilon`` a random move instead
+    (``epsilon_move``: one random displacement action, or a trip to a random region)."""
 
     planner_mode: ClassVar[str] = "paper"
 
@@ -169,11 +182,11 @@ class RLIAC(Strategy):
         neighbours: np.ndarray,
         travel_time_s: np.ndarray,
         *,
-        epsilon: float = 0.1,
+        params: SimulationParams | None = None,
         planner: dict[str, Any] | None = None,
         seed: int = 0,
     ) -> None:
-        super().__init__(neighbours, travel_time_s, epsilon=epsilon)
+        super().__init__(neighbours, travel_time_s, params=params)
         cfg = dict(planner or {})
         if type(self).planner_mode == "time_aware" or cfg.get("mode") == "time_aware":
             cfg["mode"] = "time_aware"
@@ -187,8 +200,10 @@ class RLIAC(Strategy):
         )
 
     def plan(self, view: View) -> list[int]:
-        if view.rng.random() < self.epsilon:
-            return self._go_and_learn(view, random_region(view), learn_on_way=False)
+        if view.rng.random() < self.params.epsilon:
+            if self.params.epsilon_move == "trip":
+                return self._go_and_learn(view, random_region(view), learn_on_way=False)
+            return [int(view.rng.integers(MOVES))]  # a disallowed move is stay
         return [int(self.planner.act(view.region, view.motivation))]
 
 
