@@ -38,7 +38,8 @@ def fake_run(
     t, step = 0.0, 0
 
     def row(action, region, learner):
-        overall = float(np.mean([err[n] for n in learners]))
+        overall = float(np.mean([err[n] for n in ROOMS]))  # the corridor left out
+        all_frames = float(np.mean([err[n] for n in learners]))
         rows.append(
             {
                 "step": step,
@@ -49,6 +50,7 @@ def fake_run(
                 "learner": learners.index(learner),
                 "corridor": int(learner == "corridor"),
                 "error": round(overall, 6),
+                "error_all_frames": round(all_frames, 6),
                 **{f"error_{n}": round(err[n], 6) for n in learners},
                 **{f"frames_{n}": frames[n] for n in learners},
             }

@@ -18,6 +18,7 @@ from rliac.analysis.claims import ClaimParams, evaluate_claims
 from rliac.analysis.report_tables import write_table_html
 from rliac.analysis.runs import load_runs
 from rliac.analysis.summary import summarize
+from rliac.errors import ConfigError, DataError
 from rliac.formats.result_tables import write_claims, write_summary
 
 log = logging.getLogger(__name__)
@@ -25,10 +26,30 @@ log = logging.getLogger(__name__)
 PathLike = str | Path
 
 
-def _load(run_paths: Sequence[PathLike], logger: logging.Logger):
+OVERALL_ERRORS = ("error", "error_all_frames")
+"""Values of ``results.overall_error``: the run-table column read as the overall error."""
+
+
+def _load(run_paths: Sequence[PathLike], logger: logging.Logger, results: Mapping[str, Any]):
+    """The run tables, with ``error`` the column that ``results.overall_error`` names."""
     t0 = time.perf_counter()
     runs = load_runs(run_paths)
-    logger.info("read %d run tables in %.1f s", len(runs), time.perf_counter() - t0)
+    column = results.get("overall_error", "error")
+    if column not in OVERALL_ERRORS:
+        raise ConfigError(
+            f"results.overall_error: expected one of {', '.join(OVERALL_ERRORS)}, got {column!r}"
+        )
+    if column != "error":
+        for key, table in runs.items():
+            if column not in table.columns:
+                raise DataError(f"run {key}: no column {column} (results.overall_error)")
+            table["error"] = table[column]
+    logger.info(
+        "read %d run tables in %.1f s (overall error: %s)",
+        len(runs),
+        time.perf_counter() - t0,
+        column,
+    )
     return runs
 
 
@@ -44,7 +65,7 @@ def summary_job(
     """``summary.tsv`` (and its HTML view for the report): one row per graph x strategy x
     motivation, statistics over seeds."""
     logger = logger or log
-    runs = _load(run_paths, logger)
+    runs = _load(run_paths, logger, results)
     table = summarize(runs, float(simulation["time_budget_s"]), dict(results["error_threshold"]))
     write_summary(out_tsv, table)
     write_table_html(
@@ -86,7 +107,7 @@ def claims_job(
 ) -> None:
     """``claims.tsv`` (and its HTML view): one row per claim of the paper, tested."""
     logger = logger or log
-    runs = _load(run_paths, logger)
+    runs = _load(run_paths, logger, results)
     params = claim_params(simulation, results, seed)
     table = evaluate_claims(runs, params)
     write_claims(out_tsv, table)
@@ -119,7 +140,7 @@ def figure_job(
     room), ``fig7`` (error vs time), ``fig8`` (error vs frames), ``fig9``
     (motivations)."""
     logger = logger or log
-    runs = _load(run_paths, logger)
+    runs = _load(run_paths, logger, results)
     outputs = [Path(p) for p in outputs]
     horizon_s = float(simulation["time_budget_s"])
     grid_s = float(results["grid_s"])

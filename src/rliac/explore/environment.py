@@ -438,13 +438,14 @@ class ExplorationEnv:
 
     def view(self, rng: np.random.Generator) -> View:
         """What a strategy may see now (``rng``: the strategy's own stream)."""
+        progress = np.array([self.tracker.lp(r) for r in range(self.n_regions)])
         return View(
             region=self.region,
             neighbours=self.neighbours,
             travel_time_s=self.travel_time_s,
             next_hop=self.next_hop,
             motivation=self.tracker.motivation_values(self.motivation),
-            progress=np.array([self.tracker.lp(r) for r in range(self.n_regions)]),
+            progress=progress,
             rng=rng,
             learn_grabs=self.params.learn_grabs,
         )

@@ -149,8 +149,11 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
     st_end = np.empty(cap, np.int64)
     st_depth = np.empty(cap, np.int64)
     feats = np.arange(d)
-    hn = np.zeros(256, np.int64)
-    hp = np.zeros(256, np.int64)
+    all_features = max_features >= d
+    hn_one = np.zeros(256, np.int64)
+    hp_one = np.zeros(256, np.int64)
+    hn_all = np.zeros((d if all_features else 1, 256), np.int64)
+    hp_all = np.zeros((d if all_features else 1, 256), np.int64)
     sp = 1
     st_node[0] = 0
     st_start[0] = 0
@@ -179,6 +182,18 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
         bf = -1
         bv = 0
         evaluated = 0
+        if all_features:
+            # Every feature is a candidate: the histograms of all of them in one pass
+            # over the rows, which reads each row's features contiguously.
+            hn_all[:, :] = 0
+            hp_all[:, :] = 0
+            for i in range(start, end):
+                s = idx[i]
+                ys = y[s]
+                for f in range(d):
+                    b = Xb[s, f]
+                    hn_all[f, b] += 1
+                    hp_all[f, b] += ys
         for j in range(d):
             if evaluated >= max_features:
                 break
@@ -188,13 +203,19 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
             feats[j] = feats[r]
             feats[r] = t
             f = feats[j]
-            hn[:] = 0
-            hp[:] = 0
-            for i in range(start, end):
-                s = idx[i]
-                b = Xb[s, f]
-                hn[b] += 1
-                hp[b] += y[s]
+            if all_features:
+                hn = hn_all[f]
+                hp = hp_all[f]
+            else:
+                hn = hn_one
+                hp = hp_one
+                hn[:] = 0
+                hp[:] = 0
+                for i in range(start, end):
+                    s = idx[i]
+                    b = Xb[s, f]
+                    hn[b] += 1
+                    hp[b] += y[s]
             lo = 0
             while hn[lo] == 0:
                 lo += 1
@@ -658,8 +679,17 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
             raise ValueError(f"y must be 1-D of shape (n,), got shape {y_arr.shape}")
         if y_arr.dtype == bool:
             y_arr = y_arr.astype(np.int8)
-        dtype = "numeric" if self.tree == "hist" else np.float32
-        X_arr, y_arr = validate_data(self, X_arr, y_arr, reset=first, dtype=dtype)
+        fast = (  # already valid: skip scikit-learn's checks, the cost of a small update
+            not first
+            and self.tree == "hist"
+            and X_arr.dtype == np.uint8
+            and X_arr.shape[1] == self.n_features_in_
+            and X_arr.shape[0] == y_arr.shape[0] > 0
+            and y_arr.dtype.kind in "iu"
+        )
+        if not fast:
+            dtype = "numeric" if self.tree == "hist" else np.float32
+            X_arr, y_arr = validate_data(self, X_arr, y_arr, reset=first, dtype=dtype)
         bad = (y_arr != 0) & (y_arr != 1)
         if bad.any():
             raise ValueError(f"labels must be 0 or 1, got {y_arr[bad][0]!r}")

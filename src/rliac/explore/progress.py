@@ -402,6 +402,7 @@ class RegionMonitor:
         self.uncertainty: float | None = None
         self.frames: list[tuple[np.ndarray, np.ndarray]] = []
         self.frame_ids: list[Hashable | None] = []
+        self._lp_cache: tuple[int, float] | None = None  # (errors counted, LP)
         self._pooled: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def __repr__(self) -> str:
@@ -844,12 +845,17 @@ class ProgressTracker:
             ``lp_scale x learning_progress(curve, tau)`` where ``curve`` is the error
             history, smoothed in the authors' variant.
         """
-        errs = self._monitor(region).errors
+        mon = self._monitor(region)
+        errs = mon.errors
         if len(errs) < self.min_samples:
             return self.rmax_lp
+        if mon._lp_cache is not None and mon._lp_cache[0] == len(errs):
+            return mon._lp_cache[1]  # errors are only ever appended
         tail = errs[-(self.tau + self._smooth - 1) :]
         curve = smooth_errors(tail, self._smooth)
-        return self._lp_scale * learning_progress(curve, self.tau)
+        value = self._lp_scale * learning_progress(curve, self.tau)
+        mon._lp_cache = (len(errs), value)
+        return value
 
     def motivation(self, motivation: str | Motivation, region: Hashable) -> float:
         """Value of an intrinsic motivation (a name of :data:`MOTIVATIONS` or an instance)."""
