@@ -191,3 +191,124 @@ def test_schema_defaults_equal_the_parameter_classes_defaults():
             if not same:
                 differ.append(f"{section}.{name}: schema {a!r}, {cls.__name__} {b!r}")
     assert differ == []
+
+
+def _real(**dataset):
+    return {
+        "experiment": "x",
+        "dataset": {
+            "source": "rgbd-scenes",
+            "root": "/data",
+            "room_sequences": ["desk_1"],
+            "corridor_sequences": ["background_1"],
+            **dataset,
+        },
+    }
+
+
+@pytest.mark.parametrize(
+    ("cfg", "key", "words"),
+    [
+        (
+            {"experiment": "x", "simulation": {"epsilon": float("nan")}},
+            "simulation.epsilon",
+            "not a finite number",
+        ),
+        (
+            {"experiment": "x", "simulation": {"time_budget_s": float("inf")}},
+            "simulation.time_budget_s",
+            "not a finite number",
+        ),
+        (
+            {"experiment": "x", "camera": {"fx": 1.0, "fy": float("nan"), "cx": 1, "cy": 1}},
+            "camera.fy",
+            "not a finite number",
+        ),
+        ({"experiment": "ci\n"}, "experiment", "control character"),
+        (_real(room_sequences=["desk_1\n"]), "dataset.room_sequences[0]", "control character"),
+        (_real(root="/data\t/x"), "dataset.root", "control character"),
+        (
+            {"experiment": "x", "simulation": {"strategies": ["rnd", "rndd"]}},
+            "simulation.strategies[1]",
+            "unknown strategy 'rndd'",
+        ),
+        (
+            {"experiment": "x", "simulation": {"motivations": ["progress", "curiosity"]}},
+            "simulation.motivations[1]",
+            "unknown motivation 'curiosity'",
+        ),
+        (
+            {"experiment": "x", "simulation": {"motivation_strategy": "../../x"}},
+            "simulation.motivation_strategy",
+            "not a valid strategy name",
+        ),
+        (
+            {"experiment": "x", "simulation": {"motivation_strategy": "greedy"}},
+            "simulation.motivation_strategy",
+            "unknown strategy 'greedy'",
+        ),
+        (
+            {"experiment": "x", "synthetic": {"corridor_sequences": 0}},
+            "synthetic.corridor_sequences",
+            "needs a corridor",
+        ),
+        (_real(corridor_sequences=None), "dataset.corridor_sequences", "corridor"),
+        (_real(corridor_sequences=[]), "dataset.corridor_sequences", "corridor"),
+        (
+            {"experiment": "x", "building": {"rooms": [{"sequence": "room9_1", "cell": [0, 0]}]}},
+            "building.rooms[0].sequence",
+            "not a room sequence",
+        ),
+        (
+            {"experiment": "x", "building": {"doors": [["room1_1", "desk_1"]]}},
+            "building.doors[0]",
+            "'desk_1' is not a room",
+        ),
+        (
+            _real(root=None, archives=[{"url": "http://h/a.tar"}], download_dir="."),
+            "dataset.download_dir",
+            "must name a folder",
+        ),
+    ],
+)
+def test_values_the_schema_lets_through_are_refused(cfg, key, words):
+    with pytest.raises(ConfigError) as err:
+        rc.validate_config(copy.deepcopy(cfg))
+    msg = str(err.value)
+    assert f"'{key}'" in msg
+    assert words in msg
+
+
+def test_the_real_building_is_accepted_with_a_corridor():
+    cfg = rc.validate_config(_real())
+    assert rc.sequences(cfg)[-1] == ("background", "background_1", "corridor")
+
+
+def test_a_plugin_strategy_is_known_to_validation(tmp_path, monkeypatch):
+    from rliac.explore.strategies import STRATEGIES
+
+    (tmp_path / "rliac_test_plugin_ok.py").write_text(
+        "from rliac.explore.strategies import STRATEGIES, register_strategy\n"
+        "@register_strategy('nearest_first_test')\n"
+        "class NearestFirst(STRATEGIES['rnd']):\n"
+        "    pass\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    cfg = {"experiment": "x", "simulation": {"strategies": ["rnd_learn", "nearest_first_test"]}}
+    with pytest.raises(ConfigError, match="unknown strategy 'nearest_first_test'"):
+        rc.validate_config(copy.deepcopy(cfg))
+    monkeypatch.setenv("RLIAC_PLUGINS", "rliac_test_plugin_ok")
+    try:
+        assert rc.validate_config(copy.deepcopy(cfg))["simulation"]["strategies"][1] == (
+            "nearest_first_test"
+        )
+    finally:
+        STRATEGIES.pop("nearest_first_test", None)
+
+
+def test_a_plugin_that_does_not_import_is_named(tmp_path, monkeypatch):
+    (tmp_path / "rliac_test_plugin_bad.py").write_text("raise RuntimeError('broken plugin')\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv("RLIAC_PLUGINS", "rliac_test_plugin_bad")
+    with pytest.raises(ConfigError, match="RLIAC_PLUGINS.*broken plugin"):
+        rc.validate_config({"experiment": "x"})

@@ -6,6 +6,7 @@ import functools
 import hashlib
 import http.server
 import io
+import json
 import logging
 import os
 import socket
@@ -22,6 +23,7 @@ import numpy as np
 import pytest
 
 from rliac.data.download import (
+    MARKER,
     Archive,
     archive_file_name,
     download,
@@ -63,7 +65,8 @@ class Server:
 
 @pytest.fixture
 def server(tmp_path: Path) -> Iterator[Server]:
-    """Serve ``tmp_path/www`` on 127.0.0.1; ``/stall`` never answers, ``/short`` is cut."""
+    """Serve ``tmp_path/www`` on 127.0.0.1; ``/stall`` never answers, ``/short`` is cut;
+    ``/cut/<name>`` sends the first half of ``<name>`` without a length and closes."""
     root = tmp_path / "www"
     root.mkdir()
     requests: list[str] = []
@@ -83,6 +86,12 @@ def server(tmp_path: Path) -> Iterator[Server]:
                 self.send_header("Content-Length", "1000")
                 self.end_headers()
                 self.wfile.write(b"x" * 10)
+                return
+            if self.path.startswith("/cut/"):
+                data = (root / self.path[len("/cut/") :]).read_bytes()
+                self.send_response(200)
+                self.end_headers()
+                self.wfile.write(data[: len(data) // 2])
                 return
             super().do_GET()
 
@@ -433,26 +442,124 @@ def test_zip_symlink_chain_leading_outside_refused(tmp_path: Path) -> None:
     extra = [_zip_member("a/b", ".."), _zip_member("c", "a/b/../..")]
     archive = tmp_path / "chain.zip"
     archive.write_bytes(make_zip(dataset_files(), extra=extra))
-    with pytest.raises(DownloadError, match="leads outside"):
+    with pytest.raises(DownloadError, match="'a/b': it is a symbolic link"):
         safe_extract(archive, tmp_path / "out" / "ds")
     assert listing(tmp_path / "out") == []
 
 
-def test_symlinks_inside_are_kept(tmp_path: Path) -> None:
+LINKS_INSIDE = {
+    "tar symlink": ("in.tar", [_tar_member("rgbd-scenes/latest", tarfile.SYMTYPE, "desk")]),
+    "tar hardlink": (
+        "in.tar",
+        [_tar_member("rgbd-scenes/copy.mat", tarfile.LNKTYPE, "rgbd-scenes/desk/desk_1.mat")],
+    ),
+    "zip symlink": ("in.zip", [_zip_member("rgbd-scenes/latest", "desk/desk_1")]),
+}
+
+
+@pytest.mark.parametrize("case", list(LINKS_INSIDE))
+def test_links_are_refused_even_inside(case: str, tmp_path: Path) -> None:
+    # The dataset has no links, and a link is how an archive reaches outside: every
+    # link is refused, before any member is written.
+    name, extra = LINKS_INSIDE[case]
     files = dataset_files()
-    link = ("rgbd-scenes/latest", "desk/desk_1")
-    tar_extra = [_tar_member(link[0], tarfile.SYMTYPE, link[1])]
-    for name, data in [
-        ("in.tar", make_tar(files, mode="w", extra=tar_extra)),
-        ("in.zip", make_zip(files, extra=[_zip_member(*link)])),
-    ]:
-        archive = tmp_path / name
-        archive.write_bytes(data)
-        dest = safe_extract(archive, tmp_path / f"out-{name}")
-        assert (dest / link[0]).is_symlink()
-        assert (dest / link[0] / "desk_1_1.png").read_bytes() == files[
-            "rgbd-scenes/desk/desk_1/desk_1_1.png"
-        ]
+    data = make_zip(files, extra=extra) if name.endswith(".zip") else make_tar(files, "w", extra)
+    archive = tmp_path / name
+    archive.write_bytes(data)
+    with pytest.raises(DownloadError) as info:
+        safe_extract(archive, tmp_path / "out" / "ds")
+    message = str(info.value)
+    member = extra[0][0]
+    assert repr(getattr(member, "name", None) or member.filename) in message
+    assert "link" in message and "Nothing was extracted" in message
+    assert listing(tmp_path / "out") == []
+
+
+def test_hardlink_to_a_missing_member_is_refused_not_a_crash(tmp_path: Path) -> None:
+    extra = [_tar_member("rgbd-scenes/h", tarfile.LNKTYPE, "rgbd-scenes/not-in-archive")]
+    archive = tmp_path / "h.tar"
+    archive.write_bytes(make_tar(dataset_files(), "w", extra))
+    with pytest.raises(DownloadError, match="'rgbd-scenes/h': it is a hard link"):
+        safe_extract(archive, tmp_path / "out" / "ds")
+    assert listing(tmp_path / "out") == []
+
+
+def _cve_2025_4517_tar(victim: Path) -> bytes:
+    """The published pattern of CVE-2025-4517: a chain of symbolic links through
+    folders with long names, whose resolved path runs past PATH_MAX (so that
+    ``os.path.realpath`` stops resolving and the ``'data'`` filter of Python < 3.11.13
+    sees a harmless path), then a link through it to ``victim``, a hard link to that,
+    and a regular member written through the hard link."""
+    buf = io.BytesIO()
+    component = "d" * 247
+    steps = "abcdefghijklmnop"
+    with tarfile.open(fileobj=buf, mode="w") as tf:
+        path = ""
+        for step in steps:
+            folder = tarfile.TarInfo(os.path.join(path, component))
+            folder.type = tarfile.DIRTYPE
+            tf.addfile(folder)
+            link = tarfile.TarInfo(os.path.join(path, step))
+            link.type = tarfile.SYMTYPE
+            link.linkname = component
+            tf.addfile(link)
+            path = os.path.join(path, component)
+        long_link = os.path.join(*steps, "l" * 254)
+        top = tarfile.TarInfo(long_link)
+        top.type = tarfile.SYMTYPE
+        top.linkname = "../" * len(steps)
+        tf.addfile(top)
+        # `victim` is 4 levels above the extraction folder (tmp/a/b/c/<staging>)
+        escape = tarfile.TarInfo("escape")
+        escape.type = tarfile.SYMTYPE
+        escape.linkname = f"{long_link}/../../../../{victim.name}"
+        tf.addfile(escape)
+        hard = tarfile.TarInfo("victim_link")
+        hard.type = tarfile.LNKTYPE
+        hard.linkname = "escape"
+        tf.addfile(hard)
+        data = b"overwritten by the archive\n"
+        over = tarfile.TarInfo("victim_link")
+        over.size = len(data)
+        tf.addfile(over, io.BytesIO(data))
+    return buf.getvalue()
+
+
+def _cve_layout(tmp_path: Path) -> tuple[Path, Path, Path]:
+    """(archive, victim file, the folder in which the extraction folder is made)."""
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious")
+    out = tmp_path / "a" / "b" / "c"
+    out.mkdir(parents=True)
+    archive = tmp_path / "cve.tar"
+    archive.write_bytes(_cve_2025_4517_tar(victim))
+    return archive, victim, out
+
+
+def test_cve_2025_4517_symlink_chain_writes_nothing_outside(tmp_path: Path) -> None:
+    archive, victim, out = _cve_layout(tmp_path)
+    before = {str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*")}
+    with pytest.raises(DownloadError) as info:
+        safe_extract(archive, out / "ds")
+    message = str(info.value)
+    assert str(archive) in message and "symbolic link" in message
+    assert victim.read_text() == "precious"
+    assert {str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*")} == before
+    assert listing(out) == []
+
+
+def test_cve_2025_4517_pattern_is_a_real_attack_on_the_bare_data_filter(
+    tmp_path: Path,
+) -> None:
+    """The archive above is the real attack: Python's own ``'data'`` filter, alone,
+    lets it overwrite the victim (on a Python without the fix)."""
+    archive, victim, out = _cve_layout(tmp_path)
+    try:
+        with tarfile.open(archive) as tf:
+            tf.extractall(out / "bare", filter="data")
+    except (tarfile.FilterError, OSError) as exc:
+        pytest.skip(f"this Python's tarfile refuses the pattern itself ({exc})")
+    assert victim.read_text() == "overwritten by the archive\n"
 
 
 @pytest.mark.parametrize("kind", ["tar.gz", "tar", "zip"])
@@ -474,6 +581,101 @@ def test_truncated_archive(kind: str, tmp_path: Path) -> None:
     assert listing(out) == []
 
 
+def _member_ends(data: bytes) -> list[int]:
+    """Byte offsets at which each member of the plain tar ``data`` ends (header+data)."""
+    with tarfile.open(fileobj=io.BytesIO(data)) as tf:
+        return [m.offset_data + -(-m.size // 512) * 512 for m in tf.getmembers()]
+
+
+@pytest.mark.parametrize("where", ["between members", "garbage after a member"])
+def test_tar_cut_exactly_between_members_is_refused(where: str, tmp_path: Path) -> None:
+    data = make_tar(dataset_files(), mode="w")
+    cut = _member_ends(data)[1]  # after the second member: frames are missing
+    data = data[:cut] if where == "between members" else data[:cut] + b"\x17" * 2048
+    archive = tmp_path / "cut.tar"
+    archive.write_bytes(data)
+    with pytest.raises(DownloadError, match="cut short or damaged after its member") as info:
+        safe_extract(archive, tmp_path / "out" / "ds")
+    assert str(archive) in str(info.value) and f"byte {cut}" in str(info.value)
+    assert listing(tmp_path / "out") == []
+
+
+def test_download_ended_early_without_length_is_not_cached(server: Server, tmp_path: Path) -> None:
+    data = make_tar(dataset_files(size=(96, 128)), mode="w")
+    server.publish("rgbd-scenes.tar", data)
+    cache, dest = tmp_path / "cache", tmp_path / "out" / "ds"
+    url = server.url("cut/rgbd-scenes.tar")
+    with pytest.raises(DownloadError) as info:
+        fetch_dataset([Archive(url, None)], dest, cache)
+    message = str(info.value)
+    assert url in message and "not a complete archive" in message
+    assert listing(cache) == []
+    assert not dest.exists()
+
+
+def test_cached_incomplete_archive_without_checksum_is_downloaded_again(
+    server: Server, tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    files = dataset_files()
+    data = make_tar(files, mode="w")
+    url = server.publish("rgbd-scenes.tar", data)
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    (cache / "rgbd-scenes.tar").write_bytes(data[: _member_ends(data)[2]])
+    with caplog.at_level(logging.WARNING, logger=LOGGER):
+        root = fetch_dataset([Archive(url, None)], tmp_path / "ds", cache)
+    assert "not a complete archive" in caplog.text
+    assert (cache / "rgbd-scenes.tar").read_bytes() == data
+    assert_same_files(tmp_path / "ds", files)
+    assert root == tmp_path / "ds" / "rgbd-scenes"
+
+
+def _without(files: dict[str, bytes], *suffixes: str) -> dict[str, bytes]:
+    return {k: v for k, v in files.items() if not k.endswith(suffixes)}
+
+
+@pytest.mark.parametrize(
+    ("case", "expected", "edit", "words"),
+    [
+        (
+            "frame gap",
+            [("desk_1", "room")],
+            ("desk_1_1.png", "desk_1_1_depth.png"),
+            "desk_1_1.png is missing (1 of frames 1..2",
+        ),
+        ("no labels", [("desk_1", "room")], ("desk_1.mat",), "desk_1.mat is missing"),
+        ("no sequence", [("table_1", "room")], (), "sequence table_1 is missing"),
+        ("no depth", [("desk_1", "room")], ("desk_1_2_depth.png",), "has no depth image"),
+    ],
+)
+def test_fetch_checks_the_expected_sequences(
+    case: str, expected, edit: tuple[str, ...], words: str, server: Server, tmp_path: Path
+) -> None:
+    files = _without(dataset_files(), *edit) if edit else dataset_files()
+    data = make_tar(files)
+    url = server.publish("rgbd-scenes.tar.gz", data)
+    dest = tmp_path / "out" / "ds"
+    with pytest.raises(DataError) as info:
+        fetch_dataset([Archive(url, sha(data))], dest, tmp_path / "cache", expected=expected)
+    message = str(info.value)
+    assert words in message
+    assert str(dest) in message and ".tmp" not in message
+    assert listing(tmp_path / "out") == []
+
+
+def test_fetch_accepts_a_corridor_without_labels(server: Server, tmp_path: Path) -> None:
+    files = _without(dataset_files("background"), ".mat") | dataset_files("desk")
+    data = make_tar(files)
+    url = server.publish("rgbd-scenes.tar.gz", data)
+    dest = tmp_path / "ds"
+    expected = [("desk_1", "room"), ("background_1", "corridor")]
+    root = fetch_dataset([Archive(url, sha(data))], dest, tmp_path / "c", expected=expected)
+    assert_same_files(dest, files)
+    marker = json.loads((dest / MARKER).read_text())
+    assert marker["dataset_root"] == "rgbd-scenes" and root == dest / "rgbd-scenes"
+    assert marker["archives"] == [{"name": "rgbd-scenes.tar.gz", "sha256": sha(data), "url": url}]
+
+
 def test_not_an_archive(tmp_path: Path) -> None:
     archive = tmp_path / "junk.tar.gz"
     archive.write_bytes(np.random.default_rng(0).bytes(5000))
@@ -482,15 +684,43 @@ def test_not_an_archive(tmp_path: Path) -> None:
     assert listing(tmp_path / "out") == []
 
 
-def test_safe_extract_replaces_existing_dest(tmp_path: Path) -> None:
+def test_safe_extract_replaces_only_its_own_earlier_extraction(tmp_path: Path) -> None:
     archive = tmp_path / "a.zip"
     archive.write_bytes(make_zip(dataset_files()))
     dest = tmp_path / "out" / "ds"
     dest.mkdir(parents=True)
-    (dest / "stale.txt").write_text("old")
-    assert safe_extract(archive, dest) == dest
-    assert listing(dest) == ["rgbd-scenes"]
+    (dest / "mine.txt").write_text("precious")
+    with pytest.raises(DownloadError) as info:
+        safe_extract(archive, dest)
+    message = str(info.value)
+    assert str(dest) in message and "mine.txt" in message and "not empty" in message
+    assert listing(dest) == ["mine.txt"]
     assert listing(dest.parent) == ["ds"]
+
+    empty = tmp_path / "out" / "empty"
+    empty.mkdir()
+    assert safe_extract(archive, empty) == empty
+    assert listing(empty) == [MARKER, "rgbd-scenes"]
+    (empty / "rgbd-scenes" / "stale.txt").write_text("old")
+    assert safe_extract(archive, empty) == empty
+    assert listing(empty / "rgbd-scenes") == ["desk"]
+    assert listing(empty.parent) == ["ds", "empty"]
+
+
+def test_fetch_refuses_a_folder_it_did_not_make_before_downloading(
+    server: Server, tmp_path: Path
+) -> None:
+    data = make_tar(dataset_files())
+    url = server.publish("rgbd-scenes.tar", data)
+    dest = tmp_path / "home"
+    dest.mkdir()
+    (dest / "thesis.tex").write_text("precious")
+    with pytest.raises(DownloadError, match="thesis.tex") as info:
+        fetch_dataset([Archive(url, sha(data))], dest, tmp_path / "cache")
+    assert str(dest) in str(info.value) and "dataset.root" in str(info.value)
+    assert listing(dest) == ["thesis.tex"]
+    assert server.requests == []
+    assert listing(tmp_path / "cache") == []
 
 
 def test_archive_without_dataset_layout(server: Server, tmp_path: Path) -> None:

@@ -238,6 +238,23 @@ def test_index_numeric_frame_order(tmp_path):
     assert seq.boxes() == [[] for _ in range(12)]
 
 
+def test_index_warns_about_gaps_in_frame_numbering(tmp_path, caplog):
+    _make_sequence(tmp_path, "desk", "desk_1", 9)
+    for i in (3, 4, 5, 8):
+        for path in frame_paths(tmp_path, "desk", "desk_1", i):
+            path.unlink()
+    _make_sequence(tmp_path, "table", "table_1", 3)
+    with caplog.at_level("WARNING", logger="rliac.formats.frames"):
+        index = index_dataset(tmp_path)
+    assert [f.index for f in index["desk_1"].frames] == [1, 2, 6, 7, 9]
+    assert index["desk_1"].missing == (3, 4, 5, 8)
+    assert index["table_1"].missing == ()
+    warnings = [r.getMessage() for r in caplog.records if r.levelname == "WARNING"]
+    assert len(warnings) == 1
+    assert "desk_1" in warnings[0] and "3-5, 8 of 1..9" in warnings[0]
+    assert str(tmp_path / "desk" / "desk_1") in warnings[0]
+
+
 def test_index_scene_with_underscores(tmp_path):
     _make_sequence(tmp_path, "kitchen_small", "kitchen_small_1", 2)
     _make_sequence(tmp_path, "table_small", "table_small_2", 1)

@@ -320,3 +320,73 @@ def test_check_frames():
         check_frames(g, bad)
     with pytest.raises(DataError, match="region 2 .* 'c_1', which has no region table"):
         check_frames(g, {"s_1": ok["s_1"]})
+
+
+def _two_room_graph() -> NavigationGraph:
+    """The square graph with two room learners (s_1, t_1) and the building layout saying
+    which sequence each room's regions show."""
+    g = square_graph()
+    g.learners = [Learner(0, "s_1", False), Learner(1, "t_1", False), Learner(2, "corridor", True)]
+    g.regions[1].learner, g.regions[1].frames = 1, ("t_1", 0)
+    for r in g.regions[2:]:
+        r.learner = 2
+    g.meta = {
+        "rooms": [{"learner": 0, "sequence": "s_1"}, {"learner": 1, "sequence": "t_1"}],
+        "building": {"corridor": {"sequences": ["c_1"]}},
+    }
+    return g
+
+
+TABLES = {
+    "s_1": _table("s_1", [["train", "eval"], ["train"]]),
+    "t_1": _table("t_1", [["train"]]),
+    "c_1": _table("c_1", [["train"], ["train"]]),
+}
+
+
+@pytest.mark.parametrize(
+    ("region", "learner", "frames", "words"),
+    [
+        (None, None, None, None),
+        (
+            1,
+            0,
+            ("t_1", 0),
+            "region 1 belongs to learner 's_1' (sequence 's_1') but takes its "
+            "frames from 't_1', the sequence of learner 't_1'",
+        ),
+        (
+            0,
+            None,
+            ("c_1", 1),
+            "room region 0 (learner 's_1') takes its frames from 'c_1', a corridor sequence",
+        ),
+        (
+            3,
+            None,
+            ("s_1", 1),
+            "corridor region 3 takes its frames from 's_1', the sequence of room learner 's_1'",
+        ),
+    ],
+    ids=["consistent", "another room's learner", "room uses corridor frames", "corridor uses room"],
+)
+def test_frames_of_another_learners_sequence_are_warned(
+    region, learner, frames, words, tmp_path, caplog
+):
+    g = _two_room_graph()
+    if region is not None:
+        if learner is not None:
+            g.regions[region].learner = learner
+        g.regions[region].frames = frames
+    with caplog.at_level("WARNING", logger="rliac.formats.graph"):
+        warnings = check_frames(g, TABLES)
+    if words is None:
+        assert warnings == [] and not caplog.records
+        return
+    assert len(warnings) == 1 and words in warnings[0]
+    assert words in caplog.text
+    caplog.clear()
+    write_graph(tmp_path / "g.json", g)
+    with caplog.at_level("WARNING", logger="rliac.formats.graph"):
+        read_graph(tmp_path / "g.json")
+    assert f"{tmp_path / 'g.json'}: {words}" in caplog.text

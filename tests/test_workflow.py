@@ -75,6 +75,7 @@ def test_dry_run_lists_the_data_jobs(tmp_path, name, jobs):
 def test_real_dataset_with_root_skips_the_download(tmp_path):
     cfg = yaml.safe_load((REPO / "config" / "rgbd-scenes.yaml").read_text())
     cfg["dataset"]["root"] = str(tmp_path / "extracted")
+    (tmp_path / "extracted").mkdir()  # a root that does not exist is refused
     path = tmp_path / "real.yaml"
     path.write_text(yaml.safe_dump(cfg))
     proc = run_snakemake(tmp_path, "-n", "--cores", "1", "--configfile", str(path))

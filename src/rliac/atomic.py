@@ -3,22 +3,104 @@
 Outputs are written under a temporary name in the destination's own directory and
 renamed into place only once complete, so a crash or an error never leaves a
 half-written output behind (and Snakemake never mistakes one for a finished job).
+
+A process killed outright (``kill -9``, a node lost) cannot remove its temporary
+folder; :func:`atomic_dir` therefore names its temporary folders
+``.<name>.<host>-<pid>.XXXXXXXX.tmp`` and, each time it writes ``<name>`` again,
+first removes the temporary folders of earlier writes of the same output whose
+process is gone (this host: the process no longer exists; another host: older than
+:data:`FOREIGN_STALE_S`).
 """
 
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
+import re
 import shutil
+import socket
 import tempfile
+import time
 from collections.abc import Iterator
 from pathlib import Path
+
+log = logging.getLogger(__name__)
+
+#: Temporary folders made on another host are removed once this old (seconds).
+FOREIGN_STALE_S = 24 * 3600.0
+
+# What follows ".<name>." in a temporary folder's name: the writer's host and process
+# id (absent in folders of earlier versions), mkdtemp's 8 random characters, the kind.
+_LEFTOVER_RE = re.compile(
+    r"(?:(?P<host>[A-Za-z0-9-]*)-(?P<pid>[0-9]+)\.)?[A-Za-z0-9_]{8}\.(?:tmp|old)"
+)
 
 
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def _host() -> str:
+    """This machine's short host name, reduced to the characters of a folder name."""
+    name = socket.gethostname().split(".")[0]
+    return re.sub(r"[^A-Za-z0-9-]", "-", name) or "host"
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` exists on this machine."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # exists, owned by someone else
+    except OverflowError:
+        return False
+    return True
+
+
+def _is_stale(entry: os.DirEntry, match: re.Match[str], host: str) -> bool:
+    """Whether the temporary folder ``entry`` was left by a writer that is gone."""
+    if match["pid"] is None:
+        return True  # written before folders carried their writer: none is running now
+    if match["host"] == host:
+        return not _alive(int(match["pid"]))
+    try:
+        age_s = time.time() - entry.stat(follow_symlinks=False).st_mtime
+    except FileNotFoundError:
+        return False
+    return age_s > FOREIGN_STALE_S
+
+
+def remove_leftovers(path: str | os.PathLike[str]) -> list[Path]:
+    """Remove the temporary folders that killed writes of the folder ``path`` left.
+
+    Only hidden folders ``.<name>.*.tmp`` / ``.<name>.*.old`` next to ``path`` whose
+    writer is gone are removed (see the module docstring); returns them.
+    """
+    path = Path(path)
+    prefix = f".{path.name}."
+    host = _host()
+    removed = []
+    try:
+        entries = list(os.scandir(path.parent))
+    except FileNotFoundError:
+        return removed
+    for entry in entries:
+        if not entry.name.startswith(prefix):
+            continue
+        match = _LEFTOVER_RE.fullmatch(entry.name[len(prefix) :])
+        if match is None or not entry.is_dir(follow_symlinks=False):
+            continue
+        if _is_stale(entry, match, host):
+            shutil.rmtree(entry.path, ignore_errors=True)
+            if not os.path.lexists(entry.path):
+                removed.append(Path(entry.path))
+                log.warning("removed %s, left by an interrupted write of %s", entry.path, path)
+    return removed
 
 
 @contextlib.contextmanager
@@ -53,15 +135,19 @@ def atomic_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
 
     An existing ``path`` is replaced only after the new content is complete.  On an
     exception the temporary directory is removed and ``path`` is left untouched.
+    Temporary folders that killed earlier writes of ``path`` left are removed first
+    (:func:`remove_leftovers`).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent))
+    remove_leftovers(path)
+    prefix = f".{path.name}.{_host()}-{os.getpid()}."
+    tmp = Path(tempfile.mkdtemp(prefix=prefix, suffix=".tmp", dir=path.parent))
     try:
         yield tmp
         os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp makes the folder private (0700)
         if path.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=path.parent))
+            old = Path(tempfile.mkdtemp(prefix=prefix, suffix=".old", dir=path.parent))
             os.replace(path, old / path.name)
             os.replace(tmp, path)
             shutil.rmtree(old, ignore_errors=True)

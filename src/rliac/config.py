@@ -11,6 +11,8 @@ message with :func:`describe_validation_error`.
 from __future__ import annotations
 
 import copy
+import math
+import re
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -23,6 +25,16 @@ from rliac.errors import ConfigError
 from rliac.formats.frames import Intrinsics
 
 SCHEMA_RESOURCE = "config.schema.yaml"
+
+#: Names the schema's patterns describe, matched in full here: Python's ``$`` also
+#: matches before a trailing newline, so the schema alone lets ``"ci\n"`` through.
+NAME_PATTERNS = {
+    "experiment": re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*"),
+    "sequence": re.compile(r"[A-Za-z0-9_]+_[0-9]+"),
+    "strategy": re.compile(r"[a-z][a-z0-9_]*"),
+    "motivation": re.compile(r"[a-z][a-z0-9_]*"),
+}
+_CONTROL_RE = re.compile(r"[\x00-\x1f\x7f-\x9f]")
 
 
 def schema_path() -> Path:
@@ -89,8 +101,140 @@ def validate_config(config: dict[str, Any], source: str = "config") -> dict[str,
     return config
 
 
+def _key(parts: list[str | int]) -> str:
+    """Dotted key of a path into the configuration (``dataset.archives[0].url``)."""
+    out = ""
+    for p in parts:
+        out += f"[{p}]" if isinstance(p, int) else ("." if out else "") + str(p)
+    return out or "<top level>"
+
+
+def _check_values(value: Any, parts: list[str | int], source: str) -> None:
+    """Refuse numbers that are not finite and text with control characters, anywhere."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            _check_values(v, [*parts, str(k)], source)
+    elif isinstance(value, list | tuple):
+        for i, v in enumerate(value):
+            _check_values(v, [*parts, i], source)
+    elif isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(
+            f"{source}: invalid value for '{_key(parts)}': {value!r} is not a finite number"
+        )
+    elif isinstance(value, str) and _CONTROL_RE.search(value):
+        raise ConfigError(
+            f"{source}: invalid value for '{_key(parts)}': {value!r} contains a control "
+            "character (a newline, tab, ...)"
+        )
+
+
+def _check_name(value: Any, kind: str, key: str, source: str) -> None:
+    """Refuse a name that does not match :data:`NAME_PATTERNS` ``[kind]`` in full."""
+    if not isinstance(value, str) or not NAME_PATTERNS[kind].fullmatch(value):
+        raise ConfigError(
+            f"{source}: invalid value for '{key}': {value!r} is not a valid {kind} name "
+            f"(it must match {NAME_PATTERNS[kind].pattern} in full: no path separators, "
+            "blanks or control characters)"
+        )
+
+
+def _registries(source: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The registered strategies and motivations, plugins included."""
+    from rliac.explore.plugins import load_plugins
+    from rliac.explore.progress import MOTIVATIONS
+    from rliac.explore.strategies import STRATEGIES
+
+    try:
+        load_plugins()
+    except Exception as exc:  # a plugin that does not import: name it, do not crash
+        raise ConfigError(
+            f"{source}: a strategy or motivation plugin could not be imported "
+            f"(src/rliac/explore/strategy_*.py, motivation_*.py, or the modules named in "
+            f"the environment variable RLIAC_PLUGINS): {type(exc).__name__}: {exc}"
+        ) from None
+    return STRATEGIES, MOTIVATIONS
+
+
+def _check_registered(config: dict[str, Any], source: str) -> None:
+    """Every strategy and motivation the configuration names must be registered."""
+    sim = config["simulation"]
+    fig6 = config.get("results", {}).get("fig6") or {}
+    strategies = [(f"simulation.strategies[{i}]", s) for i, s in enumerate(sim["strategies"])]
+    strategies.append(("simulation.motivation_strategy", sim["motivation_strategy"]))
+    motivations = [(f"simulation.motivations[{i}]", m) for i, m in enumerate(sim["motivations"])]
+    if "strategy" in fig6:
+        strategies.append(("results.fig6.strategy", fig6["strategy"]))
+    if "motivation" in fig6:
+        motivations.append(("results.fig6.motivation", fig6["motivation"]))
+    for kind, named in (("strategy", strategies), ("motivation", motivations)):
+        for key, name in named:
+            _check_name(name, kind, key, source)
+    known_strategies, known_motivations = _registries(source)
+    for kind, named, known, stem in (
+        ("strategy", strategies, known_strategies, "strategy"),
+        ("motivation", motivations, known_motivations, "motivation"),
+    ):
+        for key, name in named:
+            if name not in known:
+                raise ConfigError(
+                    f"{source}: invalid value for '{key}': unknown {kind} {name!r} (known: "
+                    f"{', '.join(sorted(known))}; a new one is a file "
+                    f"src/rliac/explore/{stem}_<name>.py or a module named in RLIAC_PLUGINS)"
+                )
+
+
+def _check_building(config: dict[str, Any], source: str) -> None:
+    """Refuse a building that cannot be made: it needs rooms and a corridor, and the
+    rooms and doors of ``building`` must be rooms of the experiment."""
+    ds = config["dataset"]
+    if ds["source"] == "synthetic":
+        if config["synthetic"]["corridor_sequences"] < 1:
+            raise ConfigError(
+                f"{source}: invalid value for 'synthetic.corridor_sequences': the building "
+                "needs a corridor, so at least 1 corridor sequence"
+            )
+    elif not ds.get("corridor_sequences"):
+        raise ConfigError(
+            f"{source}: 'dataset.corridor_sequences' must list the RGB-D Scenes sequences "
+            "with nothing salient that make the building's corridor (e.g. [background_1]) "
+            "when dataset.source is 'rgbd-scenes'"
+        )
+    rooms = [seq for _, seq, role in sequences(config) if role == "room"]
+    if not rooms:
+        raise ConfigError(f"{source}: the building has no room (no room sequence)")
+    building = config.get("building") or {}
+    listed = rooms
+    if building.get("rooms"):
+        listed = []
+        for i, room in enumerate(building["rooms"]):
+            seq = room.get("sequence")
+            if seq not in rooms:
+                raise ConfigError(
+                    f"{source}: invalid value for 'building.rooms[{i}].sequence': {seq!r} is "
+                    f"not a room sequence of the experiment ({', '.join(rooms)})"
+                )
+            name = room.get("name")
+            if name is not None and (not name or any(c in name for c in "/\\")):
+                raise ConfigError(
+                    f"{source}: invalid value for 'building.rooms[{i}].name': {name!r} "
+                    "(a room's name must be non-empty, without path separators)"
+                )
+            listed.append(seq)
+    for i, door in enumerate(building.get("doors") or []):
+        for seq in door:
+            if seq not in listed:
+                raise ConfigError(
+                    f"{source}: invalid value for 'building.doors[{i}]': {seq!r} is not a "
+                    f"room of the building ({', '.join(listed)})"
+                )
+
+
 def check_consistency(config: dict[str, Any], source: str = "config") -> None:
-    """Checks that the schema cannot express (keys that depend on each other)."""
+    """Checks that the schema cannot express: finite numbers, names matched in full,
+    strategies and motivations that exist, a building that can be made, and keys that
+    depend on each other.  Raises :class:`ConfigError` naming the key."""
+    _check_values(config, [], source)
+    _check_name(config["experiment"], "experiment", "experiment", source)
     ds = config["dataset"]
     if ds["source"] == "synthetic":
         for key in ("root", "room_sequences", "corridor_sequences"):
@@ -110,10 +254,21 @@ def check_consistency(config: dict[str, Any], source: str = "config") -> None:
                 f"{source}: set 'dataset.root' to an extracted RGB-D Scenes v1 folder, or "
                 f"'dataset.archives' to the archives to download"
             )
+        for key in ("room_sequences", "corridor_sequences"):
+            for i, seq in enumerate(ds.get(key) or []):
+                _check_name(seq, "sequence", f"dataset.{key}[{i}]", source)
         seqs = list(ds["room_sequences"]) + list(ds.get("corridor_sequences") or [])
         dup = sorted({s for s in seqs if seqs.count(s) > 1})
         if dup:
             raise ConfigError(f"{source}: sequences listed twice in 'dataset': {', '.join(dup)}")
+        if ds.get("root") is None and Path(ds["download_dir"]).name in ("", ".", ".."):
+            raise ConfigError(
+                f"{source}: invalid value for 'dataset.download_dir': "
+                f"{ds['download_dir']!r} must name a folder of its own (e.g. "
+                "resources/rgbd-scenes-v1)"
+            )
+    _check_building(config, source)
+    _check_registered(config, source)
     fig6 = config.get("results", {}).get("fig6")
     if fig6:
         sim = config["simulation"]

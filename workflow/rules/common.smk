@@ -8,6 +8,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 import rliac.config
+import rliac.data.fingerprint
 import rliac.layout as layout
 
 try:
@@ -71,16 +72,58 @@ def synthetic_sequence_outputs(scene, sequence):
     return out
 
 
+# The real dataset: an extracted copy given by the user (dataset.root), or the
+# download, whose job writes a receipt next to its folder (the folder itself is not the
+# rule's output, so that Snakemake never deletes a folder the download did not make).
+DATASET_ROOT = config["dataset"]["root"]
+DOWNLOAD_DIR = config["dataset"]["download_dir"]
+DOWNLOAD_RECEIPT = f"{Path(DOWNLOAD_DIR)}.download.json"
+if SOURCE != "synthetic" and DATASET_ROOT and not Path(DATASET_ROOT).is_dir():
+    raise WorkflowError(
+        f"config: 'dataset.root' is {DATASET_ROOT!r}, which is not a folder (a relative "
+        f"path is taken from the working directory, {Path.cwd()}); set it to the folder "
+        "that holds the extracted RGB-D Scenes v1 scene folders"
+    )
+
+
 def dataset_inputs(wildcards=None):
-    """What the dataset manifest depends on: rendered sequences, or the real dataset."""
+    """What the dataset manifest depends on: rendered sequences, the frame folders and
+    label files of the configured sequences of a given extracted copy, or the download's
+    receipt."""
     if SOURCE == "synthetic":
         out = []
         for scene, seq, _ in SEQUENCES:
             out += list(synthetic_sequence_outputs(scene, seq).values())
         return out
-    if config["dataset"]["root"]:
-        return []  # an extracted copy given by the user: nothing to make
-    return [config["dataset"]["download_dir"]]
+    if DATASET_ROOT:
+        paths = rliac.data.fingerprint.sequence_paths(DATASET_ROOT, SEQUENCES)
+        return [str(p) for p in paths]
+    return [DOWNLOAD_RECEIPT]
+
+
+def manifest_params():
+    """Everything the manifest job reads besides its inputs: the source, the dataset's
+    folder, the sequences, the camera, and (for a given extracted copy) a fingerprint of
+    the sequences' files, so that a change to any of them reruns the manifest and
+    everything after it."""
+    if SOURCE == "synthetic":
+        root, gt_root, files = SYN_ROOT, SYN_GT, None
+    elif DATASET_ROOT:
+        root, gt_root = DATASET_ROOT, None
+        files = rliac.data.fingerprint.fingerprint(DATASET_ROOT, SEQUENCES)
+    else:
+        root, gt_root, files = DOWNLOAD_DIR, None, None
+    return {
+        "source": SOURCE,
+        "root": str(root),
+        "groundtruth_root": gt_root,
+        "sequences": [list(s) for s in SEQUENCES],
+        "camera": rliac.config.intrinsics(config).to_dict(),
+        "files": files,
+    }
+
+
+MANIFEST_PARAMS = manifest_params()
 
 
 def sequence_inputs(wildcards):

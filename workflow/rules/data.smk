@@ -56,9 +56,11 @@ localrules:
 
 
 rule download_rgbd_scenes:
-    """Download UW RGB-D Scenes v1, verify its checksums and extract it safely."""
+    """Download UW RGB-D Scenes v1, verify its checksums, extract it safely into
+    dataset.download_dir and check the configured sequences; the output is a receipt
+    next to that folder (JSON: the archives, their sha256, the dataset's folder)."""
     output:
-        directory(config["dataset"]["download_dir"]),
+        DOWNLOAD_RECEIPT,
     log:
         f"{LOGS}/download_rgbd_scenes.log",
     benchmark:
@@ -71,6 +73,8 @@ rule download_rgbd_scenes:
         runtime=120,
     params:
         archives=config["dataset"]["archives"],
+        # the folder whose receipt the output is: <download_dir>.download.json
+        download_dir=lambda w, output: output[0].removesuffix(".download.json"),
         cache_dir=config["dataset"]["cache_dir"],
         timeout_s=config["dataset"]["timeout_s"],
     script:
@@ -93,5 +97,7 @@ rule dataset_manifest:
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        **MANIFEST_PARAMS,
     script:
         "../scripts/dataset_manifest.py"

@@ -84,8 +84,8 @@ def load_runs(paths: Iterable[PathLike]) -> dict[RunKey, pd.DataFrame]:
 
 
 def learner_names(table: pd.DataFrame) -> list[str]:
-    """The learners of a run table, in column order (``error_<name>`` columns)."""
-    return [c[len("error_") :] for c in table.columns if c.startswith("error_")]
+    """The learners of a run table, in column order (the ``frames_<name>`` columns)."""
+    return [c[len("frames_") :] for c in table.columns if c.startswith("frames_")]
 
 
 def step_values(x: np.ndarray, y: np.ndarray, grid: np.ndarray) -> np.ndarray:

@@ -7,9 +7,15 @@ key ``dataset.archives``) are downloaded into a cache directory, verified, unpac
 into one staging tree and moved into place atomically, so that a failure at any step
 never leaves a half-downloaded file or a half-extracted tree behind.
 
-Extraction is defensive: tar archives go through the ``'data'`` extraction filter
-(no absolute paths, no ``..``, no links pointing outside, no device files) and zip
-members are checked the same way before anything is written.
+Extraction is defensive.  Every member of an archive is checked before anything is
+written: only regular files and folders are extracted (no symbolic or hard links: the
+dataset has none, and links are how a crafted archive writes outside the extraction
+folder, e.g. CVE-2025-4517, which defeats the ``'data'`` filter of Python < 3.11.13), no
+absolute paths, no ``..``, no device files, and every member's resolved destination
+must lie inside the extraction folder; a tar archive must end with its end-of-archive
+marker (an archive cut short between two members is refused).  The ``'data'`` filter
+is applied on top.  A download never deletes what it did not make: the extraction
+folder must be absent, empty or an earlier extraction (it holds :data:`MARKER`).
 
 Without network access, download the archives by other means and put them in the
 cache directory (they are picked up there), or extract them and set the
@@ -21,6 +27,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import http.client
+import json
 import logging
 import lzma
 import math
@@ -41,9 +48,11 @@ from pathlib import Path
 
 from rliac.atomic import atomic_dir, atomic_path
 from rliac.errors import ConfigError, DataError, DownloadError, RliacError
+from rliac.formats.frames import index_dataset
 from rliac.progress import Progress
 
 __all__ = [
+    "MARKER",
     "ROOT_CONFIG_KEY",
     "Archive",
     "archive_file_name",
@@ -56,6 +65,9 @@ __all__ = [
 
 #: Configuration key that points at an already extracted copy of the dataset.
 ROOT_CONFIG_KEY = "dataset.root"
+#: File that marks a folder as an extraction made here (JSON: the archives, their sha256
+#: and the dataset root inside the folder); only such a folder is ever replaced.
+MARKER = ".rliac-download.json"
 
 _LOG = logging.getLogger(__name__)
 _CHUNK = 1 << 20
@@ -266,29 +278,44 @@ def _stream(
 
 
 def _download(
-    url: str, dest: Path, expected: str | None, timeout_s: float, log: logging.Logger
-) -> Path:
-    """:func:`download` without the offline hint on transfer errors."""
+    url: str,
+    dest: Path,
+    expected: str | None,
+    timeout_s: float,
+    log: logging.Logger,
+    *,
+    archive: bool = False,
+) -> tuple[Path, str]:
+    """:func:`download` without the offline hint on transfer errors; also returns the sha256.
+
+    With ``archive`` and no ``expected`` checksum, the file must be a complete tar or
+    zip archive (:func:`_incomplete`): a transfer that the server ends early without
+    having announced a length is refused rather than cached as complete.
+    """
     if dest.is_file():
         actual = sha256sum(dest)
         if expected is None:
-            log.warning(
-                "using %s as it is: no sha256 is configured for %s, so it is not verified. "
-                "Its sha256 is %s; put it in the configuration to verify it.",
-                dest,
-                url,
-                actual,
-            )
-            return dest
-        if actual == expected:
+            problem = _incomplete(dest) if archive else None
+            if problem is None:
+                log.warning(
+                    "using %s as it is: no sha256 is configured for %s, so it is not "
+                    "verified. Its sha256 is %s; put it in the configuration to verify it.",
+                    dest,
+                    url,
+                    actual,
+                )
+                return dest, actual
+            log.warning("%s is not a complete archive (%s); downloading it again", dest, problem)
+        elif actual == expected:
             log.info("%s is already downloaded (sha256 verified); not downloading it again", dest)
-            return dest
-        log.warning(
-            "%s exists but its sha256 is %s, not the expected %s; downloading it again",
-            dest,
-            actual,
-            expected,
-        )
+            return dest, actual
+        else:
+            log.warning(
+                "%s exists but its sha256 is %s, not the expected %s; downloading it again",
+                dest,
+                actual,
+                expected,
+            )
     with atomic_path(dest) as tmp:
         actual, size = _stream(url, tmp, dest.name, timeout_s, log)
         if expected is not None and actual != expected:
@@ -297,6 +324,14 @@ def _download(
                 f"({size} bytes received); the download was discarded. If the archive was "
                 "changed on purpose, put its new sha256 in the configuration."
             )
+        if expected is None and archive:
+            problem = _incomplete(tmp)
+            if problem is not None:
+                raise _TransferError(
+                    f"Could not download {url}: the {size} bytes received are not a "
+                    f"complete archive, so the transfer probably ended early; the download "
+                    f"was discarded. ({problem.replace(str(tmp), dest.name)})"
+                )
     if expected is None:
         log.warning(
             "downloaded %s to %s without verification: no sha256 is configured for it. "
@@ -307,7 +342,7 @@ def _download(
         )
     else:
         log.info("downloaded %s (%s, sha256 verified)", dest, _fmt_size(size))
-    return dest
+    return dest, actual
 
 
 def download(
@@ -334,7 +369,7 @@ def download(
     dest = Path(dest)
     expected = _normalize_sha256(sha256, url)
     try:
-        return _download(url, dest, expected, timeout_s, log)
+        return _download(url, dest, expected, timeout_s, log)[0]
     except _TransferError as exc:
         raise DownloadError(f"{exc}\n{_offline_hint([(url, dest)])}") from exc
 
@@ -366,12 +401,56 @@ def _unsafe_member_name(name: str) -> str | None:
     return None
 
 
+def _within(path: str, root: str) -> bool:
+    """Whether the resolved ``path`` is ``root`` or inside it."""
+    return os.path.commonpath([path, root]) == root
+
+
+def _outside(name: str, target: str) -> str | None:
+    """Why member ``name`` would be written outside the folder ``target``, or ``None``.
+
+    ``target`` is a resolved path; the member's destination is resolved the same way
+    (following any link already on disk), so a destination reached through a link is
+    caught as well as one reached through its name.
+    """
+    destination = os.path.realpath(os.path.join(target, name.replace("\\", "/")))
+    if not _within(destination, target):
+        return f"would be written to {destination}, outside the extraction folder"
+    return None
+
+
+def _tar_member_problem(member: tarfile.TarInfo, target: str) -> str | None:
+    """Why the tar ``member`` is refused, or ``None``.
+
+    Only regular files and folders are extracted: the dataset has no links, and links
+    are how an archive writes outside the extraction folder (CVE-2025-4517: a chain of
+    symbolic links whose resolved path runs past PATH_MAX defeats the ``'data'`` filter
+    of Python < 3.11.13), so every symbolic and hard link is refused.
+    """
+    problem = _unsafe_member_name(member.name)
+    if problem is not None:
+        return problem
+    if member.issym():
+        return (
+            f"is a symbolic link (to {member.linkname!r}); the dataset's archives hold no "
+            "links, so links are refused"
+        )
+    if member.islnk():
+        return (
+            f"is a hard link (to {member.linkname!r}); the dataset's archives hold no "
+            "links, so links are refused"
+        )
+    if not (member.isreg() or member.isdir()):
+        return "is a special file (device, FIFO or other), not a file or a folder"
+    return _outside(member.name, target)
+
+
 def _tar_filter(member: tarfile.TarInfo, dest: str) -> tarfile.TarInfo | None:
-    """Refuse absolute and ``..`` names outright, then apply the ``'data'`` filter.
+    """Check ``member`` again just before it is written, then apply the ``'data'`` filter.
 
     (The ``'data'`` filter alone would silently strip a leading ``/``.)
     """
-    problem = _unsafe_member_name(member.name)
+    problem = _tar_member_problem(member, os.path.realpath(dest))
     if problem is not None:
         raise _UnsafeMemberError(member, problem)
     return tarfile.data_filter(member, dest)
@@ -392,125 +471,147 @@ def _corrupt(archive: Path, exc: BaseException) -> DownloadError:
     )
 
 
+def _refused(archive: Path, name: str, problem: str) -> DownloadError:
+    """The error for an archive with an unsafe member."""
+    return DownloadError(
+        f"Refusing to extract {archive}: unsafe member {name!r}: it {problem}. "
+        "Nothing was extracted."
+    )
+
+
+_READ_ERRORS = (tarfile.TarError, EOFError, OSError, zlib.error, lzma.LZMAError)
+
+
+def _open_tar(archive: Path, raw) -> tarfile.TarFile:
+    """Open the tar ``archive`` (any compression) read from the binary file ``raw``."""
+    try:
+        return tarfile.open(fileobj=raw, mode="r:*")
+    except _READ_ERRORS as exc:
+        raise DownloadError(
+            f"Could not extract {archive}: it is not a readable tar or zip archive "
+            "(corrupt, truncated or of an unsupported kind); delete it and download it "
+            "again."
+        ) from exc
+
+
+def _read_tar_members(
+    tf: tarfile.TarFile, archive: Path, raw, progress: Progress | None = None
+) -> list[tarfile.TarInfo]:
+    """Every member of ``tf``, after checking that the archive is complete.
+
+    :mod:`tarfile` stops without a word at the first block that is not a member
+    header, so an archive cut short exactly between two members, or followed by
+    garbage, would otherwise look complete with members missing: the block after the
+    last member must be the end-of-archive marker (a block of zeros).
+    """
+    members: list[tarfile.TarInfo] = []
+    try:
+        for member in tf:
+            members.append(member)
+            if progress is not None:
+                step = min(raw.tell() // _MB, progress.total) - progress.done
+                if step > 0:
+                    progress.update(step)
+        end = tf.offset
+        tf.fileobj.seek(end)
+        block = tf.fileobj.read(tarfile.BLOCKSIZE)
+    except _READ_ERRORS as exc:
+        raise _corrupt(archive, exc) from exc
+    if len(block) != tarfile.BLOCKSIZE or block.count(0) != tarfile.BLOCKSIZE:
+        after = f"after its member {members[-1].name!r}" if members else "at its start"
+        found = "the archive ends there" if not block else "what follows is not a member"
+        raise DownloadError(
+            f"Could not extract {archive}: it is cut short or damaged {after} (byte {end}: "
+            f"{found}, where a member or the end-of-archive marker should be). Delete it "
+            "and download it again."
+        )
+    return members
+
+
 def _extract_tar(archive: Path, target: Path, log: logging.Logger) -> None:
-    """Extract the tar ``archive`` (any compression) into the existing folder ``target``."""
+    """Extract the tar ``archive`` (any compression) into the existing folder ``target``.
+
+    Every member is read and checked (:func:`_tar_member_problem`) and the archive's
+    end is checked before anything is written.
+    """
     if not hasattr(tarfile, "data_filter"):  # pragma: no cover (Python < 3.11.4)
         raise RliacError("Extracting tar archives safely needs Python 3.11.4 or newer.")
+    root = os.path.realpath(target)
     with open(archive, "rb") as raw:
-        try:
-            tf = tarfile.open(fileobj=raw, mode="r:*")
-        except (tarfile.TarError, EOFError, OSError, zlib.error, lzma.LZMAError) as exc:
-            raise DownloadError(
-                f"Could not extract {archive}: it is not a readable tar or zip archive "
-                "(corrupt, truncated or of an unsupported kind); delete it and download it "
-                "again."
-            ) from exc
+        tf = _open_tar(archive, raw)
         size = os.fstat(raw.fileno()).st_size
-        with (
-            tf,
-            Progress(
+        with tf:
+            with Progress(
                 total=max(1, math.ceil(size / _MB)),
-                desc=f"extract {archive.name}",
+                desc=f"check {archive.name}",
                 logger=log,
                 unit="MB",
-            ) as progress,
-        ):
+            ) as progress:
+                members = _read_tar_members(tf, archive, raw, progress)
+                if progress.done < progress.total:
+                    progress.update(progress.total - progress.done)
+            for member in members:
+                problem = _tar_member_problem(member, root)
+                if problem is not None:
+                    raise _refused(archive, member.name, problem)
+            with Progress(
+                total=len(members), desc=f"extract {archive.name}", logger=log, unit="file"
+            ) as progress:
 
-            def members() -> Iterator[tarfile.TarInfo]:
-                for member in tf:
-                    step = min(raw.tell() // _MB, progress.total) - progress.done
-                    if step > 0:
-                        progress.update(step)
-                    yield member
+                def counted() -> Iterator[tarfile.TarInfo]:
+                    for member in members:
+                        yield member
+                        progress.update()
 
-            try:
-                tf.extractall(target, members=members(), filter=_tar_filter)
-            except tarfile.FilterError as exc:
-                member = getattr(exc, "tarinfo", None)
-                name = member.name if member is not None else "?"
-                detail = str(exc)
-                if not detail.startswith(repr(name)):
-                    detail = f"{name!r}: {detail}"
-                raise DownloadError(
-                    f"Refusing to extract {archive}: unsafe member {detail}. Nothing was extracted."
-                ) from exc
-            except (tarfile.TarError, EOFError, OSError, zlib.error, lzma.LZMAError) as exc:
-                raise _corrupt(archive, exc) from exc
-            if progress.done < progress.total:
-                progress.update(progress.total - progress.done)
-
-
-def _unsafe_link_target(name: str, link: str) -> str | None:
-    """Why a symbolic link member ``name`` -> ``link`` is unsafe, or ``None``."""
-    norm = link.replace("\\", "/")
-    if not norm:
-        return "is a symbolic link with an empty target"
-    if norm.startswith("/") or _DRIVE_RE.match(norm):
-        return f"is a symbolic link to the absolute path {link!r}"
-    resolved = posixpath.normpath(posixpath.join(posixpath.dirname(name.rstrip("/")), norm))
-    if resolved == ".." or resolved.startswith("../"):
-        return f"is a symbolic link to {link!r}, outside the extraction folder"
-    return None
+                try:
+                    tf.extractall(target, members=counted(), filter=_tar_filter)
+                except tarfile.FilterError as exc:
+                    member = getattr(exc, "tarinfo", None)
+                    name = member.name if member is not None else "?"
+                    detail = str(exc)
+                    if not detail.startswith(repr(name)):
+                        detail = f"{name!r}: {detail}"
+                    raise DownloadError(
+                        f"Refusing to extract {archive}: unsafe member {detail}. "
+                        "Nothing was extracted."
+                    ) from exc
+                except _READ_ERRORS as exc:
+                    raise _corrupt(archive, exc) from exc
 
 
-def _within(path: str, root: str) -> bool:
-    """Whether the resolved ``path`` is ``root`` or inside it."""
-    return os.path.commonpath([path, root]) == root
+def _zip_member_problem(info: zipfile.ZipInfo, target: str) -> str | None:
+    """Why the zip member ``info`` is refused, or ``None`` (files and folders only)."""
+    problem = _unsafe_member_name(info.filename)
+    if problem is not None:
+        return problem
+    kind = stat.S_IFMT(info.external_attr >> 16)
+    if kind == stat.S_IFLNK:
+        return "is a symbolic link; the dataset's archives hold no links, so links are refused"
+    if kind not in (0, stat.S_IFREG, stat.S_IFDIR):
+        return "is a special file (device, FIFO or socket), not a file or a folder"
+    return _outside(info.filename, target)
 
 
 def _extract_zip(archive: Path, target: Path, log: logging.Logger) -> None:
     """Extract the zip ``archive`` into the existing folder ``target``.
 
-    Every member is checked before anything is written.  Symbolic links (which
-    :mod:`zipfile` would write as plain files) are created after the regular members
-    and only if they stay inside ``target``.
+    Every member is checked before anything is written; symbolic links (which
+    :mod:`zipfile` would write as plain files) are refused like those of tar archives.
     """
-
-    def refuse(name: str, problem: str) -> DownloadError:
-        return DownloadError(
-            f"Refusing to extract {archive}: unsafe member {name!r}: it {problem}. "
-            "Nothing was extracted."
-        )
-
+    root = os.path.realpath(target)
     try:
         with zipfile.ZipFile(archive) as zf:
-            files: list[zipfile.ZipInfo] = []
-            links: list[tuple[str, str]] = []
-            for info in zf.infolist():
-                problem = _unsafe_member_name(info.filename)
+            members = zf.infolist()
+            for info in members:
+                problem = _zip_member_problem(info, root)
                 if problem is not None:
-                    raise refuse(info.filename, problem)
-                mode = info.external_attr >> 16
-                kind = stat.S_IFMT(mode)
-                if kind == stat.S_IFLNK:
-                    try:
-                        link = zf.read(info).decode("utf-8")
-                    except UnicodeDecodeError:
-                        raise refuse(
-                            info.filename, "is a symbolic link to a non-UTF-8 path"
-                        ) from None
-                    problem = _unsafe_link_target(info.filename, link)
-                    if problem is not None:
-                        raise refuse(info.filename, problem)
-                    links.append((info.filename.rstrip("/"), link))
-                elif kind not in (0, stat.S_IFREG, stat.S_IFDIR):
-                    raise refuse(info.filename, "is a special file (device, FIFO or socket)")
-                else:
-                    files.append(info)
+                    raise _refused(archive, info.filename, problem)
             with Progress(
-                total=len(files), desc=f"extract {archive.name}", logger=log, unit="file"
+                total=len(members), desc=f"extract {archive.name}", logger=log, unit="file"
             ) as progress:
-                for info in files:
+                for info in members:
                     zf.extract(info, target)
                     progress.update()
-            root = os.path.realpath(target)
-            for name, link in links:
-                path = target / name
-                path.parent.mkdir(parents=True, exist_ok=True)
-                os.symlink(link, path)
-            for name, link in links:
-                if not _within(os.path.realpath(target / name), root):
-                    raise refuse(name, f"is a symbolic link to {link!r}, which leads outside")
     except DownloadError:
         raise
     except (
@@ -526,6 +627,27 @@ def _extract_zip(archive: Path, target: Path, log: logging.Logger) -> None:
         raise _corrupt(archive, exc) from exc
 
 
+def _incomplete(archive: Path) -> str | None:
+    """Why ``archive`` is not a complete, readable tar or zip archive, or ``None``.
+
+    Reads the zip's central directory, or every tar header and the end-of-archive
+    marker (for a compressed tar this decompresses it); writes nothing.
+    """
+    try:
+        if _is_zip(archive):
+            try:
+                with zipfile.ZipFile(archive):
+                    return None
+            except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, EOFError) as exc:
+                return str(exc) or type(exc).__name__
+        with open(archive, "rb") as raw:
+            with _open_tar(archive, raw) as tf:
+                _read_tar_members(tf, archive, raw)
+    except DownloadError as exc:
+        return str(exc)
+    return None
+
+
 def _extract_into(archive: Path, target: Path, log: logging.Logger) -> None:
     """Extract ``archive`` (tar of any compression, or zip) into the existing ``target``."""
     if not archive.is_file():
@@ -537,19 +659,60 @@ def _extract_into(archive: Path, target: Path, log: logging.Logger) -> None:
         _extract_tar(archive, target, log)
 
 
+def _check_target(dest_dir: Path) -> None:
+    """Refuse to replace ``dest_dir`` unless it is absent, empty or an earlier extraction.
+
+    An earlier extraction is a folder holding :data:`MARKER`; anything else is left
+    alone, so that a mistyped folder never loses what it held.
+    """
+    if not os.path.lexists(dest_dir):
+        return
+    if dest_dir.is_symlink() or not dest_dir.is_dir():
+        kind = "a symbolic link" if dest_dir.is_symlink() else "not a folder"
+        raise DownloadError(
+            f"Refusing to extract into {dest_dir}: it exists and is {kind}; nothing was "
+            "changed. Give a new or empty folder."
+        )
+    try:
+        entries = sorted(os.listdir(dest_dir))
+    except OSError as exc:
+        raise DownloadError(f"Cannot read the folder {dest_dir}: {exc}") from None
+    if not entries or MARKER in entries and (dest_dir / MARKER).is_file():
+        return
+    shown = ", ".join(entries[:5]) + (f" and {len(entries) - 5} more" if len(entries) > 5 else "")
+    raise DownloadError(
+        f"Refusing to extract into {dest_dir}: the folder is not empty (it holds {shown}) "
+        f"and is not an earlier extraction of the dataset (it has no {MARKER}); nothing "
+        "was changed, as extracting would replace it. Give a new or empty folder, or, if "
+        f"it holds an extracted copy of the dataset, set `{ROOT_CONFIG_KEY}` to it instead "
+        "of downloading."
+    )
+
+
+def _write_marker(folder: Path, archives: Sequence[dict[str, str | None]], root: str) -> None:
+    """Record in ``folder`` that it is an extraction of ``archives`` (see :data:`MARKER`)."""
+    record = {"extracted_by": __name__, "archives": list(archives), "dataset_root": root}
+    (folder / MARKER).write_text(json.dumps(record, indent=1, sort_keys=True) + "\n")
+
+
 def safe_extract(archive: Path, dest_dir: Path, *, logger: logging.Logger | None = None) -> Path:
     """Extract ``archive`` (tar with any compression, or zip) to ``dest_dir``; return it.
 
     The content is extracted into a temporary folder next to ``dest_dir`` and renamed
-    into place at the end (replacing an existing ``dest_dir``), so a hostile, corrupt
-    or truncated archive leaves nothing behind.  Members with absolute paths, ``..``
-    components or drive letters, links pointing outside and device files are refused
-    with a :class:`~rliac.errors.DownloadError` naming the archive and the member.
+    into place at the end, so a hostile, corrupt or truncated archive leaves nothing
+    behind.  Members with absolute paths, ``..`` components or drive letters, symbolic
+    and hard links, device files and members whose resolved destination lies outside
+    are refused with a :class:`~rliac.errors.DownloadError` naming the archive and the
+    member, before anything is written.  ``dest_dir`` must be absent, empty, or an
+    earlier extraction (it holds :data:`MARKER`, written at the end); it is then
+    replaced.  Anything else is refused, naming it.
     """
     log = logger or _LOG
     archive, dest_dir = Path(archive), Path(dest_dir)
+    _check_target(dest_dir)
     with atomic_dir(dest_dir) as staging:
         _extract_into(archive, staging, log)
+        _write_marker(staging, [{"name": archive.name, "url": None, "sha256": None}], ".")
     log.info("extracted %s into %s", archive, dest_dir)
     return dest_dir
 
@@ -636,27 +799,77 @@ def _fetch_failure_message(
     return "\n".join(lines)
 
 
+def _check_dataset(
+    root: Path, expected: Sequence[tuple[str, str]], staging: Path, dest_dir: Path
+) -> None:
+    """Check that the extracted dataset at ``root`` holds the ``(sequence, role)`` pairs.
+
+    Every sequence must be there with frames 1..N, each with its depth image, and every
+    room sequence with its ``.mat`` labels.  ``root`` lies in ``staging``; messages name
+    the paths as they will be under ``dest_dir``.  Raises :class:`DataError`.
+    """
+
+    def shown(path: Path | str) -> str:
+        return str(path).replace(str(staging), str(dest_dir), 1)
+
+    try:
+        index = index_dataset(root)
+    except DataError as exc:
+        raise DataError(str(exc).replace(str(staging), str(dest_dir))) from None
+    problems = []
+    for name, role in expected:
+        scene = name.rpartition("_")[0]
+        seq = index.get(name)
+        if seq is None:
+            problems.append(f"sequence {name} is missing ({shown(root / scene / name)}/)")
+            continue
+        indices = {frame.index for frame in seq.frames}
+        missing = sorted(set(range(1, max(indices) + 1)) - indices)
+        if missing:
+            first = seq.directory / f"{name}_{missing[0]}.png"
+            problems.append(
+                f"{shown(first)} is missing ({len(missing)} of frames 1..{max(indices)} "
+                f"of {name} are missing)"
+            )
+        if role == "room" and seq.labels_path is None:
+            labels = root / scene / f"{name}.mat"
+            problems.append(f"{shown(labels)} is missing (the labels of room sequence {name})")
+    if problems:
+        raise DataError(
+            "The extracted dataset is incomplete: " + "; ".join(problems) + ". Nothing was "
+            f"extracted to {dest_dir}. If the archive was cut short, delete it and download "
+            "it again."
+        )
+
+
 def fetch_dataset(
     archives: Sequence[Archive],
     dest_dir: Path,
     cache_dir: Path,
     *,
     timeout_s: float = 60,
+    expected: Sequence[tuple[str, str]] = (),
     logger: logging.Logger | None = None,
 ) -> Path:
     """Download, verify and extract the dataset; return the folder holding the scenes.
 
     Each archive is downloaded into ``cache_dir`` under the file name of its URL
     (an archive already there with the right checksum is reused, so a manually
-    downloaded archive is picked up).  All archives are then extracted into one
-    staging tree next to ``dest_dir``, which is moved to ``dest_dir`` (replacing it)
-    only once complete.  Returns :func:`locate_dataset_root` of ``dest_dir``.
+    downloaded archive is picked up; without a checksum it must at least be a
+    complete archive).  All archives are then extracted into one staging tree next
+    to ``dest_dir``, checked (every ``(sequence, role)`` of ``expected`` present with
+    frames 1..N and depth, rooms with labels), marked as an extraction
+    (:data:`MARKER`) and moved to ``dest_dir`` only once complete.  ``dest_dir`` must
+    be absent, empty or an earlier extraction, which is then replaced; any other
+    folder is refused, naming it, before anything is downloaded.  Returns
+    :func:`locate_dataset_root` of ``dest_dir``.
 
     Raises :class:`~rliac.errors.DownloadError` when downloads fail (listing every
-    URL with the cache path where a manual download is picked up) or an archive is
-    unsafe or corrupt, :class:`~rliac.errors.DataError` when the archives do not hold
-    the dataset layout, and :class:`~rliac.errors.ConfigError` for an empty archive
-    list or URLs that do not end with distinct file names.
+    URL with the cache path where a manual download is picked up), an archive is
+    unsafe, corrupt or cut short, or ``dest_dir`` is not ours to replace;
+    :class:`~rliac.errors.DataError` when the archives do not hold the dataset
+    layout or the expected sequences; and :class:`~rliac.errors.ConfigError` for an
+    empty archive list or URLs that do not end with distinct file names.
     """
     log = logger or _LOG
     dest_dir, cache_dir = Path(dest_dir), Path(cache_dir)
@@ -679,16 +892,21 @@ def fetch_dataset(
             )
         by_name[name] = archive.url
         targets.append((archive, cache_dir / name))
+    _check_target(dest_dir)
 
     failures: list[tuple[Archive, DownloadError]] = []
+    digests: dict[str, str] = {}
     for archive, path in targets:
         try:
-            _download(archive.url, path, archive.sha256, timeout_s, log)
+            _, digests[archive.url] = _download(
+                archive.url, path, archive.sha256, timeout_s, log, archive=True
+            )
         except DownloadError as exc:
             failures.append((archive, exc))
     if failures:
         raise DownloadError(_fetch_failure_message(targets, failures))
 
+    _check_target(dest_dir)
     with atomic_dir(dest_dir) as staging:
         for _, path in targets:
             _extract_into(path, staging, log)
@@ -701,7 +919,12 @@ def fetch_dataset(
                 "<scene>/<scene>_<k>/ (e.g. desk/desk_1/); nothing was extracted to "
                 f"{dest_dir}."
             ) from exc
+        _check_dataset(root, expected, staging, dest_dir)
         relative = root.relative_to(staging)
+        record = [
+            {"name": path.name, "url": a.url, "sha256": digests[a.url]} for a, path in targets
+        ]
+        _write_marker(staging, record, relative.as_posix())
     root = dest_dir / relative
     log.info("dataset ready in %s", root)
     return root

@@ -17,7 +17,7 @@ from rliac.building import build_graph, default_building, plot_graph
 from rliac.errors import ConfigError, DataError
 from rliac.explore.simulate import SimulationParams, prepare, simulate
 from rliac.formats.cache import read_cache
-from rliac.formats.graph import check_frames, export_region_map, read_graph, write_graph
+from rliac.formats.graph import export_region_map, read_graph, write_graph
 from rliac.formats.regions import read_regions
 from rliac.formats.runs import write_run_table
 from rliac.formats.samples import Samples, read_samples, to_grid, write_samples
@@ -93,9 +93,7 @@ def graph_job(
             spec["corridor"] = {**spec["corridor"], **value}
         else:
             spec[key] = value
-    graph = build_graph(tables, spec, variant)
-    graph.validate()
-    check_frames(graph, tables)
+    graph = build_graph(tables, spec, variant)  # validated, frames checked
     write_graph(out_graph, graph)
     export_region_map(graph, out_region_map)
     plot_graph(graph, Path(out_figure).with_suffix(""), f"Navigation graph, {variant} corridor")

@@ -32,6 +32,7 @@ array (or an empty array for a frame without objects) with the fields
 
 from __future__ import annotations
 
+import logging
 import os
 import re
 from collections.abc import Mapping
@@ -67,6 +68,8 @@ __all__ = [
 PNG_COMPRESS_LEVEL = 1
 #: The text part of the MAT v5 header of written label files (116 bytes).
 MAT_HEADER = b"MATLAB 5.0 MAT-file, Platform: posix, written by rliac".ljust(116, b" ")
+
+log = logging.getLogger(__name__)
 
 _BOX_FIELDS = ("category", "instance", "top", "bottom", "left", "right")
 _SEQUENCE_RE = re.compile(r"^(?P<scene>.+)_(?P<k>\d+)$")
@@ -247,6 +250,9 @@ class Sequence:
         Frames in increasing numeric index order.
     labels_path : Path or None
         The ``.mat`` bounding-box file, or None if the sequence has none.
+    missing : tuple of int
+        Frame indices absent between 1 and the last frame (gaps in the numbering; a
+        warning is logged when the sequence is indexed).
     """
 
     scene: str
@@ -254,6 +260,7 @@ class Sequence:
     directory: Path
     frames: tuple[FrameRef, ...]
     labels_path: Path | None
+    missing: tuple[int, ...] = ()
 
     def __len__(self) -> int:
         return len(self.frames)
@@ -295,6 +302,20 @@ def labels_path(root: PathLike, scene: str, sequence: str) -> Path:
     return Path(root) / scene / f"{sequence}.mat"
 
 
+def _ranges(numbers: list[int]) -> str:
+    """``[3, 4, 5, 9]`` -> ``"3-5, 9"``."""
+    parts: list[str] = []
+    start = prev = numbers[0]
+    for n in [*numbers[1:], None]:
+        if n is not None and n == prev + 1:
+            prev = n
+            continue
+        parts.append(str(start) if start == prev else f"{start}-{prev}")
+        if n is not None:
+            start = prev = n
+    return ", ".join(parts)
+
+
 def _natural_key(name: str) -> tuple[str, int]:
     match = _SEQUENCE_RE.match(name)
     return (match["scene"], int(match["k"])) if match else (name, -1)
@@ -331,6 +352,18 @@ def _index_sequence(scene: str, directory: Path, root: Path) -> Sequence | None:
     frames = tuple(
         FrameRef(sequence=name, index=i, rgb_path=rgb[i], depth_path=depth[i]) for i in sorted(rgb)
     )
+    missing = sorted(set(range(1, max(rgb) + 1)) - set(rgb))
+    if missing:
+        log.warning(
+            "%s: gaps in the frame numbering of sequence %s: frame(s) %s of 1..%d are "
+            "missing (%s_%d.png and its depth image do not exist)",
+            directory,
+            name,
+            _ranges(missing),
+            max(rgb),
+            name,
+            missing[0],
+        )
     labels = labels_path(root, scene, name)
     return Sequence(
         scene=scene,
@@ -338,6 +371,7 @@ def _index_sequence(scene: str, directory: Path, root: Path) -> Sequence | None:
         directory=directory,
         frames=frames,
         labels_path=labels if labels.is_file() else None,
+        missing=tuple(missing),
     )
 
 

@@ -85,6 +85,7 @@ the discrepancy in ``meta["import_notes"]``.
 from __future__ import annotations
 
 import json
+import logging
 import math
 import os
 import re
@@ -107,6 +108,7 @@ __all__ = [
     "Region",
     "check_frames",
     "export_region_map",
+    "frame_source_warnings",
     "graph_from_dict",
     "graph_to_dict",
     "import_region_map",
@@ -121,6 +123,8 @@ DIRECTIONS = MOVES[:4]
 OPPOSITE = {"up": "down", "down": "up", "left": "right", "right": "left"}
 
 PathLike = str | os.PathLike[str]
+
+log = logging.getLogger(__name__)
 
 _REGION_KEYS = {"id", "learner", "corridor", "centroid", "neighbours", "travel_time_s", "frames"}
 _LEARNER_KEYS = {"id", "name", "corridor"}
@@ -394,7 +398,84 @@ class NavigationGraph:
             fail(f"graph is not connected: region 0 cannot be reached from region {k}")
 
 
-def check_frames(graph: NavigationGraph, tables: Mapping[str, Any]) -> None:
+def _learner_sequences(graph: NavigationGraph) -> dict[int, str]:
+    """learner id -> the sequence whose frames its regions should use, where known:
+    from the building layout in ``meta["rooms"]``, else a room learner named after a
+    sequence that some region's frames come from."""
+    out: dict[int, str] = {}
+    rooms = graph.meta.get("rooms") if isinstance(graph.meta, dict) else None
+    if isinstance(rooms, list):
+        for room in rooms:
+            if isinstance(room, dict) and _is_int(room.get("learner")):
+                if isinstance(room.get("sequence"), str):
+                    out[room["learner"]] = room["sequence"]
+    used = {r.frames[0] for r in graph.regions if r.frames is not None}
+    for lr in graph.learners:
+        if lr.id not in out and lr.corridor is not True and lr.name in used:
+            out[lr.id] = lr.name
+    return out
+
+
+def _corridor_sequences(graph: NavigationGraph, own: Mapping[int, str]) -> set[str]:
+    """The sequences that supply corridor frames: those of ``meta["building"]``, else
+    those that corridor regions take their frames from (but the rooms' own, ``own``)."""
+    meta = graph.meta if isinstance(graph.meta, dict) else {}
+    building = meta.get("building")
+    corridor = building.get("corridor") if isinstance(building, dict) else None
+    if isinstance(corridor, dict) and isinstance(corridor.get("sequences"), list):
+        return {s for s in corridor["sequences"] if isinstance(s, str)}
+    used = {r.frames[0] for r in graph.regions if r.frames is not None and r.corridor}
+    return used - set(own.values())
+
+
+def frame_source_warnings(graph: NavigationGraph, source: str | None = None) -> list[str]:
+    """Regions whose frames come from another learner's sequence, logged as warnings.
+
+    A room region whose frames come from a corridor sequence, a region whose frames
+    come from a sequence other than its learner's (a region given another room's
+    learner), and a corridor region whose frames come from a room's sequence are
+    allowed (the graph is still valid) but almost certainly a mistake.  Each is
+    logged as a warning; the messages are returned (e.g. to be counted).
+    """
+    where = f"{source}: " if source else "navigation graph: "
+    own = _learner_sequences(graph)
+    corridor_seqs = _corridor_sequences(graph, own)
+    room_seqs = {seq: lid for lid, seq in own.items()}
+    out = []
+    for r in graph.regions:
+        if r.frames is None or not 0 <= r.learner < len(graph.learners):
+            continue
+        seq = r.frames[0]
+        learner = graph.learners[r.learner]
+        is_corridor = bool(r.corridor) or learner.corridor is True
+        if not is_corridor and seq in corridor_seqs:
+            msg = (
+                f"room region {r.id} (learner {learner.name!r}) takes its frames from "
+                f"{seq!r}, a corridor sequence"
+            )
+        elif not is_corridor and r.learner in own and seq != own[r.learner]:
+            msg = (
+                f"region {r.id} belongs to learner {learner.name!r} (sequence "
+                f"{own[r.learner]!r}) but takes its frames from {seq!r}"
+                + (
+                    f", the sequence of learner {graph.learners[room_seqs[seq]].name!r}"
+                    if seq in room_seqs
+                    else ""
+                )
+            )
+        elif is_corridor and seq in room_seqs:
+            msg = (
+                f"corridor region {r.id} takes its frames from {seq!r}, the sequence of "
+                f"room learner {graph.learners[room_seqs[seq]].name!r}"
+            )
+        else:
+            continue
+        out.append(where + msg)
+        log.warning("%s%s", where, msg)
+    return out
+
+
+def check_frames(graph: NavigationGraph, tables: Mapping[str, Any]) -> list[str]:
     """Refuse a region whose frames have no training frames in the region tables.
 
     Parameters
@@ -402,6 +483,11 @@ def check_frames(graph: NavigationGraph, tables: Mapping[str, Any]) -> None:
     graph : NavigationGraph
     tables : mapping
         ``sequence -> RegionTable`` (:class:`rliac.formats.regions.RegionTable`).
+
+    Returns
+    -------
+    list of str
+        The warnings of :func:`frame_source_warnings` (also logged).
 
     Raises
     ------
@@ -423,6 +509,7 @@ def check_frames(graph: NavigationGraph, tables: Mapping[str, Any]) -> None:
                 f"navigation graph: region {r.id} takes its frames from region {reg} of "
                 f"{seq}, which has no training frames"
             )
+    return frame_source_warnings(graph)
 
 
 # -- JSON ------------------------------------------------------------------------------
@@ -602,6 +689,9 @@ def read_graph(path: PathLike, *, require_frames: bool = True) -> NavigationGrap
     require_frames : bool
         Refuse regions without frames (default), see :meth:`NavigationGraph.validate`.
 
+    Regions whose frames come from another learner's sequence are logged as warnings
+    (:func:`frame_source_warnings`).
+
     Raises
     ------
     DataError
@@ -620,6 +710,7 @@ def read_graph(path: PathLike, *, require_frames: bool = True) -> NavigationGrap
         raise DataError(f"{path}: not JSON: {exc}") from None
     graph = graph_from_dict(obj, source=str(path))
     graph.validate(require_frames=require_frames, source=str(path))
+    frame_source_warnings(graph, source=str(path))
     return graph
 
 

@@ -10,7 +10,9 @@ with a header line and the columns
 ``frames``
     frames learnt so far.
 ``action``
-    ``start``, ``learn``, or the move ``up`` / ``down`` / ``left`` / ``right`` / ``stay``.
+    ``start``, ``learn``, or the move ``up`` / ``down`` / ``left`` / ``right`` / ``stay``
+    (``<move>+learn`` when the move was followed by a learn, ``simulation.learn_grabs:
+    authors``).
 ``region``
     the graph region the robot is in after the action.
 ``learner``
@@ -18,15 +20,28 @@ with a header line and the columns
 ``corridor``
     1 if that region is in the corridor, else 0.
 ``error``
-    the overall error after the action: mean over the whole evaluation set of
-    ``1 - F1`` against the ground truth.
+    the overall error after the action, as the authors computed it: for every
+    evaluation region (the held-out frames of one region), F1 against the ground truth
+    pooled over the region's pixels; regions whose ground truth holds no salient pixel
+    (the corridor) are left out; ``1 -`` the mean F1 over the other regions.
+``error_all_frames``
+    the overall error read literally from the paper's text: the mean over every
+    evaluation frame of the building, corridor included, of ``1 - F1`` (an undefined
+    F1 counting as 0); the corridor's frames keep it above their share of the frames.
 ``error_<room>``
-    the same over the evaluation frames of one learner's regions (one column per
-    learner, named after it: ``error_room1``, ..., ``error_corridor``).
+    ``error`` over the evaluation regions of one learner (one column per learner,
+    named after it: ``error_room1``, ..., ``error_corridor``; 1 for a learner without
+    an evaluation region holding a salient pixel, such as the corridor's).
 ``frames_<room>``
     frames learnt so far by that learner.
 
 Floats are written with 6 significant digits, so equal runs give byte-identical files.
+
+:func:`read_run_table` checks every cell: ``step``, ``frames``, ``region``,
+``learner`` and ``frames_<room>`` are whole numbers >= 0, ``corridor`` is 0 or 1,
+``time_s`` a finite number >= 0, every column whose name starts with ``error`` a
+number in [0, 1] (``nan`` is an error, not a missing value), ``action`` one of the
+actions above; the first bad cell is reported as ``<file>:<line>:<column>``.
 """
 
 from __future__ import annotations
@@ -35,10 +50,31 @@ import os
 
 import pandas as pd
 
-from rliac.formats.tsv import read_tsv, write_tsv
+from rliac.formats.tsv import Cells, read_tsv, write_tsv
 
 BASE_COLUMNS = ["step", "time_s", "frames", "action", "region", "learner", "corridor", "error"]
 FLOAT_FORMAT = "%.6g"
+MOVE_NAMES = ("up", "down", "left", "right", "stay")
+ACTIONS = ("start", "learn", *MOVE_NAMES, *(f"{m}+learn" for m in MOVE_NAMES))
+"""Every value of the ``action`` column."""
+
+_COUNT = Cells("int", lo=0)
+
+
+def run_table_cells(column: str) -> Cells | None:
+    """What the cells of a run table's ``column`` must hold (None: not checked)."""
+    if column.startswith("error"):
+        return Cells("float", lo=0.0, hi=1.0)
+    if column == "time_s":
+        return Cells("float", lo=0.0)
+    if column == "corridor":
+        return Cells("int", lo=0, hi=1)
+    if column in ("step", "frames", "region", "learner") or column.startswith("frames_"):
+        return _COUNT
+    if column == "action":
+        return Cells("text", choices=ACTIONS)
+    return None
+
 
 PathLike = str | os.PathLike[str]
 
@@ -52,5 +88,6 @@ def write_run_table(path: PathLike, table: pd.DataFrame) -> None:
 
 
 def read_run_table(path: PathLike) -> pd.DataFrame:
-    """Read a run table; :class:`DataError` naming the file if it is missing or malformed."""
-    return read_tsv(path, BASE_COLUMNS, "run table")
+    """Read a run table; :class:`DataError` naming the file if it is missing or malformed,
+    and the line and column of a bad cell (:func:`run_table_cells`)."""
+    return read_tsv(path, BASE_COLUMNS, "run table", cells=run_table_cells)
