@@ -4,6 +4,7 @@ of the code under test."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -14,12 +15,18 @@ from scipy import stats
 
 from rliac.analysis.claims import (
     AUC_TIME,
+    BETTER,
     CLAIMS,
+    EQUIVALENT,
+    MUCH_BETTER,
     ClaimParams,
+    Estimate,
     each_graph,
     evaluate_claims,
-    mwu_p,
+    graded,
     ordering_claim,
+    verdict_counts,
+    verdict_sentences,
 )
 from rliac.analysis.runs import (
     RunKey,
@@ -33,6 +40,7 @@ from rliac.analysis.runs import (
 )
 from rliac.analysis.summary import summarize
 from rliac.errors import ConfigError, DataError
+from rliac.formats.graph import Learner, NavigationGraph, Region
 from rliac.formats.result_tables import (
     CLAIMS_COLUMNS,
     SUMMARY_COLUMNS,
@@ -48,11 +56,13 @@ FIG7 = ["rnd", "iac", "rnd_learn", "rliac_forward", "rliac_backward"]
 FIG7_CLAIMS = [
     "fig7-rnd-slowest",
     "fig7-iac-beats-rnd",
+    "fig7-iac-much-slower-than-rliac",
     "fig7-rndlearn-beats-iac",
     "fig7-rliac-fastest",
     "fig7-backward-beats-forward",
 ]
 MOTIVATIONS = ["progress", "error", "novelty", "uncertainty"]
+_BOTH = ("short", "long")
 # more time learning = faster learning: in the paper's order, RND slowest, backward fastest
 SPEEDS = dict(zip(FIG7, [0.1, 0.3, 1.0, 3.0, 10.0], strict=True))
 
@@ -224,6 +234,8 @@ def test_summary_file_roundtrip_and_missing_column(tmp_path):
 
 # --- claims ---------------------------------------------------------------------------
 
+H = 100.0  # horizon of the constructed runs
+
 
 def fig7_sweep(root: Path, speeds: dict[str, float], seeds: int = 8, graphs=("short", "long")):
     combos = {(g, s, "progress"): {"speed": v} for g in graphs for s, v in speeds.items()}
@@ -239,6 +251,227 @@ def by_id(table: pd.DataFrame) -> dict[tuple[str, str], pd.Series]:
     return {(r.id, r.graph): r for _, r in table.iterrows()}
 
 
+def claim_of(claim_id: str):
+    return next(c for c in CLAIMS if c.id == claim_id)
+
+
+def constant_run(error: float, corridor_share: float = 0.0) -> pd.DataFrame:
+    """A run of horizon H whose error is ``error`` throughout (its AUC and its AUC_F)
+    and whose last ``corridor_share`` of the horizon is in the corridor."""
+    return hand_table([0.0, H * (1 - corridor_share), H], [error] * 3, [0, 1, 2], [0, 0, 1])
+
+
+def constructed(values: dict[tuple[str, str, str], list[float]], share: bool = False):
+    """Runs with the given per-seed AUC (or, with ``share``, corridor share)."""
+    runs = {}
+    for combo, vs in values.items():
+        for seed, v in enumerate(vs):
+            runs[RunKey(*combo, seed)] = constant_run(0.5, v) if share else constant_run(v)
+    return runs
+
+
+def row_of(runs, claim_id: str, graph: str, **kwargs) -> pd.Series:
+    table = evaluate_claims(runs, ClaimParams(horizon_s=H, **kwargs), [claim_of(claim_id)])
+    return by_id(table)[(claim_id, graph)]
+
+
+def around(center: float, n: int = 10, sd: float = 0.01, seed: int = 0) -> list[float]:
+    return list(center + np.random.default_rng(seed).normal(0, sd, n))
+
+
+def reduction_of(lower, higher) -> float:
+    """Independent: 1 - mean(lower) / mean(higher)."""
+    return 1 - (sum(lower) / len(lower)) / (sum(higher) / len(higher))
+
+
+def assert_interval_agrees(row, alpha=0.05):
+    """The interval and the p-values tell the same story."""
+    assert row.ci_low <= row.ci_high
+    if row.rule == "better":
+        assert (row.ci_low > 0) == (row.p_value < alpha)
+
+
+def test_a_true_difference_holds():
+    iac, rnd = around(0.40, seed=1), around(0.50, seed=2)
+    runs = constructed({("short", "iac", "progress"): iac, ("short", "rnd", "progress"): rnd})
+    row = row_of(runs, "fig7-iac-beats-rnd", "short")
+    assert (row.verdict, row.scope, row.rule, row.n) == ("holds", "paper", "better", 10)
+    assert row.effect == pytest.approx(reduction_of(iac, rnd))
+    assert 0 < row.ci_low < row.effect < row.ci_high
+    assert row.p_value < 0.05 and row.p_contra > 0.5
+    assert_interval_agrees(row)
+    assert "90 % CI, 10000 resamples" in row.statistic
+
+
+def test_no_difference_is_inconclusive():
+    rnd = around(0.5, seed=3)
+    iac = rnd[::-1]  # the same values: effect exactly 0
+    runs = constructed({("short", "iac", "progress"): iac, ("short", "rnd", "progress"): rnd})
+    row = row_of(runs, "fig7-iac-beats-rnd", "short")
+    assert row.verdict == "inconclusive"
+    assert row.effect == pytest.approx(0.0, abs=1e-12)
+    assert row.ci_low < 0 < row.ci_high
+    assert row.p_value >= 0.05 and row.p_contra >= 0.05
+    assert_interval_agrees(row)
+
+
+def test_a_reversed_effect_is_contradicted():
+    iac, rnd = around(0.55, seed=4), around(0.50, seed=5)
+    runs = constructed({("short", "iac", "progress"): iac, ("short", "rnd", "progress"): rnd})
+    row = row_of(runs, "fig7-iac-beats-rnd", "short")
+    assert row.verdict == "contradicted"
+    assert row.effect == pytest.approx(reduction_of(iac, rnd)) and row.effect < 0
+    assert row.ci_high < 0 and row.p_contra < 0.05 and row.p_value > 0.95
+
+
+@pytest.mark.parametrize(
+    ("ratio", "margin", "verdict"),
+    [
+        (0.98, 0.1, "holds"),  # RL-IAC 2 % better per frame: inside the margin
+        (1.03, 0.1, "holds"),  # 3 % worse: inside too (the test is two-sided)
+        (0.70, 0.1, "contradicted"),  # 30 % better: outside the margin
+        (0.70, 0.5, "holds"),  # ... but inside a margin of 50 %
+        (0.90, 0.1, "inconclusive"),  # on the margin: neither inside nor outside it
+    ],
+)
+def test_equivalence_inside_and_outside_the_margin(ratio, margin, verdict):
+    rnd = around(0.5, sd=0.02, seed=6)
+    bwd = [ratio * v for v in rnd[::-1]]  # effect exactly 1 - ratio
+    runs = constructed(
+        {("short", "rnd", "progress"): rnd, ("short", "rliac_backward", "progress"): bwd}
+    )
+    row = row_of(runs, "fig8-rliac-close-to-rnd", "short", margin=margin)
+    assert row.rule == "equivalent" and row.verdict == verdict, row
+    assert row.effect == pytest.approx(reduction_of(bwd, rnd))
+    inside = -margin < row.ci_low and row.ci_high < margin
+    outside = row.ci_low > margin or row.ci_high < -margin
+    assert inside == (verdict == "holds") and outside == (verdict == "contradicted")
+    assert f"margin {margin:g}" in row.statistic
+
+
+@pytest.mark.parametrize(
+    ("ratio", "margin", "verdict"),
+    [
+        (0.6, 0.1, "holds"),  # RL-IAC 40 % below IAC: much better
+        (0.95, 0.1, "inconclusive"),  # 5 % below: better, but not much better
+        (0.95, 0.02, "holds"),  # ... unless the margin is 2 %
+        (1.2, 0.1, "contradicted"),  # RL-IAC slower than IAC
+    ],
+)
+def test_much_better_needs_more_than_the_margin(ratio, margin, verdict):
+    iac = around(0.5, sd=0.01, seed=8)
+    runs = constructed(
+        {
+            ("short", "iac", "progress"): iac,
+            ("short", "rliac_forward", "progress"): [ratio * v for v in around(0.5, seed=9)],
+            ("short", "rliac_backward", "progress"): [ratio * v for v in around(0.5, seed=10)],
+        }
+    )
+    row = row_of(runs, "fig7-iac-much-slower-than-rliac", "short", margin=margin)
+    assert row.rule == "much_better" and row.verdict == verdict, row
+    if verdict == "holds":
+        assert row.ci_low > margin
+    if verdict == "inconclusive":
+        assert 0 < row.ci_low <= margin  # significantly better, not significantly much
+
+
+def fastest_runs(fwd_vs_rndlearn: float) -> dict:
+    """fig7-rliac-fastest on constructed runs: RL-IAC far below RND and IAC; forward at
+    ``fwd_vs_rndlearn`` x RND+learn's error."""
+    values = {
+        "rnd": around(0.8, seed=11),
+        "iac": around(0.7, seed=12),
+        "rnd_learn": around(0.5, seed=13),
+        "rliac_backward": around(0.3, seed=14),
+        "rliac_forward": [fwd_vs_rndlearn * v for v in around(0.5, seed=15)],
+    }
+    return constructed({("short", s, "progress"): v for s, v in values.items()})
+
+
+def test_several_pairs_hold_only_together():
+    row = row_of(fastest_runs(0.7), "fig7-rliac-fastest", "short")
+    assert row.verdict == "holds"
+    # effect and interval of the weakest pair: forward vs RND+learn (p = 0 for all six:
+    # the smallest effect decides)
+    assert "weakest of 6 pairs: RL-IAC forward vs RND+learn" in row.statistic
+    runs = fastest_runs(0.7)
+    fwd = [float(runs[RunKey("short", "rliac_forward", "progress", k)].error[0]) for k in range(10)]
+    rl = [float(runs[RunKey("short", "rnd_learn", "progress", k)].error[0]) for k in range(10)]
+    assert row.effect == pytest.approx(reduction_of(fwd, rl))
+    # one pair without a difference: the claim is not shown, whatever the others
+    row = row_of(fastest_runs(1.0), "fig7-rliac-fastest", "short")
+    assert row.verdict == "inconclusive"
+    assert "weakest of 6 pairs: RL-IAC forward vs RND+learn" in row.statistic
+    # one pair reversed: contradicted, that pair shown
+    row = row_of(fastest_runs(1.3), "fig7-rliac-fastest", "short")
+    assert row.verdict == "contradicted" and row.effect < 0 and row.ci_high < 0
+    assert "reversed of 6 pairs: RL-IAC forward vs RND+learn" in row.statistic
+
+
+def boot(values) -> Estimate:
+    v = np.asarray(values, float)
+    return Estimate(float(np.nanmean(v)), v)
+
+
+def test_graded_rules_on_known_bootstrap_distributions():
+    params = ClaimParams(horizon_s=1.0, alpha=0.05, margin=0.1)
+    grid = np.linspace(-1, 1, 201)  # 201 resamples, 0 in the middle
+    # all resamples positive: better holds, p = 0
+    out = graded(BETTER, [boot(grid + 2)], ["a"], 10, params)
+    assert (out.verdict, out.p_value, out.p_contra) == ("holds", 0.0, 1.0)
+    # 10 of 201 resamples <= 0 (p = 0.0498 < 0.05): holds; 11 (0.0547): inconclusive
+    out = graded(BETTER, [boot(grid - grid[9])], ["a"], 10, params)
+    assert out.verdict == "holds" and out.p_value == pytest.approx(10 / 201)
+    out = graded(BETTER, [boot(grid - grid[10])], ["a"], 10, params)
+    assert out.verdict == "inconclusive" and out.p_value == pytest.approx(11 / 201)
+    # undefined resamples count against the claim
+    with_nan = np.where(np.arange(201) < 11, np.nan, grid + 2)
+    assert graded(BETTER, [boot(with_nan)], ["a"], 10, params).verdict == "inconclusive"
+    # Bonferroni: a pair reversed with p = 0.02 contradicts alone, not among 3 pairs
+    reversed_ = boot(grid - grid[197])  # 4 of 201 resamples >= 0: p_contra = 0.0199
+    assert graded(BETTER, [reversed_], ["r"], 10, params).verdict == "contradicted"
+    out = graded(BETTER, [boot(grid + 2), reversed_, boot(grid + 2)], ["a", "r", "b"], 10, params)
+    assert out.verdict == "inconclusive" and out.p_contra == pytest.approx(3 * 4 / 201)
+    assert "weakest of 3 pairs: r" in out.note
+    # much better: the bound is the margin
+    assert graded(MUCH_BETTER, [boot(grid * 0.01 + 0.2)], ["a"], 10, params).verdict == "holds"
+    assert (
+        graded(MUCH_BETTER, [boot(grid * 0.01 + 0.05)], ["a"], 10, params).verdict == "inconclusive"
+    )
+    # equivalence: inside (-m, m), outside it, or neither
+    assert graded(EQUIVALENT, [boot(grid * 0.05)], ["a"], 10, params).verdict == "holds"
+    assert graded(EQUIVALENT, [boot(grid * 0.05 - 0.3)], ["a"], 10, params).verdict == (
+        "contradicted"
+    )
+    assert graded(EQUIVALENT, [boot(grid * 0.5)], ["a"], 10, params).verdict == "inconclusive"
+
+
+def test_interval_bounds_are_the_one_sided_tests():
+    rng = np.random.default_rng(0)
+    b = np.round(rng.normal(0, 1, 997), 1)  # many ties
+    b[:13] = np.nan
+    est = Estimate(0.0, b)
+    for alpha in (0.01, 0.05, 0.1, 0.25):
+        low, high = est.interval(alpha)
+        for t in np.concatenate([np.unique(b[~np.isnan(b)]), [-9.0, 9.0]]):
+            assert (low > t) == (est.p_at_most(t) < alpha), (alpha, t)
+            assert (high < t) == (est.p_at_least(t) < alpha), (alpha, t)
+
+
+def test_too_few_seeds_are_inconclusive():
+    runs = constructed(
+        {
+            ("short", "iac", "progress"): [0.1, 0.11, 0.12],
+            ("short", "rnd", "progress"): [0.9, 0.91, 0.92],
+        }
+    )
+    row = row_of(runs, "fig7-iac-beats-rnd", "short")
+    assert row.verdict == "inconclusive" and row.n == 3
+    assert "n = 3 < results.min_seeds = 5" in row.statistic
+    assert math.isnan(row.ci_low) and row.effect == pytest.approx(1 - 0.11 / 0.91)
+    assert row_of(runs, "fig7-iac-beats-rnd", "short", min_seeds=3).verdict == "holds"
+
+
 def test_fig7_claims_hold_when_rliac_is_faster(fast_rliac):
     table = evaluate_claims(fast_rliac, ClaimParams(horizon_s=300.0))
     assert list(table.columns) == CLAIMS_COLUMNS
@@ -247,24 +480,44 @@ def test_fig7_claims_hold_when_rliac_is_faster(fast_rliac):
         for graph in ("short", "long"):
             row = rows[(claim, graph)]
             assert row.verdict == "holds", (claim, graph, row.p_value)
-            assert row.value > 0 and row.n == 8
-    assert rows[("fig7-rliac-fastest", "long")].p_value < 0.01
+            assert row.effect > 0 and row.ci_low > 0 and row.n == 8
+            assert row.scope == ("paper" if graph == "short" else "extension")
 
 
-def test_fig7_claims_fail_when_order_is_reversed(tmp_path):
+def test_fig7_claims_are_contradicted_when_order_is_reversed(tmp_path):
     reversed_speeds = dict(zip(FIG7, list(SPEEDS.values())[::-1], strict=True))
     runs = fig7_sweep(tmp_path, reversed_speeds, graphs=("short",))
     rows = by_id(evaluate_claims(runs, ClaimParams(horizon_s=300.0)))
     for claim in FIG7_CLAIMS:
         row = rows[(claim, "short")]
-        assert row.verdict == "does not hold"
-        assert row.value < 0 and row.p_value > 0.5
-    # graphs are those of the sweep; claims about the long corridor only: not tested
+        assert row.verdict == "contradicted", claim
+        assert row.effect < 0 and row.ci_high < 0 and row.p_value > 0.5
+    # extension graphs are those of the sweep; the paper's rows are always there
     assert not any(g == "long" and c.startswith("fig7") for c, g in rows)
-    assert rows[("fig9-error-fails-long", "long")].verdict == "not tested"
+    row = rows[("fig9-error-fails-long", "long")]
+    assert (row.verdict, row.scope) == ("not tested", "paper")
+    assert rows[("fig9-progress-best", "long")].verdict == "not tested"
 
 
-def test_claim_p_value_and_value_match_an_independent_computation(fast_rliac):
+def test_scope_of_each_row(fast_rliac, tmp_path):
+    table = evaluate_claims(fast_rliac, ClaimParams(horizon_s=300.0))
+    scope = {(r.id, r.graph): r.scope for r in table.itertuples()}
+    for (claim, graph), s in scope.items():
+        if claim.startswith(("fig6", "fig7", "fig8")):
+            assert s == ("paper" if graph == "short" else "extension"), (claim, graph)
+        else:
+            assert s == "paper", (claim, graph)
+    assert scope[("fig9-progress-best", "long")] == "paper"
+    assert scope[("fig9-progress-gap-larger-long", "both")] == "paper"
+    # a sweep of the long corridor only: the paper's Fig. 7 rows are not tested
+    only_long = fig7_sweep(tmp_path, SPEEDS, seeds=5, graphs=("long",))
+    rows = by_id(evaluate_claims(only_long, ClaimParams(horizon_s=300.0)))
+    assert rows[("fig7-rliac-fastest", "short")].verdict == "not tested"
+    assert rows[("fig7-rliac-fastest", "short")].scope == "paper"
+    assert rows[("fig7-rliac-fastest", "long")].scope == "extension"
+
+
+def test_effect_matches_an_independent_computation(fast_rliac):
     rows = by_id(evaluate_claims(fast_rliac, ClaimParams(horizon_s=300.0)))
     auc = {}
     for s in ("rliac_forward", "rliac_backward", "rnd", "iac"):
@@ -274,138 +527,153 @@ def test_claim_p_value_and_value_match_an_independent_computation(fast_rliac):
             for k in keys
         ]
     row = rows[("fig7-backward-beats-forward", "long")]
-    expected = stats.mannwhitneyu(auc["rliac_backward"], auc["rliac_forward"], alternative="less")
-    assert row.p_value == pytest.approx(expected.pvalue)
-    assert row.value == pytest.approx(
-        np.median(auc["rliac_forward"]) - np.median(auc["rliac_backward"])
-    )
-    # two-comparison claim: p is the larger, value the smaller of the two
+    assert row.effect == pytest.approx(reduction_of(auc["rliac_backward"], auc["rliac_forward"]))
     row = rows[("fig7-iac-beats-rnd", "long")]
-    assert row.value == pytest.approx(np.median(auc["rnd"]) - np.median(auc["iac"]))
-
-
-def test_mwu_p_known_case():
-    x, y = np.arange(1.0, 6.0), np.arange(6.0, 11.0)
-    assert mwu_p(x, y, "less") == pytest.approx(1 / math.comb(10, 5))
-    assert mwu_p(y, x, "greater") == pytest.approx(1 / math.comb(10, 5))
-    rng = np.random.default_rng(1)
-    a, b = rng.normal(0, 1, 7), rng.normal(0.5, 1, 9)
-    for alt in ("less", "greater"):
-        assert mwu_p(a, b, alt) == stats.mannwhitneyu(a, b, alternative=alt, method="exact").pvalue
-    # ties: the normal approximation
-    t1, t2 = np.array([1.0, 1.0, 2.0, 3.0]), np.array([2.0, 4.0, 5.0, 5.0])
-    expected = stats.mannwhitneyu(t1, t2, alternative="less", method="asymptotic").pvalue
-    assert mwu_p(t1, t2, "less") == expected
-    assert math.isnan(mwu_p(np.array([np.nan]), y, "less"))
+    assert row.effect == pytest.approx(reduction_of(auc["iac"], auc["rnd"]))
+    # two pairs (forward and backward vs IAC): the weaker one, forward, is shown
+    row = rows[("fig7-iac-much-slower-than-rliac", "long")]
+    assert row.effect == pytest.approx(reduction_of(auc["rliac_forward"], auc["iac"]))
 
 
 def test_not_tested_when_a_strategy_is_missing(tmp_path):
     speeds = {s: v for s, v in SPEEDS.items() if s != "iac"}
-    runs = fig7_sweep(tmp_path, speeds, seeds=3, graphs=("short",))
+    runs = fig7_sweep(tmp_path, speeds, seeds=5, graphs=("short",))
     rows = by_id(evaluate_claims(runs, ClaimParams(horizon_s=300.0)))
     for claim in ["fig7-rnd-slowest", "fig7-iac-beats-rnd", "fig7-rliac-fastest"]:
         row = rows[(claim, "short")]
         assert row.verdict == "not tested"
         assert "short/iac/progress" in row.statistic
-        assert math.isnan(row.value) and math.isnan(row.p_value) and row.n == 0
-    assert rows[("fig7-backward-beats-forward", "short")].verdict in ("holds", "does not hold")
+        assert math.isnan(row.effect) and math.isnan(row.p_value) and row.n == 0
+    assert rows[("fig7-backward-beats-forward", "short")].verdict == "holds"
     assert "rliac_backward/novelty" in rows[("fig9-progress-best", "short")].statistic
 
 
-def test_claims_deterministic_and_file_roundtrip(tmp_path):
+def motivation_combos(shares=(0.1, 0.2, 0.3)) -> dict:
     combos = {
         (g, s, "progress"): {"speed": v} for g in ("short", "long") for s, v in SPEEDS.items()
     }
     combos |= {
-        (g, "rliac_backward", m): {"speed": 2.0, "corridor_share": 0.1 + 0.1 * i}
+        (g, "rliac_backward", m): {"speed": 2.0, "corridor_share": share}
         for g in ("short", "long")
-        for i, m in enumerate(MOTIVATIONS[1:])
+        for m, share in zip(MOTIVATIONS[1:], shares, strict=True)
     }
-    runs = load_runs(write_fake_sweep(tmp_path / "sweep", combos, seeds=3, horizon_s=120.0))
-    params = ClaimParams(horizon_s=120.0, bootstrap=500, seed=7)
+    return combos
+
+
+def test_claims_deterministic_and_file_roundtrip(tmp_path):
+    runs = load_runs(write_fake_sweep(tmp_path / "sweep", motivation_combos(), seeds=5))
+    params = ClaimParams(
+        horizon_s=300.0, bootstrap=500, seed=7, corridor_region_share={"short": 0.1, "long": 0.5}
+    )
     a, b = tmp_path / "a.tsv", tmp_path / "b.tsv"
     first = evaluate_claims(runs, params)
     write_claims(a, first)
     write_claims(b, evaluate_claims(runs, params))
     assert a.read_bytes() == b.read_bytes()
     # every claim is tested on this sweep, with one row per graph where it applies
-    assert set(first.verdict) <= {"holds", "does not hold"}
+    assert set(first.verdict) <= {"holds", "inconclusive", "contradicted"}
     expected_rows = sum(2 if c.figure in ("fig7", "fig8") else 1 for c in CLAIMS)
     expected_rows += 1  # fig9-progress-best on each graph
     assert len(first) == expected_rows
+    # a row does not depend on the other claims: the same alone
+    for claim in CLAIMS[1:3]:
+        alone = evaluate_claims(runs, params, [claim])
+        together = first[first.id == claim.id].reset_index(drop=True)
+        pd.testing.assert_frame_equal(alone, together)
+    # another seed: other resamples, the same effects
+    other = evaluate_claims(runs, dataclasses.replace(params, seed=8))
+    np.testing.assert_array_equal(other.effect, first.effect)
+    assert not np.array_equal(other.ci_low.to_numpy(), first.ci_low.to_numpy(), equal_nan=True)
     back = read_claims(a)
     assert list(back.columns) == CLAIMS_COLUMNS
     assert back.id.tolist() == first.id.tolist()
-    np.testing.assert_allclose(back.p_value, first.p_value, rtol=1e-5)
+    assert back.scope.tolist() == first.scope.tolist()
+    np.testing.assert_allclose(back.ci_low, first.ci_low, rtol=1e-5)
 
 
 def test_claims_file_missing_column_or_bad_verdict(tmp_path):
-    row = {c: "x" for c in CLAIMS_COLUMNS} | {"value": 1.0, "p_value": 0.5, "n": 3}
-    table = pd.DataFrame([row | {"verdict": "holds"}])
+    row = {c: "x" for c in CLAIMS_COLUMNS} | {"effect": 1.0, "p_value": 0.5, "n": 3}
+    table = pd.DataFrame([row | {"verdict": "holds", "scope": "paper"}])
     path = tmp_path / "claims.tsv"
     table.drop(columns=["statistic"]).to_csv(path, sep="\t", index=False)
     with pytest.raises(DataError, match=f"{path}.*statistic"):
         read_claims(path)
-    table.assign(verdict="maybe").to_csv(path, sep="\t", index=False)
-    with pytest.raises(DataError, match=f"{path}.*maybe"):
+    table.assign(verdict="does not hold").to_csv(path, sep="\t", index=False)
+    with pytest.raises(DataError, match=f"{path}.*does not hold"):
+        read_claims(path)
+    table.assign(scope="both").to_csv(path, sep="\t", index=False)
+    with pytest.raises(DataError, match=f"{path}.*scope"):
         read_claims(path)
     with pytest.raises(ValueError, match="maybe"):
         write_claims(path, table.assign(verdict="maybe"))
 
 
-def constant_runs(aucs: dict[tuple[str, str], list[float]], horizon_s: float = 100.0):
-    """Runs of rliac_backward whose error is ``v`` over the whole horizon (AUC = v)."""
-    runs = {}
-    for (graph, motivation), values in aucs.items():
-        for seed, v in enumerate(values):
-            runs[RunKey(graph, "rliac_backward", motivation, seed)] = hand_table(
-                [0, horizon_s], [v, v], [0, 1], [0, 0]
-            )
-    return runs
+def gap_row(values, **kwargs) -> pd.Series:
+    runs = constructed({(g, "rliac_backward", m): v for (g, m), v in values.items()})
+    return row_of(runs, "fig9-progress-gap-larger-long", "both", **kwargs)
 
 
-def gap_row(runs, **kwargs) -> pd.Series:
-    params = ClaimParams(horizon_s=100.0, **kwargs)
-    gap = [c for c in CLAIMS if c.id == "fig9-progress-gap-larger-long"]
-    table = evaluate_claims(runs, params, gap)
-    assert len(table) == 1 and table.graph.iloc[0] == "both"
-    return table.iloc[0]
+def gap_values(long_others: float, short_others: float = 0.52) -> dict:
+    values = {(g, "progress"): around(0.5, sd=0.005, seed=i) for i, g in enumerate(_BOTH)}
+    values |= {
+        ("short", m): around(short_others, sd=0.005, seed=10 + i)
+        for i, m in enumerate(MOTIVATIONS[1:])
+    }
+    values |= {
+        ("long", m): around(long_others + 0.01 * i, sd=0.005, seed=20 + i)
+        for i, m in enumerate(MOTIVATIONS[1:])
+    }
+    return values
 
 
 def test_bootstrap_gap_claim_on_constructed_data():
-    rng = np.random.default_rng(3)
-
-    def group(center):
-        return list(center + rng.normal(0, 0.005, 6))
-
-    # short: the others 0.02 above progress; long: 0.2 above
-    larger = {("short", "progress"): group(0.5), ("long", "progress"): group(0.5)}
-    larger |= {("short", m): group(0.52) for m in MOTIVATIONS[1:]}
-    larger |= {("long", m): group(0.7 + 0.01 * i) for i, m in enumerate(MOTIVATIONS[1:])}
-    row = gap_row(constant_runs(larger))
-    assert row.verdict == "holds" and row.p_value < 0.05 and row.n == 6
-    med = {k: np.median(v) for k, v in larger.items()}
-    gap = {
-        g: min(med[(g, m)] for m in MOTIVATIONS[1:]) - med[(g, "progress")]
-        for g in ("short", "long")
-    }
-    assert row.value == pytest.approx(gap["long"] - gap["short"])
-    # the same gap on both graphs: p near 1/2
-    same = {
-        (g, m): group(0.5 if m == "progress" else 0.52)
-        for g in ("short", "long")
-        for m in MOTIVATIONS
-    }
-    row = gap_row(constant_runs(same))
-    assert row.verdict == "does not hold" and 0.2 < row.p_value < 0.8
-    # the seed fixes the resamples
-    assert (
-        gap_row(constant_runs(same), seed=5).p_value == gap_row(constant_runs(same), seed=5).p_value
-    )
+    # short: the others 4 % above progress; long: 29 % above (gap 0.29 vs 0.04)
+    values = gap_values(0.7)
+    row = gap_row(values)
+    assert (row.verdict, row.scope, row.rule, row.n) == ("holds", "paper", "much_better", 10)
+    mean = {k: np.mean(v) for k, v in values.items()}
+    gap = {g: 1 - mean[(g, "progress")] / min(mean[(g, m)] for m in MOTIVATIONS[1:]) for g in _BOTH}
+    assert row.effect == pytest.approx(gap["long"] - gap["short"])
+    assert row.ci_low > 0.1
+    # the same gap on both graphs: inconclusive
+    row = gap_row(gap_values(0.52))
+    assert row.verdict == "inconclusive" and row.ci_low < 0 < row.ci_high
+    # a smaller gap on the long corridor: contradicted
+    assert gap_row(gap_values(0.505)).verdict == "contradicted"
     # a motivation missing on one graph: not tested, naming it
-    del_one = {k: v for k, v in larger.items() if k != ("long", "novelty")}
-    row = gap_row(constant_runs(del_one))
+    missing = {k: v for k, v in values.items() if k != ("long", "novelty")}
+    row = gap_row(missing)
     assert row.verdict == "not tested" and "long/rliac_backward/novelty" in row.statistic
+
+
+@pytest.mark.parametrize(
+    ("novelty", "verdict"), [(0.5, "holds"), (0.25, "contradicted"), (0.45, "inconclusive")]
+)
+def test_novelty_claim_compares_with_the_corridor_share_of_regions(novelty, verdict):
+    runs = constructed(
+        {("long", "rliac_backward", "novelty"): around(novelty, sd=0.01, seed=3)}, share=True
+    )
+    shares = {"long": 0.5}
+    row = row_of(runs, "fig9-novelty-corridor", "long", corridor_region_share=shares)
+    assert row.verdict == verdict and row.scope == "paper" and row.rule == "equivalent"
+    want = np.mean(around(novelty, sd=0.01, seed=3)) / 0.5 - 1
+    assert row.effect == pytest.approx(want)
+    assert "corridor's share of the regions of graph long: 0.5" in row.statistic
+    # without the graph: not tested, saying why
+    row = row_of(runs, "fig9-novelty-corridor", "long")
+    assert row.verdict == "not tested" and "navigation graph" in row.statistic
+
+
+def test_uncertainty_avoids_the_corridor_on_corridor_shares():
+    values = {
+        ("long", "rliac_backward", "uncertainty"): around(0.1, seed=1),
+        ("long", "rliac_backward", "novelty"): around(0.5, seed=2),
+        ("long", "rliac_backward", "error"): around(0.6, seed=3),
+    }
+    row = row_of(constructed(values, share=True), "fig9-uncertainty-avoids-corridor", "long")
+    assert row.verdict == "holds"
+    u, n = (values[("long", "rliac_backward", m)] for m in ("uncertainty", "novelty"))
+    assert row.effect == pytest.approx(reduction_of(u, n))  # the weaker pair: vs novelty
 
 
 def test_fig6_rooms_differ(tmp_path):
@@ -417,26 +685,29 @@ def test_fig6_rooms_differ(tmp_path):
     tables = [runs[k] for k in sorted(runs)]
     n = min(int(t[f"frames_{r}"].iloc[-1]) for t in tables for r in ROOMS)
     groups = [[t.loc[t[f"frames_{r}"] <= n, f"error_{r}"].iloc[-1] for t in tables] for r in ROOMS]
-    h, p = stats.kruskal(*groups)
-    assert row.value == pytest.approx(h) and row.p_value == pytest.approx(p)
-    assert row.verdict == "holds" and row.n == 8
+    assert row.p_value == pytest.approx(stats.kruskal(*groups).pvalue)
+    means = [np.mean(g) for g in groups]
+    assert row.effect == pytest.approx(1 - min(means) / max(means))
+    assert row.ci_low <= row.effect <= row.ci_high
+    assert (row.verdict, row.rule, row.scope, row.n) == ("holds", "differ", "paper", 8)
+    assert math.isnan(row.p_contra)
     assert f"n = {n} frames per room" in row.statistic
     # an explicit frame count nobody reached: no room left to compare
     row = by_id(evaluate_claims(runs, ClaimParams(horizon_s=300.0, fig6_frames=10_000)))[
         ("fig6-rooms-differ", "short")
     ]
-    assert row.verdict == "does not hold" and math.isnan(row.p_value)
+    assert row.verdict == "inconclusive" and math.isnan(row.p_value)
 
 
-def test_fig6_identical_rooms_do_not_differ():
+def test_fig6_identical_rooms_are_inconclusive():
     runs = {}
-    for seed in range(4):
+    for seed in range(5):
         t = hand_table([0, 1, 2, 3], [1.0, 0.8, 0.6, 0.5], [0, 1, 2, 3], [0, 0, 0, 0])
         t["error_room2_1"], t["frames_room2_1"] = t["error_room1_1"], t["frames_room1_1"]
         runs[RunKey("short", "rnd_learn", "progress", seed)] = t
     table = evaluate_claims(runs, ClaimParams(horizon_s=3.0))
     row = by_id(table)[("fig6-rooms-differ", "short")]
-    assert row.verdict == "does not hold"
+    assert row.verdict == "inconclusive" and row.effect == 0
 
 
 def test_fig8_compares_at_the_smallest_frame_count(fast_rliac):
@@ -445,10 +716,97 @@ def test_fig8_compares_at_the_smallest_frame_count(fast_rliac):
     f = min(int(fast_rliac[k].loc[fast_rliac[k].time_s <= 300.0, "frames"].iloc[-1]) for k in keys)
     row = rows[("fig8-iac-best-per-frame", "short")]
     assert f"F = {f} frames" in row.statistic
-    # fake runs learn equally well per frame whatever the strategy: IAC is not the best,
-    # and RL-IAC is not much better than random per frame
-    assert row.verdict == "does not hold"
+    # fake runs learn equally well per frame whatever the strategy: IAC is not shown to
+    # be the best, and RL-IAC's error per frame is close to random's
+    assert row.verdict == "inconclusive"
     assert rows[("fig8-rliac-close-to-rnd", "short")].verdict == "holds"
+
+
+def test_verdict_counts_and_sentences(fast_rliac):
+    table = evaluate_claims(fast_rliac, ClaimParams(horizon_s=300.0))
+    counts = verdict_counts(table)
+    for scope in ("paper", "extension"):
+        sub = table[table.scope == scope]
+        assert sum(counts[scope].values()) == len(sub)
+        for verdict, k in counts[scope].items():
+            assert k == (sub.verdict == verdict).sum()
+    paper, ext = verdict_sentences(table)
+    c = counts["paper"]
+    assert f"(scope paper, {sum(c.values())} rows): {c['holds']} hold, " in paper
+    assert f"{c['inconclusive']} inconclusive, {c['contradicted']} contradicted" in paper
+    assert f"{c['not tested']} not tested" in paper  # the motivations are not in this sweep
+    assert "scope extension" in ext
+
+
+def fake_graph(corridor) -> NavigationGraph:
+    """Regions in a row, left to right, each flagged ``corridor[i]`` (True, False or None);
+    room regions share one learner, corridor regions another."""
+    regions = []
+    for i, c in enumerate(corridor):
+        neighbours = {"up": None, "down": None, "left": i - 1 if i else None}
+        neighbours["right"] = i + 1 if i + 1 < len(corridor) else None
+        times = {m: (4.0 if neighbours.get(m) is not None else None) for m in neighbours}
+        regions.append(
+            Region(i, int(bool(c)), c, (float(i), 0.0), neighbours, times | {"stay": 2.0}, None)
+        )
+    learners = [Learner(0, "room1_1", False), Learner(1, "corridor", True)]
+    return NavigationGraph(regions, learners, variant="long", speed_m_s=0.25, learn_time_s=1.0)
+
+
+def test_claims_job_writes_the_table_its_view_and_the_counts(tmp_path):
+    from rliac.analysis.jobs import claims_job
+    from rliac.formats.graph import write_graph
+
+    paths = write_fake_sweep(tmp_path / "sweep", motivation_combos((0.5, 0.5, 0.1)), seeds=5)
+    graphs = []
+    for name in ("short", "long"):
+        graphs.append(tmp_path / f"{name}.json")
+        write_graph(graphs[-1], fake_graph([False, True, True, False]))  # half corridor
+    results = {
+        "alpha": 0.05,
+        "bootstrap": 200,
+        "equivalence_margin": 0.2,
+        "fig6": {
+            "graph": "short",
+            "strategy": "rnd_learn",
+            "motivation": "progress",
+            "frames": None,
+        },
+    }
+    out = {k: tmp_path / f"claims.{k}" for k in ("tsv", "html", "rst")}
+    claims_job(
+        paths,
+        {"time_budget_s": 300.0},
+        results,
+        0,
+        out["tsv"],
+        out["html"],
+        out["rst"],
+        graph_paths=graphs,
+    )
+    table = read_claims(out["tsv"])
+    row = by_id(table)[("fig9-novelty-corridor", "long")]
+    assert row.verdict != "not tested"
+    assert "share of the regions of graph long: 0.5" in row.statistic
+    assert "margin 0.2" in row.statistic and "200 resamples" in row.statistic
+    sentences = verdict_sentences(table)
+    assert out["rst"].read_text() == f"**{sentences[0]}** {sentences[1]}\n"
+    page = out["html"].read_text()
+    assert page.index(sentences[0]) < page.index("<table>")  # the counts come first
+    assert page.count("<tr>") == len(table) + 1
+    # a graph whose regions do not say whether they are corridor: named
+    write_graph(tmp_path / "bad.json", fake_graph([None, True, True, False]))
+    with pytest.raises(DataError, match="bad.json: regions .0. do not say whether"):
+        claims_job(
+            paths,
+            {"time_budget_s": 300.0},
+            results,
+            0,
+            tmp_path / "x.tsv",
+            tmp_path / "x.html",
+            graph_paths=[tmp_path / "bad.json"],
+        )
+    assert not (tmp_path / "x.tsv").exists()
 
 
 def test_user_claim_and_params_checks(fast_rliac):
@@ -460,14 +818,55 @@ def test_user_claim_and_params_checks(fast_rliac):
         lower=[("rliac_forward", "progress")],
         higher=[("rnd", "progress")],
         metric=AUC_TIME,
+        paper=(),
     )
     table = evaluate_claims(fast_rliac, ClaimParams(horizon_s=300.0), [mine])
     assert table.id.tolist() == [mine.id] * 2 and set(table.verdict) == {"holds"}
+    assert set(table.scope) == {"extension"}
     with pytest.raises(ValueError, match="duplicate"):
         evaluate_claims(fast_rliac, ClaimParams(horizon_s=300.0), [mine, mine])
-    with pytest.raises(ConfigError):
-        ClaimParams(horizon_s=0.0)
-    with pytest.raises(ConfigError):
-        ClaimParams(horizon_s=10.0, fig6_frames=0)
+    with pytest.raises(ValueError, match="rule"):
+        ordering_claim("x", "fig7", "x", each_graph, [], [], AUC_TIME, rule="maybe")
+    for bad in (
+        {"horizon_s": 0.0},
+        {"horizon_s": 10.0, "fig6_frames": 0},
+        {"horizon_s": 10.0, "margin": 0.0},
+        {"horizon_s": 10.0, "alpha": 0.5},
+        {"horizon_s": 10.0, "min_seeds": 1},
+        {"horizon_s": 10.0, "corridor_region_share": {"long": 1.5}},
+    ):
+        with pytest.raises(ConfigError):
+            ClaimParams(**bad)
     with pytest.raises(DataError, match="before the horizon"):
         evaluate_claims(fast_rliac, ClaimParams(horizon_s=1e6))
+
+
+def test_overall_error_option_reads_the_named_column(tmp_path):
+    from rliac.analysis.jobs import summary_job
+    from rliac.analysis.runs import area_under_curve
+    from rliac.formats.result_tables import read_summary
+    from rliac.formats.runs import read_run_table
+
+    paths = write_fake_sweep(tmp_path / "runs", {("short", "rnd", "progress"): {}}, seeds=2)
+    sim = {"time_budget_s": 300.0}
+    out = {}
+    for column in ("error", "error_all_frames"):
+        results = {"error_threshold": {"short": 0.5}, "overall_error": column}
+        summary_job(paths, sim, results, tmp_path / f"{column}.tsv", tmp_path / f"{column}.html")
+        out[column] = read_summary(tmp_path / f"{column}.tsv")
+    tables = [read_run_table(p) for p in paths]
+    for column, summary in out.items():
+        want = np.mean(
+            [area_under_curve(t.time_s.to_numpy(), t[column].to_numpy(), 300.0) for t in tables]
+        )
+        assert summary.auc_mean.iloc[0] == pytest.approx(want, abs=1e-6)
+    # the corridor (error 1) weighs on the all-frames error only
+    assert out["error_all_frames"].auc_mean.iloc[0] > out["error"].auc_mean.iloc[0]
+    with pytest.raises(ConfigError, match="results.overall_error"):
+        summary_job(
+            paths,
+            sim,
+            {"error_threshold": {"short": 0.5}, "overall_error": "x"},
+            tmp_path / "x.tsv",
+            tmp_path / "x.html",
+        )

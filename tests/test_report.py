@@ -126,5 +126,7 @@ def test_claims_table_renders_every_claim(page, ci_data):
     assert rows.count() == len(claims)
     shown = frame.locator("tbody tr td:first-child").all_inner_texts()
     assert shown == list(claims["id"])
-    verdicts = set(frame.locator("td.holds, td.does-not-hold, td.not-tested").all_inner_texts())
+    verdicts = set(
+        frame.locator("td.holds, td.inconclusive, td.contradicted, td.not-tested").all_inner_texts()
+    )
     assert verdicts == set(claims["verdict"])

@@ -3,9 +3,11 @@
 
 
 rule claims:
-    """The paper's claims, one row each, tested over seeds."""
+    """The paper's claims, one row per claim and graph, graded over seeds."""
     input:
         runs=run_targets(),
+        # the corridor's share of the regions, for the novelty claim
+        graphs=expand(f"{RESULTS}/graphs/{{graph}}.json", graph=SIM["graphs"]),
     output:
         tsv=report(
             f"{TABLES}/claims.tsv",
@@ -19,6 +21,8 @@ rule claims:
             category="1. Claims",
             labels={"table": "claims"},
         ),
+        # the verdict counts, read by the report's captions (next to claims.tsv)
+        verdicts=f"{TABLES}/claims_verdicts.rst",
     log:
         f"{LOGS}/results/claims.log",
     benchmark:

@@ -1,4 +1,4 @@
-"""Snakemake adapter: the paper's claims, tested on the sweep."""
+"""Snakemake adapter: the paper's claims, graded on the sweep."""
 
 import sys
 from pathlib import Path
@@ -18,6 +18,8 @@ def main(snakemake, logger):
         snakemake.params.seed,
         snakemake.output.tsv,
         snakemake.output.html,
+        snakemake.output.verdicts,
+        graph_paths=list(snakemake.input.graphs),
         logger=logger,
     )
 

@@ -1,22 +1,71 @@
-"""The paper's claims (Section IV, Figs. 6-9), as data, tested on a sweep.
+"""The paper's claims (Section IV, Figs. 6-9), as data, graded on a sweep.
 
-Each claim is a :class:`Claim`: an id, the figure, the claim in words, how it is tested
-(in words), which graphs it is tested on, which runs it needs, and a test function that
-returns an :class:`Outcome` (effect ``value``, ``p_value``, ``n``, holds or not).
-:func:`evaluate_claims` tests every claim of :data:`CLAIMS` on every graph it applies to
-and returns the rows of ``claims.tsv`` (columns: :mod:`rliac.formats.result_tables`).
-A claim whose runs are not all in the sweep is ``not tested``; its ``statistic`` says
-which runs are missing. A claim that does not hold on the data is a result: nothing here
-is tuned to make claims hold.
+Each claim is a :class:`Claim`: an id, the figure, the claim in words, how it is graded
+(``rule`` and ``statistic``, in words), the graphs it is tested on and those on which the
+paper states it, the runs it needs, and a test function that returns an
+:class:`Outcome`. :func:`evaluate_claims` tests every claim of :data:`CLAIMS` on every
+graph it applies to and returns the rows of ``claims.tsv`` (columns:
+:mod:`rliac.formats.result_tables`), one per claim and graph. Nothing here is tuned to
+make claims hold: a claim that is inconclusive or contradicted is a result.
 
-Tests are over seeds (one value per run): one-sided Mann-Whitney U tests
-(:func:`mwu_p`: exact p-values, or the normal approximation with tie correction when
-values tie), Kruskal-Wallis for Fig. 6, a bootstrap for the one claim comparing the two
-graphs. A claim made of several pairwise comparisons ("A is below each of B, C, D") is an
-intersection-union test: it holds when every pairwise test is significant, i.e. when the
-largest pairwise p is below ``alpha``, and that largest p is its ``p_value``. ``value`` is
-signed so that it is positive when the data go the claim's way; each claim's
-``statistic`` says what it is.
+Scope
+-----
+A row is ``paper`` when the paper states the claim for that figure and building:
+Fig. 6 and Figs. 7-8 are about the building of Fig. 4 (the short corridor; the long
+corridor appears only in Section IV-C, for Fig. 9), Fig. 9 is about both graphs, three of
+its sentences about the long corridor only. The same statement tested on another graph
+is an ``extension`` row. Every ``paper`` row is in the table, ``not tested`` when the
+sweep lacks its runs.
+
+Verdicts and effects
+--------------------
+Every effect is computed over seeds (one value per run) and comes with a percentile
+bootstrap confidence interval at level ``1 - 2 alpha`` (90 % for ``alpha = 0.05``):
+``params.bootstrap`` resamples, seeds drawn with replacement within each group, from a
+numpy Generator seeded by (``params.seed``, claim id, graph), so equal inputs give
+identical tables and one row does not depend on the others. The interval's bounds are the
+one-sided tests at level ``alpha``: ``p_value`` is the share of resamples on the wrong
+side of the claim's bound (the claim holds iff ``p_value < alpha``, iff the interval is on
+the claim's side of the bound) and ``p_contra`` the same for the opposite statement
+(contradicted iff ``p_contra < alpha``). Verdicts are three-way, plus ``not tested``:
+
+``holds``
+    the claim's test is significant (``p_value < alpha``);
+``contradicted``
+    the opposite is significant (``p_contra < alpha``);
+``inconclusive``
+    neither, or fewer than ``params.min_seeds`` seeds in a compared group (the
+    bootstrap of two or three values is no evidence).
+
+A percentile bootstrap is somewhat liberal with few values: with no true difference, a
+``better`` claim holds in about 7.5 % of experiments of 10 seeds per group, 6 % of 20 and
+5 % of 30, for a nominal 5 % (``benchmarks/claims_calibration.py`` measures it); claims
+over several pairs are more conservative (every pair must hold).
+
+How the effect is compared depends on the claim's words (``rule``), with
+``m = params.margin`` (``results.equivalence_margin``), the smallest relative difference
+that matters:
+
+``better`` ("does better", "slightly improves", "learns fastest")
+    holds if the effect is significantly > 0, contradicted if significantly < 0;
+``much_better`` ("much slower", "much more significant")
+    holds if the effect is significantly > m, contradicted if significantly < 0 (an
+    effect between is inconclusive: better, but not shown to be much better);
+``equivalent`` ("not doing much better than", "as much ... as")
+    two one-sided tests (TOST): holds if the effect is significantly inside (-m, m),
+    contradicted if significantly outside it;
+``differ`` (Fig. 6: rooms differ)
+    a Kruskal-Wallis test; holds if p < alpha, never contradicted (the test cannot show
+    that rooms learn alike).
+
+Effects are relative, so that one margin fits errors and time shares alike: a comparison
+"A is below B" has the effect ``1 - mean(A) / mean(B)`` (0.2: A's mean is 20 % below
+B's). A claim made of several pairs ("A is below each of B, C, D") is an
+intersection-union test: it holds when every pair holds (``p_value`` = the largest of
+the pairs'), and it is contradicted when some pair is significantly reversed after a
+Bonferroni correction (``p_contra`` = k x the smallest of the k pairs'). Its effect and
+interval are those of the pair that decides: the weakest pair (the largest ``p_value``),
+or the reversed pair when contradicted; the statistic names it.
 
 The quantities compared (per run, up to the horizon ``H = params.horizon_s``):
 
@@ -24,9 +73,14 @@ The quantities compared (per run, up to the horizon ``H = params.horizon_s``):
   (the time-averaged overall error; lower = faster learning).
 * AUC vs frames: the mean overall error over ``[0, F]`` frames learnt, ``F`` the smallest
   frame count reached by ``H`` among the runs of the claim (so every curve is defined).
-* corridor share: the share of ``[0, H]`` spent in corridor regions.
+* corridor share: the share of ``[0, H]`` spent in corridor regions; for the novelty
+  claim compared with the corridor's share of the graph's regions
+  (``params.corridor_region_share``, from the navigation graphs), the share a robot that
+  does not tell corridor from rooms would spend there.
 
-Adding a claim: append a :class:`Claim` to :data:`CLAIMS` (or pass your own list to
+Adding a claim
+--------------
+Append a :class:`Claim` to :data:`CLAIMS` (or pass your own list to
 :func:`evaluate_claims`). For "A is below B" on one of the quantities above, use
 :func:`ordering_claim`::
 
@@ -38,17 +92,23 @@ Adding a claim: append a :class:`Claim` to :data:`CLAIMS` (or pass your own list
             lower=[("rliac_time_aware", "progress")],
             higher=[("rliac_backward", "progress")],
             metric=AUC_TIME,
+            rule=BETTER,
+            paper=(),  # not a claim of the paper: every row is an extension
         )
     )
 
-Otherwise write a test function ``test(sweep, graph, params) -> Outcome`` (a
-:class:`Sweep` gives each combination's runs and per-seed quantities) and give the
-runs it needs as ``runs(graph, params) -> [(graph, strategy, motivation), ...]``.
+Otherwise write a test function ``test(sweep, graph, params, rng) -> Outcome`` (a
+:class:`Sweep` gives each combination's runs and per-seed quantities; :func:`bootstrap`
+and :func:`graded` turn samples into an outcome; raise :class:`NotTested` when
+something the test needs is missing) and give the runs it needs as
+``runs(graph, params) -> [(graph, strategy, motivation), ...]``.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
+import zlib
 from collections import defaultdict
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -73,11 +133,15 @@ from rliac.formats.result_tables import CLAIMS_COLUMNS
 Combo = tuple[str, str, str]  # (graph, strategy, motivation)
 Arm = tuple[str, str]  # (strategy, motivation): a combo without its graph
 
-HOLDS, DOES_NOT_HOLD, NOT_TESTED = "holds", "does not hold", "not tested"
-
-# fig8-rliac-close-to-rnd: the largest relative per-frame gain of RL-IAC backward over
-# RND that still counts as "not much better than random"
-CLOSE_TO_RND_MAX_GAIN = 0.10
+HOLDS, INCONCLUSIVE, CONTRADICTED, NOT_TESTED = (
+    "holds",
+    "inconclusive",
+    "contradicted",
+    "not tested",
+)
+PAPER, EXTENSION = "paper", "extension"
+BETTER, MUCH_BETTER, EQUIVALENT, DIFFER = "better", "much_better", "equivalent", "differ"
+RULES = (BETTER, MUCH_BETTER, EQUIVALENT, DIFFER)
 
 
 def _whole(x: object) -> bool:
@@ -94,24 +158,42 @@ class ClaimParams:
     """How the claims are tested.
 
     ``horizon_s``: the simulated time (s) up to which runs are compared; ``alpha``: the
-    significance level; ``fig6_combo``: the (graph, strategy, motivation) whose runs
-    Fig. 6 shows; ``fig6_frames``: frames learnt per room at which rooms are compared
-    (None: the largest count reached by every room in every seed by the horizon);
-    ``bootstrap``: resamples of the bootstrap test; ``seed``: the seed of its numpy
-    Generator (the only random choice, so equal inputs give identical tables)."""
+    level of each one-sided test (the confidence intervals are at ``1 - 2 alpha``);
+    ``margin``: the smallest relative difference that matters (``much_better`` and
+    ``equivalent`` claims); ``min_seeds``: the fewest seeds per compared group for a
+    verdict other than inconclusive; ``fig6_combo``: the (graph, strategy, motivation)
+    whose runs Fig. 6 shows; ``fig6_frames``: frames learnt per room at which rooms are
+    compared (None: the largest count reached by every room in every seed by the
+    horizon); ``bootstrap``: resamples of every bootstrap; ``seed``: the seed of their
+    numpy Generators (the only random choice, so equal inputs give identical tables);
+    ``corridor_region_share``: per graph, the share of its regions that are corridor
+    (a mapping, stored as sorted ``(graph, share)`` pairs; a graph not in it makes the
+    novelty claim ``not tested`` there)."""
 
     horizon_s: float
     alpha: float = 0.05
+    margin: float = 0.1
+    min_seeds: int = 5
     fig6_combo: tuple[str, str, str] = ("short", "rnd_learn", "progress")
     fig6_frames: int | None = None
-    bootstrap: int = 2000
+    bootstrap: int = 10000
     seed: int = 0
+    corridor_region_share: Mapping[str, float] | tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self) -> None:
         if not self.horizon_s > 0:
             raise ConfigError(f"claims: the horizon must be > 0 s, got {self.horizon_s}")
-        if not 0 < self.alpha < 1:
-            raise ConfigError(f"results.alpha: must be in (0, 1), got {self.alpha}")
+        if not 0 < self.alpha < 0.5:
+            raise ConfigError(f"results.alpha: must be in (0, 0.5), got {self.alpha}")
+        if not 0 < self.margin < 1:
+            raise ConfigError(
+                f"results.equivalence_margin: must be in (0, 1) (a relative difference), "
+                f"got {self.margin}"
+            )
+        if not (_whole(self.min_seeds) and self.min_seeds >= 2):
+            raise ConfigError(
+                f"results.min_seeds: must be a whole number >= 2, got {self.min_seeds}"
+            )
         combo = tuple(self.fig6_combo)
         if len(combo) != 3 or not all(isinstance(c, str) for c in combo):
             raise ConfigError(
@@ -126,21 +208,54 @@ class ClaimParams:
             )
         if not (_whole(self.bootstrap) and self.bootstrap >= 1):
             raise ConfigError(f"results.bootstrap: must be >= 1 resamples, got {self.bootstrap}")
+        shares = self.corridor_region_share
+        pairs = shares.items() if isinstance(shares, Mapping) else shares
+        checked = []
+        for graph, share in pairs:
+            share = float(share)
+            if not 0 <= share <= 1:
+                raise ConfigError(
+                    f"claims: corridor share of the regions of graph {graph} must be in "
+                    f"[0, 1], got {share}"
+                )
+            checked.append((str(graph), share))
+        object.__setattr__(self, "corridor_region_share", tuple(sorted(checked)))
+
+    def region_share(self, graph: str) -> float | None:
+        """The corridor's share of the regions of ``graph``, None if unknown."""
+        return dict(self.corridor_region_share).get(graph)
+
+    @property
+    def confidence(self) -> float:
+        """The level of the confidence intervals, ``1 - 2 alpha``."""
+        return 1 - 2 * self.alpha
 
 
 @dataclass(frozen=True)
 class Outcome:
     """The result of testing one claim on one graph.
 
-    ``value``: the effect (positive when the data go the claim's way); ``p_value``;
-    ``n``: seeds per compared group (the smallest group); ``holds``; ``note``: appended
-    to the claim's statistic (e.g. the frame count at which curves were compared)."""
+    ``effect``: the effect size (positive when the data go the claim's way), with its
+    bootstrap confidence interval ``ci_low``-``ci_high``; ``p_value``: the claim's test
+    (holds iff < alpha); ``p_contra``: the opposite's (contradicted iff < alpha; NaN
+    when the claim cannot be contradicted); ``n``: seeds per compared group (the
+    smallest group); ``verdict``; ``note``: appended to the claim's statistic (the
+    interval's level, the deciding pair, the frame count at which curves were
+    compared...)."""
 
-    value: float
+    effect: float
+    ci_low: float
+    ci_high: float
     p_value: float
+    p_contra: float
     n: int
-    holds: bool
+    verdict: str
     note: str = ""
+
+
+class NotTested(Exception):
+    """Raised by a claim's test when something it needs is not there; the row is then
+    ``not tested`` and the message goes into its statistic."""
 
 
 class Sweep:
@@ -162,9 +277,7 @@ class Sweep:
     @property
     def graphs(self) -> list[str]:
         """The graphs of the sweep: the paper's first (short, long), then others, sorted."""
-        order = {g: i for i, g in enumerate(GRAPH_LABELS)}
-        found = {combo[0] for combo in self._keys}
-        return sorted(found, key=lambda g: (order.get(g, len(order)), g))
+        return graph_order({combo[0] for combo in self._keys})
 
     def has(self, combo: Combo) -> bool:
         return combo in self._keys
@@ -221,21 +334,36 @@ class Sweep:
         return self._per_seed(("auc_frames", combo, float(frames)), one)
 
 
+def graph_order(graphs) -> list[str]:
+    """Graph ids in display order: the paper's (short, long) first, then others, sorted."""
+    order = {g: i for i, g in enumerate(GRAPH_LABELS)}
+    return sorted(set(graphs), key=lambda g: (order.get(g, len(order)), g))
+
+
 @dataclass(frozen=True)
 class Claim:
     """One claim of the paper.
 
-    ``graphs(sweep_graphs, params)``: the graphs it is tested on (one row each);
-    ``runs(graph, params)``: the combinations it needs on that graph (missing ones make
-    it ``not tested``); ``test(sweep, graph, params)``: the test."""
+    ``rule``: how the effect is graded (:data:`RULES`); ``graphs(sweep_graphs,
+    params)``: the graphs it is tested on (one row each); ``paper``: the graphs on which
+    the paper states it (rows of scope ``paper``, always in the table; the others are
+    ``extension``); ``runs(graph, params)``: the combinations it needs on that graph
+    (missing ones make it ``not tested``); ``test(sweep, graph, params, rng)``: the test,
+    ``rng`` a numpy Generator seeded for this claim and graph."""
 
     id: str
     figure: str
     text: str
+    rule: str
     statistic: str
     graphs: Callable[[Sequence[str], ClaimParams], list[str]]
     runs: Callable[[str, ClaimParams], list[Combo]]
-    test: Callable[[Sweep, str, ClaimParams], Outcome] = field(repr=False)
+    test: Callable[[Sweep, str, ClaimParams, np.random.Generator], Outcome] = field(repr=False)
+    paper: tuple[str, ...] = ("short",)
+
+    def __post_init__(self) -> None:
+        if self.rule not in RULES:
+            raise ValueError(f"claim {self.id}: unknown rule {self.rule!r} (one of {RULES})")
 
 
 def each_graph(graphs: Sequence[str], params: ClaimParams) -> list[str]:
@@ -251,33 +379,162 @@ def only(graph: str) -> Callable[[Sequence[str], ClaimParams], list[str]]:
 # --- statistics -----------------------------------------------------------------------
 
 
-def mwu_p(x: np.ndarray, y: np.ndarray, alternative: str) -> float:
-    """One-sided Mann-Whitney U p-value of ``x`` (n,) against ``y`` (m,):
-    ``alternative="less"`` tests x stochastically below y, ``"greater"`` above. Exact
-    p-value unless values tie (then the normal approximation with tie and continuity
-    corrections). NaNs are dropped; NaN if a sample is empty."""
-    x = np.asarray(x, float)
-    y = np.asarray(y, float)
-    x, y = x[~np.isnan(x)], y[~np.isnan(y)]
-    if x.size == 0 or y.size == 0:
-        return math.nan
-    pooled = np.concatenate([x, y])
-    method = "asymptotic" if np.unique(pooled).size < pooled.size else "exact"
-    return float(stats.mannwhitneyu(x, y, alternative=alternative, method=method).pvalue)
+@dataclass(frozen=True)
+class Estimate:
+    """An effect and its bootstrap distribution: ``effect`` (the statistic on the data),
+    ``boot`` (B,) float64 (the statistic on each resample; NaN where undefined)."""
+
+    effect: float
+    boot: np.ndarray
+
+    def p_at_most(self, bound: float) -> float:
+        """Share of resamples with effect <= ``bound`` (undefined ones included): the
+        one-sided p-value of "effect > bound"."""
+        b = self.boot
+        return float(np.mean(np.isnan(b) | (b <= bound)))
+
+    def p_at_least(self, bound: float) -> float:
+        """Share of resamples with effect >= ``bound`` (undefined ones included): the
+        one-sided p-value of "effect < bound"."""
+        b = self.boot
+        return float(np.mean(np.isnan(b) | (b >= bound)))
+
+    def interval(self, alpha: float) -> tuple[float, float]:
+        """The percentile interval at level ``1 - 2 alpha``, its bounds the one-sided
+        tests: ``low > t`` iff ``p_at_most(t) < alpha`` and ``high < t`` iff
+        ``p_at_least(t) < alpha``. Undefined resamples count against either bound; a
+        bound they decide is NaN."""
+        b = self.boot
+        low = np.quantile(np.where(np.isnan(b), -np.inf, b), alpha, method="inverted_cdf")
+        high = -np.quantile(np.where(np.isnan(b), -np.inf, -b), alpha, method="inverted_cdf")
+        return (
+            float(low) if np.isfinite(low) else math.nan,
+            float(high) if np.isfinite(high) else math.nan,
+        )
 
 
-def _median(v: np.ndarray) -> float:
+def claim_rng(params: ClaimParams, claim_id: str, graph: str) -> np.random.Generator:
+    """The Generator of one claim's row: seeded by ``params.seed``, the claim id and the
+    graph (CRC-32 of the names), so a row's resamples do not depend on other rows."""
+    entropy = [int(params.seed), zlib.crc32(claim_id.encode()), zlib.crc32(graph.encode())]
+    return np.random.default_rng(entropy)
+
+
+def bootstrap(
+    samples: Sequence[np.ndarray],
+    statistic: Callable[..., np.ndarray],
+    params: ClaimParams,
+    rng: np.random.Generator,
+) -> Estimate:
+    """The statistic of ``samples`` (each (n_i,) float, n_i >= 2, no NaN) and its
+    bootstrap distribution: ``params.bootstrap`` resamples, each sample resampled with
+    replacement on its own (``scipy.stats.bootstrap``). ``statistic(*samples, axis)``
+    must be vectorised along ``axis``."""
+    samples = tuple(np.asarray(s, float) for s in samples)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        effect = float(statistic(*samples, axis=-1))
+        res = stats.bootstrap(
+            samples,
+            statistic,
+            n_resamples=int(params.bootstrap),
+            vectorized=True,
+            method="percentile",
+            rng=rng,
+        )
+    boot = np.asarray(res.bootstrap_distribution, float)
+    boot[~np.isfinite(boot)] = math.nan
+    return Estimate(effect if math.isfinite(effect) else math.nan, boot)
+
+
+def reduction(lower: np.ndarray, higher: np.ndarray, axis: int = -1) -> np.ndarray:
+    """``1 - mean(lower) / mean(higher)`` along ``axis``: how much lower the first mean
+    is, relative to the second (NaN where the second is not > 0)."""
+    lo, hi = np.mean(lower, axis=axis), np.mean(higher, axis=axis)
+    with np.errstate(all="ignore"):
+        return np.where(hi > 0, 1 - lo / np.where(hi > 0, hi, 1.0), np.nan)
+
+
+def _tests(rule: str, est: Estimate, margin: float) -> tuple[float, float]:
+    """(p of the claim, p of its opposite) for one estimate under ``rule``."""
+    if rule == BETTER:
+        return est.p_at_most(0.0), est.p_at_least(0.0)
+    if rule == MUCH_BETTER:
+        return est.p_at_most(margin), est.p_at_least(0.0)
+    if rule == EQUIVALENT:
+        tost = max(est.p_at_most(-margin), est.p_at_least(margin))
+        outside = min(est.p_at_most(margin), est.p_at_least(-margin))
+        return tost, outside
+    raise ValueError(f"rule {rule!r} is not graded by bootstrap")
+
+
+def graded(
+    rule: str,
+    estimates: Sequence[Estimate],
+    names: Sequence[str],
+    n: int,
+    params: ClaimParams,
+    note: str = "",
+) -> Outcome:
+    """The outcome of a claim made of one or more comparisons (``estimates``, named by
+    ``names``) under ``rule``: holds when every comparison holds (p = the largest),
+    contradicted when one is significantly the opposite after Bonferroni (p_contra = k x
+    the smallest), inconclusive otherwise; effect and interval of the comparison that
+    decides."""
+    tests = [_tests(rule, e, params.margin) for e in estimates]
+    k = len(tests)
+    p = max(t[0] for t in tests)
+    p_contra = min(1.0, k * min(t[1] for t in tests))
+
+    def effect(i: int) -> float:
+        e = estimates[i].effect
+        return -math.inf if math.isnan(e) else e
+
+    # the deciding pair: the weakest (largest p; ties: the smallest effect), or the most
+    # reversed (smallest p_contra; ties: the most negative effect)
+    weakest = min(range(k), key=lambda i: (-tests[i][0], effect(i)))
+    if p < params.alpha:
+        verdict, at = HOLDS, weakest
+    elif p_contra < params.alpha:
+        verdict, at = CONTRADICTED, min(range(k), key=lambda i: (tests[i][1], effect(i)))
+    else:
+        verdict, at = INCONCLUSIVE, weakest
+    low, high = estimates[at].interval(params.alpha)
+    parts = [_level(params, rule)]
+    if k > 1:
+        which = "reversed" if verdict == CONTRADICTED else "weakest"
+        parts.append(f"{which} of {k} pairs: {names[at]}")
+    if note:
+        parts.append(note)
+    return Outcome(estimates[at].effect, low, high, p, p_contra, n, verdict, "; ".join(parts))
+
+
+def _level(params: ClaimParams, rule: str) -> str:
+    text = f"{100 * params.confidence:g} % CI, {params.bootstrap} resamples"
+    if rule in (MUCH_BETTER, EQUIVALENT):
+        text += f", margin {params.margin:g}"
+    return text
+
+
+def too_few(n: int, effect: float, params: ClaimParams, note: str = "") -> Outcome:
+    """The outcome when a compared group has fewer than ``params.min_seeds`` seeds:
+    inconclusive, the observed effect without interval."""
+    text = f"n = {n} < results.min_seeds = {params.min_seeds} seeds in a group: inconclusive"
+    return Outcome(
+        effect,
+        math.nan,
+        math.nan,
+        math.nan,
+        math.nan,
+        n,
+        INCONCLUSIVE,
+        "; ".join([text, note] if note else [text]),
+    )
+
+
+def _finite(v: np.ndarray) -> np.ndarray:
     v = np.asarray(v, float)
-    v = v[~np.isnan(v)]
-    return float(np.median(v)) if v.size else math.nan
-
-
-def _size(v: np.ndarray) -> int:
-    return int(np.count_nonzero(~np.isnan(np.asarray(v, float))))
-
-
-def _holds(p: float, alpha: float) -> bool:
-    return bool(p < alpha) if not math.isnan(p) else False
+    return v[np.isfinite(v)]
 
 
 @dataclass(frozen=True)
@@ -322,6 +579,15 @@ CORRIDOR = Metric(
     _corridor,
 )
 
+_RULE_TEXT = {
+    BETTER: "holds if the effect is significantly > 0 (p_value: share of resamples <= 0), "
+    "contradicted if significantly < 0",
+    MUCH_BETTER: "a 'much' claim: holds if the effect is significantly > margin (p_value: "
+    "share of resamples <= margin), contradicted if significantly < 0",
+    EQUIVALENT: "a 'close to' claim, two one-sided tests (TOST): holds if the effect is "
+    "significantly inside (-margin, margin), contradicted if significantly outside it",
+}
+
 
 def _labels(arms: Sequence[Arm]) -> dict[Arm, str]:
     """Display names of arms: by strategy if they share the motivation, by motivation
@@ -333,33 +599,22 @@ def _labels(arms: Sequence[Arm]) -> dict[Arm, str]:
     return {a: f"{strategy_label(a[0])} ({motivation_label(a[1])})" for a in arms}
 
 
-def _ordering_text(lower: Sequence[Arm], higher: Sequence[Arm], metric: Metric) -> str:
+def _ordering_text(lower: Sequence[Arm], higher: Sequence[Arm], metric: Metric, rule: str) -> str:
     lab = _labels([*lower, *higher])
     m = metric.name
     k = len(lower) * len(higher)
     if k == 1:
-        lo, hi = lab[lower[0]], lab[higher[0]]
-        test = f"{m}({lo}) < {m}({hi})"
-        value = f"median {m}({hi}) - median {m}({lo})"
+        effect = f"effect = 1 - mean {m}({lab[lower[0]]}) / mean {m}({lab[higher[0]]})"
     else:
-        if len(higher) == 1:
-            others = ", ".join(lab[a] for a in lower)
-            test = f"{m}({lab[higher[0]]}) > {m}(X) for every X of {others}"
-            value = f"the smallest median {m}({lab[higher[0]]}) - median {m}(X)"
-        elif len(lower) == 1:
-            others = ", ".join(lab[a] for a in higher)
-            test = f"{m}({lab[lower[0]]}) < {m}(X) for every X of {others}"
-            value = f"the smallest median {m}(X) - median {m}({lab[lower[0]]})"
-        else:
-            los = ", ".join(lab[a] for a in lower)
-            his = ", ".join(lab[a] for a in higher)
-            test = f"{m}(A) < {m}(B) for every A of {los} and B of {his}"
-            value = f"the smallest median {m}(B) - median {m}(A)"
-        test += f"; p = largest of the {k} (intersection-union test)"
-    return (
-        f"one-sided Mann-Whitney U over seeds: {test}; value = {value}; holds if p < alpha; "
-        f"{metric.meaning}"
-    )
+        los = ", ".join(lab[a] for a in lower)
+        his = ", ".join(lab[a] for a in higher)
+        effect = (
+            f"for each of the {k} pairs (A of {los}; B of {his}): effect = 1 - mean {m}(A) / "
+            f"mean {m}(B); holds if every pair holds (p_value = the largest), contradicted "
+            f"if a pair is significantly reversed (p_contra = {k} x the smallest, "
+            "Bonferroni); effect and CI of the deciding pair"
+        )
+    return f"{effect}; {_RULE_TEXT[rule]}; percentile bootstrap over seeds; {metric.meaning}"
 
 
 def ordering_claim(
@@ -370,29 +625,45 @@ def ordering_claim(
     lower: Sequence[Arm],
     higher: Sequence[Arm],
     metric: Metric,
+    rule: str = BETTER,
+    paper: tuple[str, ...] = ("short",),
 ) -> Claim:
     """The claim "``metric`` of every arm of ``lower`` is below that of every arm of
-    ``higher``" (arms: (strategy, motivation)), on each graph of ``graphs``: one-sided
-    Mann-Whitney U per pair, p = the largest, value = the smallest difference of
-    medians (higher minus lower), holds if p < alpha."""
+    ``higher``" (arms: (strategy, motivation)), on each graph of ``graphs``, graded by
+    ``rule`` (:data:`BETTER`, :data:`MUCH_BETTER`; :data:`EQUIVALENT` for "close to")
+    on the effect ``1 - mean(lower) / mean(higher)`` of every pair; ``paper``: the graphs
+    on which the paper states it."""
     lower, higher = list(lower), list(higher)
+    if rule not in (BETTER, MUCH_BETTER, EQUIVALENT):
+        raise ValueError(
+            f"claim {id}: unknown rule {rule!r} for an ordering (better, much_better or equivalent)"
+        )
+    lab = _labels([*lower, *higher])
 
     def runs(graph: str, params: ClaimParams) -> list[Combo]:
         return [(graph, s, m) for s, m in [*lower, *higher]]
 
-    def test(sweep: Sweep, graph: str, params: ClaimParams) -> Outcome:
-        values, note = metric.values(sweep, runs(graph, params))
-        ps, diffs = [], []
-        for lo in lower:
-            for hi in higher:
-                x, y = values[(graph, *lo)], values[(graph, *hi)]
-                ps.append(mwu_p(x, y, "less"))
-                diffs.append(_median(y) - _median(x))
-        p = math.nan if any(math.isnan(q) for q in ps) else max(ps)
-        n = min(_size(v) for v in values.values())
-        return Outcome(min(diffs), p, n, _holds(p, params.alpha), note)
+    def test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Generator) -> Outcome:
+        raw, note = metric.values(sweep, runs(graph, params))
+        values = {c: _finite(v) for c, v in raw.items()}
+        n = min(v.size for v in values.values())
+        pairs = [(lo, hi) for lo in lower for hi in higher]
+        if n < params.min_seeds:
+            observed = [
+                float(reduction(values[(graph, *lo)], values[(graph, *hi)])) if n else math.nan
+                for lo, hi in pairs
+            ]
+            effect = math.nan if any(math.isnan(e) for e in observed) else min(observed)
+            return too_few(n, effect, params, note)
+        estimates = [
+            bootstrap([values[(graph, *lo)], values[(graph, *hi)]], reduction, params, rng)
+            for lo, hi in pairs
+        ]
+        names = [f"{lab[lo]} vs {lab[hi]}" for lo, hi in pairs]
+        return graded(rule, estimates, names, n, params, note)
 
-    return Claim(id, figure, text, _ordering_text(lower, higher, metric), graphs, runs, test)
+    statistic = _ordering_text(lower, higher, metric, rule)
+    return Claim(id, figure, text, rule, statistic, graphs, runs, test, tuple(paper))
 
 
 # --- the claims that are not orderings ------------------------------------------------
@@ -403,19 +674,28 @@ def _fig6_graph(graphs: Sequence[str], params: ClaimParams) -> list[str]:
 
 
 def _fig6_runs(graph: str, params: ClaimParams) -> list[Combo]:
-    return [params.fig6_combo]
+    return [(graph, *params.fig6_combo[1:])]
 
 
-def _fig6_test(sweep: Sweep, graph: str, params: ClaimParams) -> Outcome:
-    combo = params.fig6_combo
+def _room_spread(*groups: np.ndarray, axis: int = -1) -> np.ndarray:
+    """``1 - min / max`` of the groups' means along ``axis``: how much lower the easiest
+    room's mean error is than the hardest room's (0: all equal)."""
+    means = np.stack([np.mean(g, axis=axis) for g in groups])
+    top = means.max(axis=0)
+    with np.errstate(all="ignore"):
+        return np.where(top > 0, 1 - means.min(axis=0) / np.where(top > 0, top, 1.0), np.nan)
+
+
+def _fig6_test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Generator):
+    (combo,) = _fig6_runs(graph, params)
     tables = sweep.tables(combo)
     rooms = [r for r in learner_names(tables[0]) if r != "corridor"]
     for table, seed in zip(tables, sweep.seeds(combo), strict=True):
-        lacking = [r for r in rooms if f"frames_{r}" not in table.columns]
+        lacking = [r for r in rooms if f"error_{r}" not in table.columns]
         if lacking or learner_names(table) != learner_names(tables[0]):
             raise DataError(
                 f"run {'/'.join(combo)} seed {seed}: its learners differ from those of "
-                f"seed {sweep.seeds(combo)[0]} (or a frames_<learner> column is missing)"
+                f"seed {sweep.seeds(combo)[0]} (or an error_<learner> column is missing)"
             )
     if params.fig6_frames is None:
         n_frames = int(min(t[f"frames_{r}"].iloc[-1] for t in tables for r in rooms))
@@ -432,7 +712,7 @@ def _fig6_test(sweep: Sweep, graph: str, params: ClaimParams) -> Outcome:
                 for t in tables
             ]
         )
-        v = v[~np.isnan(v)]
+        v = v[np.isfinite(v)]
         if v.size:
             groups.append(v)
         else:
@@ -440,27 +720,20 @@ def _fig6_test(sweep: Sweep, graph: str, params: ClaimParams) -> Outcome:
     if dropped:
         note += f"; rooms without a run reaching n: {', '.join(dropped)}"
     note += f"; {len(groups)} rooms"
+    n = min((g.size for g in groups), default=0)
+    nan = math.nan
     if n_frames < 1 or len(groups) < 2:
-        return Outcome(math.nan, math.nan, min((g.size for g in groups), default=0), False, note)
+        return Outcome(nan, nan, nan, nan, nan, n, INCONCLUSIVE, note + ": nothing to compare")
+    if n < params.min_seeds:
+        return too_few(n, nan, params, note)
     if np.unique(np.concatenate(groups)).size < 2:  # all equal: no evidence rooms differ
-        h, p = math.nan, math.nan
-    else:
-        h, p = stats.kruskal(*groups)
-    return Outcome(float(h), float(p), min(g.size for g in groups), _holds(p, params.alpha), note)
-
-
-def _close_to_rnd_test(sweep: Sweep, graph: str, params: ClaimParams) -> Outcome:
-    rnd, bwd = (graph, "rnd", "progress"), (graph, "rliac_backward", "progress")
-    values, note = _auc_frames(sweep, [rnd, bwd])
-    p = mwu_p(values[bwd], values[rnd], "less")
-    med_rnd, med_bwd = _median(values[rnd]), _median(values[bwd])
-    gain = (med_rnd - med_bwd) / med_rnd if med_rnd else math.nan
-    if math.isnan(p) or math.isnan(gain):
-        holds = False
-    else:
-        holds = not (p < params.alpha and gain > CLOSE_TO_RND_MAX_GAIN)
-    n = min(_size(values[rnd]), _size(values[bwd]))
-    return Outcome(gain, p, n, holds, note)
+        return Outcome(0.0, nan, nan, nan, nan, n, INCONCLUSIVE, note + "; all errors equal")
+    p = float(stats.kruskal(*groups).pvalue)
+    est = bootstrap(groups, _room_spread, params, rng)
+    low, high = est.interval(params.alpha)
+    verdict = HOLDS if p < params.alpha else INCONCLUSIVE
+    note = f"{_level(params, DIFFER)}; {note}"
+    return Outcome(est.effect, low, high, p, nan, n, verdict, note)
 
 
 MOTIVATIONS = ("progress", "error", "novelty", "uncertainty")
@@ -471,39 +744,58 @@ def _gap_runs(graph: str, params: ClaimParams) -> list[Combo]:
     return [(g, "rliac_backward", m) for g in _GAP_GRAPHS for m in MOTIVATIONS]
 
 
-def _gap_test(sweep: Sweep, graph: str, params: ClaimParams) -> Outcome:
+def _gap(*samples: np.ndarray, axis: int = -1) -> np.ndarray:
+    """gap(long) - gap(short) of the 8 groups of :func:`_gap_runs` (in that order),
+    gap(graph) = 1 - mean AUC(progress) / the smallest mean AUC of the others (NaN where
+    that is not > 0)."""
+    means = [np.mean(s, axis=axis) for s in samples]
+    gaps = []
+    for i in range(len(_GAP_GRAPHS)):
+        progress, *others = means[4 * i : 4 * i + 4]
+        best = np.minimum.reduce(others)
+        with np.errstate(all="ignore"):
+            gaps.append(np.where(best > 0, 1 - progress / np.where(best > 0, best, 1.0), np.nan))
+    return gaps[1] - gaps[0]
+
+
+def _gap_test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Generator):
     combos = _gap_runs(graph, params)
-    values = {}
-    for c in combos:
-        v = sweep.auc_time(c)
-        values[c] = v[~np.isnan(v)]
+    values = [_finite(sweep.auc_time(c)) for c in combos]
+    n = min(v.size for v in values)
+    if n < params.min_seeds:
+        return too_few(n, float(_gap(*values)) if n else math.nan, params)
+    est = bootstrap(values, _gap, params, rng)
+    return graded(MUCH_BETTER, [est], ["long vs short"], n, params)
 
-    def gaps(med: Mapping[Combo, np.ndarray | float]):
-        out = {}
-        for g in _GAP_GRAPHS:
-            others = np.min([med[(g, "rliac_backward", m)] for m in MOTIVATIONS[1:]], axis=0)
-            out[g] = others - med[(g, "rliac_backward", "progress")]
-        return out["long"] - out["short"]
 
-    value = float(gaps({c: float(np.median(v)) for c, v in values.items()}))
-    rng = np.random.default_rng(params.seed)
-    b = int(params.bootstrap)
-    boot = {}
-    for c in combos:  # fixed order: same seed -> same resamples
-        v = values[c]
-        boot[c] = np.median(v[rng.integers(0, v.size, size=(b, v.size))], axis=1)
-    p = float(np.mean(gaps(boot) <= 0))
-    n = min(v.size for v in values.values())
-    note = f"{b} resamples, numpy seed {params.seed}"
-    return Outcome(value, p, n, _holds(p, params.alpha), note)
+def _novelty_test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Generator):
+    share = params.region_share(graph)
+    if share is None:
+        raise NotTested(
+            f"the corridor's share of the regions of graph {graph} is not known (its "
+            "navigation graph was not given)"
+        )
+    if share <= 0:
+        raise NotTested(f"graph {graph} has no corridor region")
+    values = _finite(sweep.corridor_share((graph, "rliac_backward", "novelty")))
+    note = f"corridor's share of the regions of graph {graph}: {share:.4g}"
+
+    def relative(x: np.ndarray, axis: int = -1) -> np.ndarray:
+        return np.mean(x, axis=axis) / share - 1
+
+    if values.size < params.min_seeds:
+        effect = float(relative(values)) if values.size else math.nan
+        return too_few(values.size, effect, params, note)
+    est = bootstrap([values], relative, params, rng)
+    return graded(EQUIVALENT, [est], ["novelty"], values.size, params, note)
 
 
 # --- the claims -----------------------------------------------------------------------
 
 _RND, _IAC, _RNDL = ("rnd", "progress"), ("iac", "progress"), ("rnd_learn", "progress")
 _FWD, _BWD = ("rliac_forward", "progress"), ("rliac_backward", "progress")
-_FIVE = [_RND, _IAC, _RNDL, _FWD, _BWD]
 _MOT = {m: ("rliac_backward", m) for m in MOTIVATIONS}
+_BOTH = ("short", "long")
 
 CLAIMS: list[Claim] = [
     Claim(
@@ -511,9 +803,13 @@ CLAIMS: list[Claim] = [
         "fig6",
         "Rooms learn at clearly different rates: after the same number of frames taken in "
         "a room, the rooms' errors differ.",
+        DIFFER,
         "Kruskal-Wallis across room learners (not the corridor) of each seed's room error "
         "(error_<room>) after n frames learnt in that room (frames_<room>), in the runs "
-        "named below; value = H statistic; holds if p < alpha",
+        "named below; holds if p_value < alpha, never contradicted (the test cannot show "
+        "that rooms learn alike); effect = 1 - the smallest / the largest of the rooms' "
+        "mean errors (how much lower the easiest room's error is than the hardest's), CI by "
+        "percentile bootstrap over seeds (a spread is never negative: its CI is no test)",
         _fig6_graph,
         _fig6_runs,
         _fig6_test,
@@ -530,19 +826,30 @@ CLAIMS: list[Claim] = [
     ordering_claim(
         "fig7-iac-beats-rnd",
         "fig7",
-        "Versus time, IAC does (slightly) better than RND.",
+        "Versus time, IAC does slightly better than RND.",
         each_graph,
         lower=[_IAC],
         higher=[_RND],
         metric=AUC_TIME,
     ),
     ordering_claim(
+        "fig7-iac-much-slower-than-rliac",
+        "fig7",
+        "Versus time, IAC remains much slower than RL-IAC (forward and backward).",
+        each_graph,
+        lower=[_FWD, _BWD],
+        higher=[_IAC],
+        metric=AUC_TIME,
+        rule=MUCH_BETTER,
+    ),
+    ordering_claim(
         "fig7-rndlearn-beats-iac",
         "fig7",
-        "Versus time, learning during displacement (RND+learn) is much better than IAC.",
+        "Versus time, learning during displacement (RND+learn) significantly speeds up "
+        "learning over the strategies that waste time moving (RND and IAC).",
         each_graph,
         lower=[_RNDL],
-        higher=[_IAC],
+        higher=[_RND, _IAC],
         metric=AUC_TIME,
     ),
     ordering_claim(
@@ -557,7 +864,7 @@ CLAIMS: list[Claim] = [
     ordering_claim(
         "fig7-backward-beats-forward",
         "fig7",
-        "Versus time, backward estimation of the progress (slightly) improves over forward "
+        "Versus time, backward estimation of the progress slightly improves over forward "
         "estimation.",
         each_graph,
         lower=[_BWD],
@@ -573,18 +880,16 @@ CLAIMS: list[Claim] = [
         higher=[_RND, _RNDL, _FWD, _BWD],
         metric=AUC_FRAMES,
     ),
-    Claim(
+    ordering_claim(
         "fig8-rliac-close-to-rnd",
         "fig8",
         "Versus frames learnt, RL-IAC (backward) is not doing much better than random "
-        "exploration (RND).",
-        "one-sided Mann-Whitney U over seeds: AUC_F(RL-IAC backward) < AUC_F(RND); value = "
-        "relative improvement (median AUC_F(RND) - median AUC_F(RL-IAC backward)) / median "
-        "AUC_F(RND); holds unless the test is significant (p < alpha) AND the relative "
-        f"improvement exceeds {CLOSE_TO_RND_MAX_GAIN:g}; {AUC_FRAMES.meaning}",
+        "exploration (RND): their errors per frame learnt are close.",
         each_graph,
-        lambda graph, params: [(graph, *_RND), (graph, *_BWD)],
-        _close_to_rnd_test,
+        lower=[_BWD],
+        higher=[_RND],
+        metric=AUC_FRAMES,
+        rule=EQUIVALENT,
     ),
     ordering_claim(
         "fig9-progress-best",
@@ -594,20 +899,23 @@ CLAIMS: list[Claim] = [
         lower=[_MOT["progress"]],
         higher=[_MOT["error"], _MOT["novelty"], _MOT["uncertainty"]],
         metric=AUC_TIME,
+        paper=_BOTH,
     ),
     Claim(
         "fig9-progress-gap-larger-long",
         "fig9",
         "The advantage of progress over the other motivations is much larger with the long "
         "corridor than with the short one.",
-        "bootstrap over seeds: gap(graph) = smallest median AUC among error, novelty, "
-        "uncertainty minus median AUC of progress (RL-IAC backward); value = gap(long) - "
-        "gap(short); p = share of bootstrap resamples (seeds resampled with replacement "
-        "within each of the 8 graph x motivation groups) with value <= 0; holds if "
-        f"p < alpha; {AUC_TIME.meaning}",
+        MUCH_BETTER,
+        "gap(graph) = 1 - mean AUC(progress) / the smallest mean AUC among error, novelty, "
+        "uncertainty (RL-IAC backward), the relative advantage of progress; effect = "
+        f"gap(long) - gap(short); {_RULE_TEXT[MUCH_BETTER]}; percentile bootstrap over "
+        "seeds, resampled within each of the 8 graph x motivation groups; "
+        f"{AUC_TIME.meaning}",
         only("both"),
         _gap_runs,
         _gap_test,
+        paper=("both",),
     ),
     ordering_claim(
         "fig9-error-fails-long",
@@ -617,16 +925,22 @@ CLAIMS: list[Claim] = [
         lower=[_MOT["progress"]],
         higher=[_MOT["error"]],
         metric=AUC_TIME,
+        paper=("long",),
     ),
-    ordering_claim(
+    Claim(
         "fig9-novelty-corridor",
         "fig9",
         "With the long corridor, novelty spends as much time in the corridor as in the "
-        "rooms: more corridor time than progress.",
+        "rooms: its share of time in the corridor is close to the corridor's share of the "
+        "regions.",
+        EQUIVALENT,
+        "effect = mean corridor share(novelty) / the corridor's share of the graph's "
+        f"regions - 1 (RL-IAC backward); {_RULE_TEXT[EQUIVALENT]}; percentile bootstrap "
+        f"over seeds; {CORRIDOR.meaning}",
         only("long"),
-        lower=[_MOT["progress"]],
-        higher=[_MOT["novelty"]],
-        metric=CORRIDOR,
+        lambda graph, params: [(graph, *_MOT["novelty"])],
+        _novelty_test,
+        paper=("long",),
     ),
     ordering_claim(
         "fig9-uncertainty-avoids-corridor",
@@ -637,8 +951,21 @@ CLAIMS: list[Claim] = [
         lower=[_MOT["uncertainty"]],
         higher=[_MOT["novelty"], _MOT["error"]],
         metric=CORRIDOR,
+        paper=("long",),
     ),
 ]
+
+
+def _row(claim: Claim, graph: str, scope: str, **values) -> dict:
+    return {
+        "id": claim.id,
+        "figure": claim.figure,
+        "graph": graph,
+        "scope": scope,
+        "rule": claim.rule,
+        "claim": claim.text,
+        **values,
+    }
 
 
 def evaluate_claims(
@@ -646,8 +973,9 @@ def evaluate_claims(
     params: ClaimParams,
     claims: Sequence[Claim] | None = None,
 ) -> pd.DataFrame:
-    """Test ``claims`` (default :data:`CLAIMS`) on ``runs``: one row per claim and graph,
-    in the claims' order, with the columns of
+    """Test ``claims`` (default :data:`CLAIMS`) on ``runs``: one row per claim and graph
+    (the graphs of its rule, and those of its ``paper`` scope even if the sweep lacks
+    them), in the claims' order, with the columns of
     :data:`rliac.formats.result_tables.CLAIMS_COLUMNS`. Deterministic: equal inputs give
     equal tables. :class:`DataError` if a run ends before ``params.horizon_s``."""
     claims = CLAIMS if claims is None else list(claims)
@@ -657,26 +985,86 @@ def evaluate_claims(
     sweep = Sweep(runs, params.horizon_s)
     rows = []
     for claim in claims:
-        for graph in claim.graphs(sweep.graphs, params):
-            row = {"id": claim.id, "figure": claim.figure, "graph": graph, "claim": claim.text}
+        graphs = graph_order([*claim.graphs(sweep.graphs, params), *claim.paper])
+        for graph in graphs:
+            scope = PAPER if graph in claim.paper else EXTENSION
             missing = [c for c in claim.runs(graph, params) if not sweep.has(c)]
-            if missing:
-                row |= {
-                    "statistic": f"{claim.statistic}; not tested, no runs for "
-                    + ", ".join("/".join(c) for c in missing),
-                    "value": math.nan,
-                    "p_value": math.nan,
-                    "n": 0,
-                    "verdict": NOT_TESTED,
-                }
-            else:
-                out = claim.test(sweep, graph, params)
-                row |= {
-                    "statistic": claim.statistic + (f"; {out.note}" if out.note else ""),
-                    "value": float(out.value),
-                    "p_value": float(out.p_value),
-                    "n": int(out.n),
-                    "verdict": HOLDS if out.holds else DOES_NOT_HOLD,
-                }
-            rows.append(row)
+            reason = "no runs for " + ", ".join("/".join(c) for c in missing) if missing else ""
+            if not reason:
+                try:
+                    out = claim.test(sweep, graph, params, claim_rng(params, claim.id, graph))
+                except NotTested as e:
+                    reason = str(e)
+            if reason:
+                rows.append(
+                    _row(
+                        claim,
+                        graph,
+                        scope,
+                        statistic=f"{claim.statistic}; not tested, {reason}",
+                        effect=math.nan,
+                        ci_low=math.nan,
+                        ci_high=math.nan,
+                        p_value=math.nan,
+                        p_contra=math.nan,
+                        n=0,
+                        verdict=NOT_TESTED,
+                    )
+                )
+                continue
+            rows.append(
+                _row(
+                    claim,
+                    graph,
+                    scope,
+                    statistic=claim.statistic + (f"; {out.note}" if out.note else ""),
+                    effect=float(out.effect),
+                    ci_low=float(out.ci_low),
+                    ci_high=float(out.ci_high),
+                    p_value=float(out.p_value),
+                    p_contra=float(out.p_contra),
+                    n=int(out.n),
+                    verdict=out.verdict,
+                )
+            )
     return pd.DataFrame(rows, columns=CLAIMS_COLUMNS)
+
+
+VERDICT_ORDER = (HOLDS, INCONCLUSIVE, CONTRADICTED, NOT_TESTED)
+
+
+def verdict_counts(table: pd.DataFrame) -> dict[str, dict[str, int]]:
+    """{scope: {verdict: rows}} of a claims table, every scope and verdict present
+    (zeros included), in the orders ``paper, extension`` and :data:`VERDICT_ORDER`."""
+    return {
+        scope: {
+            v: int(((table["scope"] == scope) & (table["verdict"] == v)).sum())
+            for v in VERDICT_ORDER
+        }
+        for scope in (PAPER, EXTENSION)
+    }
+
+
+def verdict_sentences(table: pd.DataFrame) -> list[str]:
+    """The verdict counts in two sentences: the ``paper`` rows, then the extensions."""
+    counts = verdict_counts(table)
+    words = {HOLDS: "hold", INCONCLUSIVE: "inconclusive", CONTRADICTED: "contradicted"}
+
+    def listing(c: dict[str, int]) -> str:
+        text = ", ".join(f"{c[v]} {words[v]}" for v in (HOLDS, INCONCLUSIVE, CONTRADICTED))
+        return text + (f", {c[NOT_TESTED]} not tested" if c[NOT_TESTED] else "")
+
+    paper, ext = counts[PAPER], counts[EXTENSION]
+    return [
+        f"Claims as the paper states them (scope paper, {sum(paper.values())} rows): "
+        f"{listing(paper)}.",
+        f"The same statements on another graph (scope extension, {sum(ext.values())} rows): "
+        f"{listing(ext)}.",
+    ]
+
+
+def verdicts_rst(sentences: Sequence[str]) -> str:
+    """:func:`verdict_sentences` as one reStructuredText paragraph, the ``paper`` rows
+    in bold."""
+    first, *rest = sentences
+    return " ".join([f"**{first}**", *rest]) + "\n"

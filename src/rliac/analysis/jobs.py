@@ -14,10 +14,11 @@ from pathlib import Path
 from typing import Any
 
 from rliac.analysis import figures
-from rliac.analysis.claims import ClaimParams, evaluate_claims
+from rliac.analysis.claims import ClaimParams, evaluate_claims, verdict_sentences, verdicts_rst
 from rliac.analysis.report_tables import write_table_html
 from rliac.analysis.runs import load_runs
 from rliac.analysis.summary import summarize
+from rliac.atomic import write_text
 from rliac.errors import ConfigError, DataError
 from rliac.formats.result_tables import write_claims, write_summary
 
@@ -82,16 +83,39 @@ def summary_job(
     logger.info("summary: %d rows -> %s", len(table), out_tsv)
 
 
-def claim_params(simulation: Mapping[str, Any], results: Mapping[str, Any], seed: int):
-    """The claims' parameters from the configuration."""
+def claim_params(
+    simulation: Mapping[str, Any],
+    results: Mapping[str, Any],
+    seed: int,
+    graph_paths: Sequence[PathLike] = (),
+) -> ClaimParams:
+    """The claims' parameters from the configuration; ``graph_paths``: navigation graphs
+    (``<graph>.json``, named by their file's stem), whose corridor share of regions the
+    novelty claim needs. :class:`DataError` naming a graph file whose regions do not all
+    say whether they are corridor."""
+    from rliac.formats.graph import read_graph
+
+    shares = {}
+    for path in graph_paths:
+        graph = read_graph(path, require_frames=False)
+        unknown = [r.id for r in graph.regions if r.corridor is None]
+        if unknown or not graph.regions:
+            raise DataError(
+                f"{path}: regions {unknown[:5]} do not say whether they are corridor; the "
+                "claims need the corridor's share of the regions"
+            )
+        shares[Path(path).stem] = float(graph.corridor_array().mean())
     fig6 = results["fig6"]
     return ClaimParams(
         horizon_s=float(simulation["time_budget_s"]),
         alpha=float(results["alpha"]),
+        margin=float(results.get("equivalence_margin", ClaimParams.margin)),
+        min_seeds=int(results.get("min_seeds", ClaimParams.min_seeds)),
         fig6_combo=(fig6["graph"], fig6["strategy"], fig6["motivation"]),
         fig6_frames=fig6["frames"],
         bootstrap=int(results["bootstrap"]),
         seed=int(seed),
+        corridor_region_share=shares,
     )
 
 
@@ -102,29 +126,58 @@ def claims_job(
     seed: int,
     out_tsv: PathLike,
     out_html: PathLike,
+    out_verdicts: PathLike | None = None,
     *,
+    graph_paths: Sequence[PathLike] = (),
     logger: logging.Logger | None = None,
 ) -> None:
-    """``claims.tsv`` (and its HTML view): one row per claim of the paper, tested."""
+    """``claims.tsv``, its HTML view for the report (the verdict counts first) and, if
+    ``out_verdicts`` is given, the verdict counts as a reStructuredText paragraph (read
+    by the report's captions): one row per claim of the paper and graph, graded."""
     logger = logger or log
     runs = _load(run_paths, logger, results)
-    params = claim_params(simulation, results, seed)
+    params = claim_params(simulation, results, seed, graph_paths)
+    t0 = time.perf_counter()
     table = evaluate_claims(runs, params)
+    logger.info("graded %d claim rows in %.1f s", len(table), time.perf_counter() - t0)
+    sentences = verdict_sentences(table)
     write_claims(out_tsv, table)
-    verdicts = table["verdict"].value_counts().to_dict()
+    conf = f"{100 * params.confidence:g} %"
     write_table_html(
         out_html,
         table,
-        title="The paper's claims, tested on this experiment",
+        title="The paper's claims, graded on this experiment",
         caption=(
-            "One row per claim of the paper (Figs. 6-9) and graph. The statistic column says "
-            f"how the claim is tested over seeds; a claim holds when p < {params.alpha:g}. "
-            "Verdicts: " + ", ".join(f"{v} {k}" for k, v in sorted(verdicts.items())) + "."
+            "One row per claim of the paper (Figs. 6-9) and graph; scope paper: as the "
+            "paper states it, extension: the same statement on another graph. Effect: "
+            "positive in the claim's direction (mostly 1 - the ratio of two means over "
+            f"seeds), with its {conf} bootstrap confidence interval. A claim holds when "
+            f"its test is significant (p_value < {params.alpha:g}), is contradicted when "
+            f"the opposite is (p_contra < {params.alpha:g}), and is inconclusive "
+            f"otherwise or with fewer than {params.min_seeds} seeds; 'much' and 'close "
+            f"to' claims use the margin {params.margin:g}. The statistic column says how "
+            "each claim is tested."
         ),
         highlight="verdict",
+        intro=sentences,
     )
+    if out_verdicts is not None:
+        write_text(out_verdicts, verdicts_rst(sentences))
     for row in table.itertuples():
-        logger.info("claim %s (%s): %s, p = %s", row.id, row.graph, row.verdict, row.p_value)
+        logger.info(
+            "claim %s (%s, %s): %s, effect %.4g [%.4g, %.4g], p = %.4g, p_contra = %.4g",
+            row.id,
+            row.graph,
+            row.scope,
+            row.verdict,
+            row.effect,
+            row.ci_low,
+            row.ci_high,
+            row.p_value,
+            row.p_contra,
+        )
+    for sentence in sentences:
+        logger.info("%s", sentence)
 
 
 def figure_job(

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import html
 import math
+from collections.abc import Sequence
 from pathlib import Path
 
 import pandas as pd
@@ -20,8 +21,10 @@ th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; vertical-align: top; }
 th { background: #f0f0f0; position: sticky; top: 0; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
 td.holds { background: #d8f0d8; font-weight: bold; }
-td.does-not-hold { background: #f6d6d6; font-weight: bold; }
+td.inconclusive { background: #f7efd2; }
+td.contradicted { background: #f6d6d6; font-weight: bold; }
 td.not-tested { background: #eeeeee; color: #666; }
+p.intro { max-width: 60em; margin: 0 0 0.6em 0; }
 """
 
 
@@ -38,9 +41,16 @@ def _cell(value) -> tuple[str, str]:
     return html.escape(str(value)), ""
 
 
-def table_html(df: pd.DataFrame, title: str, caption: str, highlight: str | None = None) -> str:
+def table_html(
+    df: pd.DataFrame,
+    title: str,
+    caption: str,
+    highlight: str | None = None,
+    intro: Sequence[str] = (),
+) -> str:
     """An HTML page showing ``df``; cells of the column ``highlight`` are coloured by
-    their value (``holds``, ``does not hold``, ``not tested``)."""
+    their value (``holds``, ``inconclusive``, ``contradicted``, ``not tested``);
+    ``intro``: paragraphs shown above the table (plain text, the first in bold)."""
     head = "".join(f"<th>{html.escape(str(c))}</th>" for c in df.columns)
     rows = []
     for rec in df.itertuples(index=False):
@@ -52,9 +62,14 @@ def table_html(df: pd.DataFrame, title: str, caption: str, highlight: str | None
                 cls = str(value).replace(" ", "-")
             cells.append(f'<td class="{cls}">{text}</td>' if cls else f"<td>{text}</td>")
         rows.append("<tr>" + "".join(cells) + "</tr>")
+    texts = [html.escape(t) for t in intro]
+    if texts:
+        texts[0] = f"<b>{texts[0]}</b>"
+    paragraphs = "".join(f'<p class="intro">{t}</p>\n' for t in texts)
     return (
         "<!DOCTYPE html>\n<html><head><meta charset='utf-8'>"
         f"<title>{html.escape(title)}</title><style>{_STYLE}</style></head><body>\n"
+        f"{paragraphs}"
         f"<table><caption><b>{html.escape(title)}.</b> {html.escape(caption)}</caption>\n"
         f"<thead><tr>{head}</tr></thead>\n<tbody>\n" + "\n".join(rows) + "\n</tbody></table>\n"
         "</body></html>\n"
@@ -62,7 +77,12 @@ def table_html(df: pd.DataFrame, title: str, caption: str, highlight: str | None
 
 
 def write_table_html(
-    path: str | Path, df: pd.DataFrame, title: str, caption: str, highlight: str | None = None
+    path: str | Path,
+    df: pd.DataFrame,
+    title: str,
+    caption: str,
+    highlight: str | None = None,
+    intro: Sequence[str] = (),
 ) -> None:
     """Write :func:`table_html` atomically."""
-    write_text(path, table_html(df, title, caption, highlight))
+    write_text(path, table_html(df, title, caption, highlight, intro))

@@ -33,7 +33,7 @@ time budget of the runs). ``_std`` columns are sample standard deviations
     frames learnt by time ``H`` (count).
 
 ``claims.tsv``: one row per claim of the paper and graph (see :mod:`rliac.analysis.claims`
-for the claims and how each is tested).
+for the claims and how each is graded).
 
 ``id``
     the claim's id, e.g. ``fig7-rnd-slowest``.
@@ -42,23 +42,41 @@ for the claims and how each is tested).
 ``graph``
     the navigation graph the claim was tested on (``short``, ``long``, or ``both`` for a
     claim comparing the two).
+``scope``
+    ``paper``: the paper states the claim for this figure and graph (Figs. 6-8: the
+    short corridor, the building of Fig. 4; Fig. 9: both, or the one its sentence
+    names); ``extension``: the same statement tested on another graph.
+``verdict``
+    ``holds`` (the claim's test is significant: ``p_value < alpha``), ``contradicted``
+    (the opposite is significant: ``p_contra < alpha``), ``inconclusive`` (neither, or
+    too few seeds), or ``not tested`` (the runs, or the graph, the claim needs are not
+    there).
+``effect``
+    the claim's effect size, signed so that it is positive when the data go the claim's
+    way, in the unit the statistic states (mostly a relative difference of means over
+    seeds: 0.2 = 20 % lower; dimensionless). Empty when not tested.
+``ci_low``, ``ci_high``
+    its percentile bootstrap confidence interval over seeds, at level ``1 - 2 alpha``
+    (each bound a one-sided test at level ``alpha``); empty when not computed.
+``p_value``
+    the p-value of the claim's test (for ``equivalent`` claims the larger of the two
+    one-sided tests; for a claim over several pairs the largest of theirs).
+``p_contra``
+    the p-value of the opposite statement (for a claim over several pairs, Bonferroni:
+    k x the smallest); empty for claims that cannot be contradicted.
+``n``
+    seeds per compared group (the smallest group); 0 when not tested.
+``rule``
+    how the effect is graded: ``better`` (> 0), ``much_better`` (> the margin),
+    ``equivalent`` (inside (-margin, margin), two one-sided tests) or ``differ``
+    (Kruskal-Wallis).
 ``claim``
     the claim in words.
 ``statistic``
-    how it is tested, in words: the test, the p-value, what ``value`` is, and the
-    parameters used (e.g. the frame count at which curves are compared); for a claim
-    that is not tested, which runs were missing.
-``value``
-    the claim's effect size, in the unit documented in ``statistic`` (AUC differences
-    are dimensionless, corridor-share differences too); signed so that it is positive
-    when the data go in the claim's direction. Empty when not tested.
-``p_value``
-    the p-value of the test (empty when not tested or undefined).
-``n``
-    seeds per compared group (the smallest group); 0 when not tested.
-``verdict``
-    ``holds``, ``does not hold``, or ``not tested`` (the runs the claim needs are not in
-    the sweep).
+    how it is tested, in words: what ``effect`` is, the rule, the interval's level, the
+    bootstrap resamples and margin, the pair that decides a claim over several pairs,
+    other parameters (e.g. the frame count at which curves are compared); for a claim
+    that is not tested, what was missing.
 """
 
 from __future__ import annotations
@@ -97,19 +115,27 @@ CLAIMS_COLUMNS = [
     "id",
     "figure",
     "graph",
+    "scope",
+    "verdict",
+    "effect",
+    "ci_low",
+    "ci_high",
+    "p_value",
+    "p_contra",
+    "n",
+    "rule",
     "claim",
     "statistic",
-    "value",
-    "p_value",
-    "n",
-    "verdict",
 ]
 
-VERDICTS = ("holds", "does not hold", "not tested")
+VERDICTS = ("holds", "inconclusive", "contradicted", "not tested")
+SCOPES = ("paper", "extension")
 
 # string columns: read as strings even when a value looks like a number
 _SUMMARY_STR = {"graph": str, "strategy": str, "motivation": str}
-_CLAIMS_STR = {c: str for c in ("id", "figure", "graph", "claim", "statistic", "verdict")}
+_CLAIMS_STR = {
+    c: str for c in ("id", "figure", "graph", "scope", "verdict", "rule", "claim", "statistic")
+}
 
 
 def _write(path: PathLike, df: pd.DataFrame, columns: list[str], what: str) -> None:
@@ -139,21 +165,33 @@ def read_summary(path: PathLike) -> pd.DataFrame:
     return _read(path, SUMMARY_COLUMNS, "summary table", _SUMMARY_STR)
 
 
+def _unknown(df: pd.DataFrame) -> str:
+    """What is wrong with the verdict and scope columns of a claims table ("" if
+    nothing)."""
+    problems = []
+    for col, allowed in (("verdict", VERDICTS), ("scope", SCOPES)):
+        if col in df.columns:
+            bad = sorted(set(df[col]) - set(allowed))
+            if bad:
+                problems.append(f"unknown {col}(s) {bad} (expected one of {allowed})")
+    return "; ".join(problems)
+
+
 def write_claims(path: PathLike, df: pd.DataFrame) -> None:
     """Write ``claims.tsv`` atomically: the columns of the module docstring, in that
-    order. ``ValueError`` if a verdict is not one of :data:`VERDICTS`."""
-    if "verdict" in df.columns:
-        bad = sorted(set(df["verdict"]) - set(VERDICTS))
-        if bad:
-            raise ValueError(f"claims table: unknown verdict(s) {bad} (expected {VERDICTS})")
+    order. ``ValueError`` if a verdict is not one of :data:`VERDICTS` or a scope not
+    one of :data:`SCOPES`."""
+    problem = _unknown(df)
+    if problem:
+        raise ValueError(f"claims table: {problem}")
     _write(path, df, CLAIMS_COLUMNS, "claims table")
 
 
 def read_claims(path: PathLike) -> pd.DataFrame:
     """Read ``claims.tsv``; :class:`DataError` naming the file if it is missing,
-    malformed, lacks a column or has an unknown verdict."""
+    malformed, lacks a column or has an unknown verdict or scope."""
     df = _read(path, CLAIMS_COLUMNS, "claims table", _CLAIMS_STR)
-    bad = sorted(set(df["verdict"]) - set(VERDICTS))
-    if bad:
-        raise DataError(f"{path}: unknown verdict(s) {bad} (expected one of {VERDICTS})")
+    problem = _unknown(df)
+    if problem:
+        raise DataError(f"{path}: {problem}")
     return df

@@ -1,0 +1,94 @@
+"""How often the claims' rules give a wrong verdict, by seeds per group (Monte Carlo).
+
+The claims (:mod:`rliac.analysis.claims`) grade effects by percentile bootstrap over
+seeds; a percentile bootstrap is somewhat liberal with few values. This script measures
+it on normal samples (mean 0.5, standard deviation 0.05, the scale of a time-averaged
+error), with the rules and parameters of the claims table (``alpha``, the margin,
+``bootstrap`` resamples), for several numbers of seeds per group:
+
+``better, no difference``
+    both groups from the same distribution: how often ``better`` holds, and how often it
+    is contradicted (each should be ``alpha``);
+``better, 10 % effect``
+    the first group's mean 10 % lower: how often ``better`` holds (the power);
+``equivalent, effect on the margin``
+    the first group's mean lower by exactly the margin: how often ``equivalent`` holds
+    (should be at most ``alpha``).
+
+Every draw comes from one numpy Generator (``--seed``), so a run is reproducible. Run as
+``python benchmarks/claims_calibration.py [--replications R] [--seeds 5 10 20]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from rliac.analysis.claims import (
+    BETTER,
+    CONTRADICTED,
+    EQUIVALENT,
+    HOLDS,
+    ClaimParams,
+    bootstrap,
+    graded,
+    reduction,
+)
+
+
+def verdict(rule: str, x: np.ndarray, y: np.ndarray, params: ClaimParams, rng) -> str:
+    est = bootstrap([x, y], reduction, params, rng)
+    return graded(rule, [est], ["x vs y"], x.size, params).verdict
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--replications", type=int, default=1000)
+    ap.add_argument("--seeds", type=int, nargs="+", default=[5, 10, 20])
+    ap.add_argument("--bootstrap", type=int, default=2000)
+    ap.add_argument("--alpha", type=float, default=0.05)
+    ap.add_argument("--margin", type=float, default=0.1)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    rng = np.random.default_rng(args.seed)
+    mean, sd, r = 0.5, 0.05, args.replications
+    print(
+        f"{r} replications, {args.bootstrap} resamples, alpha {args.alpha:g}, margin "
+        f"{args.margin:g}; samples N({mean}, {sd}); nominal error rate {args.alpha:g}"
+    )
+    print(
+        f"{'seeds':>5}  {'no diff: holds':>14}  {'contradicted':>12}  {'10 % effect: holds':>18}"
+        f"  {'on the margin: equivalent':>25}  {'s':>5}"
+    )
+    for n in args.seeds:
+        params = ClaimParams(
+            horizon_s=1.0,
+            alpha=args.alpha,
+            margin=args.margin,
+            min_seeds=2,
+            bootstrap=args.bootstrap,
+        )
+        t0 = time.perf_counter()
+        counts = dict.fromkeys(["null_holds", "null_contra", "power", "margin_holds"], 0)
+        for _ in range(r):
+            y = rng.normal(mean, sd, n)
+            v = verdict(BETTER, rng.normal(mean, sd, n), y, params, rng)
+            counts["null_holds"] += v == HOLDS
+            counts["null_contra"] += v == CONTRADICTED
+            x = rng.normal(0.9 * mean, 0.9 * sd, n)
+            counts["power"] += verdict(BETTER, x, y, params, rng) == HOLDS
+            lower = 1 - args.margin
+            x = rng.normal(lower * mean, lower * sd, n)
+            counts["margin_holds"] += verdict(EQUIVALENT, x, y, params, rng) == HOLDS
+        rate = {k: v / r for k, v in counts.items()}
+        print(
+            f"{n:>5}  {rate['null_holds']:>14.3f}  {rate['null_contra']:>12.3f}  "
+            f"{rate['power']:>18.3f}  {rate['margin_holds']:>25.3f}  "
+            f"{time.perf_counter() - t0:>5.1f}"
+        )
+
+
+if __name__ == "__main__":
+    main()
