@@ -6,7 +6,8 @@ the region tables and the learning samples.  For every strategy it times one run
 (motivation `progress`, the config's horizon) with this checkout's code and, in the
 same invocation, with the code of a baseline git revision (``--baseline``, default
 ``HEAD``: the last commit), each in its own single-threaded Python process, and prints
-the wall times, the frames learnt and the ratio.  With ``--baseline none`` it times
+the wall times, the frames learnt and the ratio (the two are measured strategy by
+strategy, one after the other, so that both see the same load).  With ``--baseline none`` it times
 this checkout only, with the `exact` planner as the baseline (what the paper's
 planner costs).
 
@@ -53,7 +54,7 @@ def _worker(args: argparse.Namespace) -> None:
         sim["time_budget_s"] = args.budget
     params = SimulationParams.from_config(sim)
 
-    def run(strategy: str, planner: dict, seed: int) -> tuple[float, int]:
+    def run(strategy: str, planner: dict, seed: int, p=params) -> tuple[float, int]:
         t0 = time.perf_counter()
         table, _ = simulate(
             graph,
@@ -62,14 +63,16 @@ def _worker(args: argparse.Namespace) -> None:
             strategy,
             "progress",
             seed,
-            params,
+            p,
             learner_config=cfg["learner"],
             progress_config=cfg["progress"],
             planner_config=planner,
         )
         return time.perf_counter() - t0, int(table.frames.iloc[-1])
 
-    run("rliac_backward", cfg["planner"], 0)  # warm up (numba compilation, imports)
+    # warm up (imports, numba's compiled kernels) on a short run
+    short = SimulationParams.from_config({**sim, "time_budget_s": 200.0})
+    run("rliac_backward", cfg["planner"], 0, short)
     out = {}
     for strategy in args.strategies:
         planner = dict(cfg["planner"])
@@ -146,10 +149,12 @@ def main() -> None:
         for key, v in now.items():
             print(f"{key:<24} {v['median_s']:9.2f} {v['frames']:7.0f} {v['median_s'] / base_s:8.2f}")
         return
+    base, now = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
         src = _export(args.baseline, Path(tmp))
-        base = _measure(src, args, args.strategies)
-        now = _measure(None, args, args.strategies)
+        for strategy in args.strategies:  # alternate, so that both see the same load
+            base.update(_measure(src, args, [strategy]))
+            now.update(_measure(None, args, [strategy]))
     print(
         f"{'strategy':<20} {'baseline s':>10} {'frames':>7} {'now s':>8} {'frames':>7} "
         f"{'now / baseline':>14}"

@@ -339,3 +339,22 @@ def test_from_config():
         OnlineRandomForest.from_config({"n_estimators": 3, "trees_per_update": 4})
     with pytest.raises(ConfigError, match="learner"):
         OnlineRandomForest.from_config([1, 2])
+
+
+@pytest.mark.parametrize("max_depth", [10, 3, -1])
+def test_all_features_kernel_grows_the_reference_tree(rng, max_depth):
+    """The fast kernel used when every feature is a candidate (the default) grows the
+    same trees as the general kernel with max_features = d, ties included."""
+    from rliac.explore.learner import _build_hist_tree, _build_hist_tree_all
+
+    X = rng.integers(0, 256, (3000, 12), dtype=np.uint8)
+    X[:, 3] = X[:, 3] // 64  # coarse features: many ties between thresholds
+    X[:, 7] = 5  # a constant feature
+    y = ((X[:, 0].astype(int) + 40 * X[:, 3] + rng.integers(0, 60, 3000)) > 250).astype(np.int8)
+    idx = np.sort(rng.choice(3000, 2400, replace=False)).astype(np.int64)
+    for seed in range(8):
+        a = _build_hist_tree(X, y, idx.copy(), max_depth, X.shape[1], 10, seed)
+        b = _build_hist_tree_all(X, y, idx.copy(), max_depth, 10, seed)
+        assert a[4] == b[4] and len(a[0]) > 5
+        for u, v in zip(a[:4], b[:4], strict=True):
+            np.testing.assert_array_equal(u, v)

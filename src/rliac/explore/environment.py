@@ -290,6 +290,7 @@ class Evaluator:
                 owner = np.zeros(0, np.int64)
             self.by_learner.append((X, T, owner))
         self.frame_error = [np.ones(len(T)) for _, T, _ in self.by_learner]
+        self._summary: tuple[float, float, list[float]] | None = None
         n_frames = sum(len(T) for _, T, _ in self.by_learner)
         if n_frames == 0:
             raise DataError("the evaluation set is empty: no region has evaluation frames")
@@ -306,6 +307,19 @@ class Evaluator:
         regions = np.unique(owner)
         sums = [np.bincount(owner, weights=v, minlength=len(self.region_f1)) for v in (tp, fp, fn)]
         self.region_f1[regions] = _f1(*(v[regions] for v in sums))
+        self._summary = None
+
+    def summary(self) -> tuple[float, float, list[float]]:
+        """``(error, error_all_frames, [learner_error(L) for every L])``, cached until
+        the next :meth:`update`."""
+        if self._summary is None:
+            n = len(self.by_learner)
+            self._summary = (
+                self.error,
+                self.error_all_frames,
+                [self.learner_error(L) for L in range(n)],
+            )
+        return self._summary
 
     @property
     def error(self) -> float:
@@ -500,7 +514,7 @@ class ExplorationEnv:
 
     def record(self, step: int, action: str) -> dict[str, Any]:
         """One row of the run table: the state after ``action`` (``rliac.formats.runs``)."""
-        ev = self.evaluator
+        error, error_all_frames, learner_errors = self.evaluator.summary()
         row: dict[str, Any] = {
             "step": step,
             "time_s": self.time_s,
@@ -509,11 +523,11 @@ class ExplorationEnv:
             "region": self.region,
             "learner": int(self.learner_of[self.region]),
             "corridor": int(self.corridor[self.region]),
-            "error": ev.error,
-            "error_all_frames": ev.error_all_frames,
+            "error": error,
+            "error_all_frames": error_all_frames,
         }
         for L, name in enumerate(self.learner_names):
-            row[f"error_{name}"] = ev.learner_error(L)
+            row[f"error_{name}"] = learner_errors[L]
         for L, name in enumerate(self.learner_names):
             row[f"frames_{name}"] = int(self.frames_by[L])
         return row

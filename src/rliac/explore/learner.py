@@ -57,9 +57,9 @@ that setting.
 Prediction walks all trees in compiled code, level by level over the samples (about
 3 ms for 30 trees x 4000 samples); for scikit-learn trees it gives exactly the votes of
 the trees' own ``predict``.  The per-tree votes on recently seen sample sets are
-cached (``vote_cache``, keyed by content), so predicting again on the same frames
-after an update, as the backward evaluation does for every region, only walks the
-``trees_per_update`` retrained trees.
+cached (``vote_cache``, keyed by content: shape, CRC-32 and Adler-32), so predicting
+again on the same frames after an update, as the backward evaluation does for every
+region, only walks the ``trees_per_update`` retrained trees.
 
 The class follows scikit-learn's estimator contract (parameters stored unchanged by
 ``__init__``, fitted attributes ending in ``_``, a ``random_state``), so
@@ -72,7 +72,7 @@ gives identical predictions.
 
 from __future__ import annotations
 
-import hashlib
+import zlib
 from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -125,6 +125,15 @@ def _splitmix64(state):
 
 
 @numba.njit(cache=True, nogil=True)
+def _reciprocals(n):
+    """``inv[k] = 1 / k`` for ``k = 1..n`` (``inv[0] = 0``): the Gini scan multiplies."""
+    inv = np.zeros(n + 1)
+    for k in range(1, n + 1):
+        inv[k] = 1.0 / k
+    return inv
+
+
+@numba.njit(cache=True, nogil=True)
 def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, seed):
     """Grow one tree on binned features (uint8) with best Gini splits.
 
@@ -149,11 +158,9 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
     st_end = np.empty(cap, np.int64)
     st_depth = np.empty(cap, np.int64)
     feats = np.arange(d)
-    all_features = max_features >= d
-    hn_one = np.zeros(256, np.int64)
-    hp_one = np.zeros(256, np.int64)
-    hn_all = np.zeros((d if all_features else 1, 256), np.int64)
-    hp_all = np.zeros((d if all_features else 1, 256), np.int64)
+    inv = _reciprocals(n)
+    hn = np.zeros(256, np.int64)
+    hp = np.zeros(256, np.int64)
     sp = 1
     st_node[0] = 0
     st_start[0] = 0
@@ -182,18 +189,6 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
         bf = -1
         bv = 0
         evaluated = 0
-        if all_features:
-            # Every feature is a candidate: the histograms of all of them in one pass
-            # over the rows, which reads each row's features contiguously.
-            hn_all[:, :] = 0
-            hp_all[:, :] = 0
-            for i in range(start, end):
-                s = idx[i]
-                ys = y[s]
-                for f in range(d):
-                    b = Xb[s, f]
-                    hn_all[f, b] += 1
-                    hp_all[f, b] += ys
         for j in range(d):
             if evaluated >= max_features:
                 break
@@ -203,19 +198,13 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
             feats[j] = feats[r]
             feats[r] = t
             f = feats[j]
-            if all_features:
-                hn = hn_all[f]
-                hp = hp_all[f]
-            else:
-                hn = hn_one
-                hp = hp_one
-                hn[:] = 0
-                hp[:] = 0
-                for i in range(start, end):
-                    s = idx[i]
-                    b = Xb[s, f]
-                    hn[b] += 1
-                    hp[b] += y[s]
+            hn[:] = 0
+            hp[:] = 0
+            for i in range(start, end):
+                s = idx[i]
+                b = Xb[s, f]
+                hn[b] += 1
+                hp[b] += y[s]
             lo = 0
             while hn[lo] == 0:
                 lo += 1
@@ -237,7 +226,7 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
                 pr = p - pl
                 ql = nl - pl
                 qr = nr - pr
-                score = (pl * pl + ql * ql) / nl + (pr * pr + qr * qr) / nr
+                score = (pl * pl + ql * ql) * inv[nl] + (pr * pr + qr * qr) * inv[nr]
                 if score > best:
                     best = score
                     bf = f
@@ -269,6 +258,207 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
         st_start[sp] = start
         st_end[sp] = i
         st_depth[sp] = depth + 1
+        sp += 1
+    return (
+        children[:n_nodes].copy(),
+        feature[:n_nodes].copy(),
+        threshold[:n_nodes].copy(),
+        salient[:n_nodes].copy(),
+        tree_depth,
+    )
+
+
+@numba.njit(cache=True, nogil=True)
+def _fill_hist(Xb, y, idx, start, end, hn, hp):
+    """Histograms of every feature over rows ``idx[start:end]``: counts ``hn`` and
+    salient counts ``hp``, both (d, 256) int32 (overwritten)."""
+    d = Xb.shape[1]
+    hn[:, :] = 0
+    hp[:, :] = 0
+    for i in range(start, end):
+        s = idx[i]
+        if y[s]:
+            for f in range(d):
+                b = Xb[s, f]
+                hn[f, b] += 1
+                hp[f, b] += 1
+        else:
+            for f in range(d):
+                hn[f, Xb[s, f]] += 1
+
+
+@numba.njit(cache=True, nogil=True)
+def _build_hist_tree_all(Xb, y, idx, max_depth, min_samples_split, seed):
+    """:func:`_build_hist_tree` with every feature a candidate at every node, faster.
+
+    The same tree as ``_build_hist_tree(..., max_features=d, ...)`` (the same splits,
+    the same random feature order for ties), from histograms of all features at once:
+    one pass over a node's rows reads each row's features contiguously, and of two
+    children that will both be split, only the smaller one's histograms are counted,
+    the larger one's being its parent's minus its sibling's.
+    """
+    state = np.uint64(seed)
+    n = idx.shape[0]
+    d = Xb.shape[1]
+    cap = 2 * n - 1
+    if max_depth >= 0 and max_depth < 30:
+        cap = min(cap, 2 ** (max_depth + 1) - 1)
+    children = np.empty((cap, 2), np.int32)
+    feature = np.zeros(cap, np.int32)
+    threshold = np.full(cap, 255, np.uint8)
+    salient = np.zeros(cap, np.uint8)
+    st_node = np.empty(cap, np.int64)
+    st_start = np.empty(cap, np.int64)
+    st_end = np.empty(cap, np.int64)
+    st_depth = np.empty(cap, np.int64)
+    st_slot = np.empty(cap, np.int64)
+    # Histogram slots: pending nodes keep theirs; the last slot is a scratch one.
+    n_slots = min(cap, 2 * max_depth + 4) if max_depth >= 0 else min(cap, 64)
+    scratch = n_slots
+    hn = np.zeros((n_slots + 1, d, 256), np.int32)
+    hp = np.zeros((n_slots + 1, d, 256), np.int32)
+    free = np.empty(n_slots, np.int64)
+    for k in range(n_slots):
+        free[k] = n_slots - 1 - k
+    n_free = n_slots
+    feats = np.arange(d)
+    inv = _reciprocals(n)
+    sp = 1
+    st_node[0] = 0
+    st_start[0] = 0
+    st_end[0] = n
+    st_depth[0] = 0
+    st_slot[0] = -1
+    n_nodes = 1
+    tree_depth = 0
+    while sp > 0:
+        sp -= 1
+        node = st_node[sp]
+        start = st_start[sp]
+        end = st_end[sp]
+        depth = st_depth[sp]
+        slot = st_slot[sp]
+        children[node, 0] = node
+        children[node, 1] = node
+        if depth > tree_depth:
+            tree_depth = depth
+        m = end - start
+        p = 0
+        for i in range(start, end):
+            p += y[idx[i]]
+        salient[node] = 1 if 2 * p > m else 0
+        if (max_depth >= 0 and depth >= max_depth) or m < min_samples_split or p == 0 or p == m:
+            if 0 <= slot < scratch:
+                free[n_free] = slot
+                n_free += 1
+            continue
+        if slot < 0:
+            slot = scratch
+            _fill_hist(Xb, y, idx, start, end, hn[slot], hp[slot])
+        best = -1.0
+        bf = -1
+        bv = 0
+        best_pl = 0
+        for j in range(d):
+            state, z = _splitmix64(state)
+            r = j + np.int64(z % np.uint64(d - j))
+            t = feats[j]
+            feats[j] = feats[r]
+            feats[r] = t
+            f = feats[j]
+            row_n = hn[slot, f]
+            row_p = hp[slot, f]
+            lo = 0
+            while row_n[lo] == 0:
+                lo += 1
+            hi = 255
+            while row_n[hi] == 0:
+                hi -= 1
+            if lo == hi:
+                continue
+            nl = 0
+            pl = 0
+            for v in range(lo, hi):
+                c = row_n[v]
+                if c == 0:
+                    continue
+                nl += c
+                pl += row_p[v]
+                nr = m - nl
+                pr = p - pl
+                ql = nl - pl
+                qr = nr - pr
+                score = (pl * pl + ql * ql) * inv[nl] + (pr * pr + qr * qr) * inv[nr]
+                if score > best:
+                    best = score
+                    bf = f
+                    bv = v
+                    best_pl = pl
+        if bf < 0:
+            if slot < scratch:
+                free[n_free] = slot
+                n_free += 1
+            continue
+        i = start
+        k = end - 1
+        while i <= k:
+            if Xb[idx[i], bf] <= bv:
+                i += 1
+            else:
+                t = idx[i]
+                idx[i] = idx[k]
+                idx[k] = t
+                k -= 1
+        left = n_nodes
+        n_nodes += 2
+        children[node, 0] = left
+        children[node, 1] = left + 1
+        feature[node] = bf
+        threshold[node] = bv
+        # Histograms of the children that will be split in turn.
+        m_l = i - start
+        m_r = end - i
+        p_l = best_pl
+        p_r = p - best_pl
+        deep = max_depth < 0 or depth + 1 < max_depth
+        need_l = deep and m_l >= min_samples_split and 0 < p_l < m_l
+        need_r = deep and m_r >= min_samples_split and 0 < p_r < m_r
+        slot_l = -1
+        slot_r = -1
+        needed = 1 if slot < scratch else 2
+        if need_l and need_r and n_free >= needed:
+            small = n_free - 1
+            s_small = free[small]
+            n_free -= 1
+            if slot < scratch:
+                s_large = slot
+            else:
+                s_large = free[n_free - 1]
+                n_free -= 1
+            if m_l <= m_r:
+                _fill_hist(Xb, y, idx, start, i, hn[s_small], hp[s_small])
+                slot_l, slot_r = s_small, s_large
+            else:
+                _fill_hist(Xb, y, idx, i, end, hn[s_small], hp[s_small])
+                slot_l, slot_r = s_large, s_small
+            for f in range(d):
+                for b in range(256):
+                    hn[s_large, f, b] = hn[slot, f, b] - hn[s_small, f, b]
+                    hp[s_large, f, b] = hp[slot, f, b] - hp[s_small, f, b]
+        elif slot < scratch:
+            free[n_free] = slot
+            n_free += 1
+        st_node[sp] = left + 1
+        st_start[sp] = i
+        st_end[sp] = end
+        st_depth[sp] = depth + 1
+        st_slot[sp] = slot_r
+        sp += 1
+        st_node[sp] = left
+        st_start[sp] = start
+        st_end[sp] = i
+        st_depth[sp] = depth + 1
+        st_slot[sp] = slot_l
         sp += 1
     return (
         children[:n_nodes].copy(),
@@ -825,15 +1015,26 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         d = self.n_features_in_
         if self._kind_ == "hist":
             max_depth = -1 if self.max_depth is None else int(self.max_depth)
-            arrays = _build_hist_tree(
-                self._buf_X_,
-                self._buf_y_,
-                idx.astype(np.int64),
-                max_depth,
-                _n_candidates(self.max_features, d),
-                int(self.min_samples_split),
-                seed,
-            )
+            n_candidates = _n_candidates(self.max_features, d)
+            if n_candidates >= d:
+                arrays = _build_hist_tree_all(
+                    self._buf_X_,
+                    self._buf_y_,
+                    idx.astype(np.int64),
+                    max_depth,
+                    int(self.min_samples_split),
+                    seed,
+                )
+            else:
+                arrays = _build_hist_tree(
+                    self._buf_X_,
+                    self._buf_y_,
+                    idx.astype(np.int64),
+                    max_depth,
+                    n_candidates,
+                    int(self.min_samples_split),
+                    seed,
+                )
             tree = HistTree(*arrays[:4], depth=int(arrays[4]))
             compact = _compact_hist_tree(tree)
         else:
@@ -910,7 +1111,8 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
                 _add_votes(Xp, *self._compact_[k], votes, node)
             return votes
         cache = self._vote_cache_
-        key = (Xp.shape, Xp.dtype.str, hashlib.blake2b(Xp.data, digest_size=16).digest())
+        data = Xp.data if Xp.flags.c_contiguous else np.ascontiguousarray(Xp).data
+        key = (Xp.shape, Xp.dtype.str, zlib.crc32(data), zlib.adler32(data))
         entry = cache.pop(key, None)
         if entry is None:
             per_tree = np.zeros((n_trees, n), dtype=np.int32)

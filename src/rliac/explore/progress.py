@@ -352,14 +352,15 @@ def frame_uncertainty(saliency: np.ndarray, bounds: np.ndarray, form: str = "aut
     if form == "paper":
         sums = np.add.reduceat(-np.abs(e - 0.5), starts)
         return float(np.mean(sums / sizes))
-    values = []
-    for start, size in zip(starts, sizes, strict=True):
-        m = e[start : start + size]
-        lo, hi = m.min(), m.max()
-        values.append(
-            float(np.mean(1.0 - 2.0 * np.abs((m - lo) / (hi - lo) - 0.5))) if hi > lo else 0.0
-        )
-    return float(np.mean(values))
+    # The non-empty maps cover e contiguously, so reduceat over their starts works.
+    e = e[starts[0] : bounds[-1]]
+    local = starts - starts[0]
+    lo = np.minimum.reduceat(e, local)
+    span = np.maximum.reduceat(e, local) - lo
+    safe = np.where(span > 0, span, 1.0)
+    normalised = (e - np.repeat(lo, sizes)) / np.repeat(safe, sizes)
+    values = np.add.reduceat(1.0 - 2.0 * np.abs(normalised - 0.5), local) / sizes
+    return float(np.mean(np.where(span > 0, values, 0.0)))  # a constant map: 0
 
 
 # ------------------------------------------------------------ meta-learners
