@@ -20,6 +20,13 @@ dataset:
   room_sequences: [desk_1, desk_2, kitchen_small_1, meeting_small_1, table_1]
   corridor_sequences: [background_1]
 
+# Evaluation masks from each room's .mat boxes (intersected with the depth standing above
+# the support plane): a room sequence without its .mat stops the workflow before any job.
+# For a recording without labels, `source: segmentation` evaluates against the depth
+# segmentation of the held-out frames instead (the report says so on its first page).
+groundtruth:
+  source: labels
+
 # Camera of the dataset's own tools: f = 570.3 px, centre (320, 240) 1-indexed.
 camera:
   fx: 570.3

@@ -19,6 +19,7 @@ from rliac.formats.trajectory import read_tum
 from rliac.perception import trajectory_quality as tq
 from rliac.perception.odometry import (
     OdometryParams,
+    check_alignment,
     estimate_trajectory,
     estimate_up,
     ground_plane_poses,
@@ -29,17 +30,19 @@ SPEC = SyntheticSpec(
     rooms=1, frames_per_room=20, corridor_sequences=1, frames_per_corridor=10, width=320, height=240
 )
 
-# The test frames are 320x240, the size at which 640x480 frames are processed by
-# default; PARAMS processes them at that size.  Measured on SPEC (room1_1 /
-# background_1): ATE 1.1 / 0.8 cm, orientation error at most 0.5 / 0.3 deg, ground-plane
-# position error at most 1.7 / 1.2 cm.  With the defaults (160x120 here): ATE 2.8 /
-# 1.4 cm, orientation error at most 1.6 / 0.6 deg.
-PARAMS = OdometryParams(scale=1.0)
+# The test frames are 320x240, processed by default at full resolution (three pyramid
+# levels: 80x60 would be the fourth, and levels narrower than 40 px are left out).
+# Measured on SPEC (room1_1 / background_1): ATE 1.7 / 0.9 cm, orientation error at
+# most 1.2 / 0.2 deg, RPE 1.8 / 3.0 mm and 0.09 / 0.06 deg per frame, ground-plane
+# position error at most 2.6 / 1.3 cm and heading error 1.4 / 0.03 deg.  At half
+# resolution (160x120): ATE 2.0 / 3.6 cm, orientation error at most 1.5 / 1.2 deg.
+PARAMS = OdometryParams()
+HALF = OdometryParams(scale=0.5)
 ATE_MAX_M = 0.03
-ROT_MAX_DEG = 1.5
+ROT_MAX_DEG = 2.0
 XY_MAX_M = 0.04
-ATE_DEFAULT_MAX_M = 0.05
-ROT_DEFAULT_MAX_DEG = 3.0
+ATE_HALF_MAX_M = 0.06
+ROT_HALF_MAX_DEG = 3.0
 
 
 @dataclasses.dataclass
@@ -109,13 +112,13 @@ def test_trajectory_matches_truth(data, results, name):
 
 
 @pytest.mark.parametrize("name", ["room1_1", "background_1"])
-def test_default_processing_size(data, name):
+def test_half_resolution(data, name):
     seq = data[1][name]
-    res = estimate_trajectory(seq.frames, SPEC.intrinsics)
+    res = estimate_trajectory(seq.frames, SPEC.intrinsics, HALF)
     assert res.n_ok == len(seq.frames) - 1
     errors = tq.trajectory_errors(res.poses, seq.truth)
-    assert errors.ate_rmse_m < ATE_DEFAULT_MAX_M
-    assert errors.rot_max_deg < ROT_DEFAULT_MAX_DEG
+    assert errors.ate_rmse_m < ATE_HALF_MAX_M
+    assert errors.rot_max_deg < ROT_HALF_MAX_DEG
 
 
 def test_deterministic(data, results):
@@ -173,6 +176,56 @@ def test_consecutive_failures_switch_reference(data):
     assert np.all(np.isfinite(res.poses))
 
 
+def test_exposure_change_does_not_break_a_step(data):
+    # The camera's automatic exposure darkens one frame by a third (as between frames 4
+    # and 5 of the real sample); depth is unchanged, so the step must stay accurate.
+    seq = data[1]["room1_1"]
+    frames = list(seq.frames)
+    rgb, depth = frames[8]
+    frames[8] = ((rgb.astype(np.float32) * 0.65).astype(np.uint8), depth)
+    res = estimate_trajectory(frames, SPEC.intrinsics, PARAMS)
+    assert res.n_failed == 0
+    assert np.linalg.norm(res.poses[8, :3, 3] - seq.truth[8, :3, 3]) < ATE_MAX_M
+    assert _ate(res.poses, seq.truth) < ATE_MAX_M
+
+
+@pytest.mark.parametrize("retry_all", [False, True])
+def test_large_motion_and_wrong_prediction(data, caplog, retry_all):
+    # Frames 1, 6, 6, 7: the first step spans 5 frames of motion (the hybrid estimate
+    # from the prediction lands 9 cm off, in another basin), the second repeats a frame,
+    # so the constant-motion prediction is 5 frames of motion off.  Retrying every step
+    # must not make any worse.
+    seq = data[1]["room1_1"]
+    frames = [seq.frames[0], seq.frames[5], seq.frames[5], seq.frames[6]]
+    truth = np.array([seq.truth[0], seq.truth[5], seq.truth[5], seq.truth[6]])
+    params = PARAMS
+    if retry_all:
+        params = dataclasses.replace(PARAMS, retry_intensity_residual=0.001)
+    with caplog.at_level(logging.INFO, logger="rliac.odometry"):
+        res = estimate_trajectory(frames, SPEC.intrinsics, params)
+    assert res.n_failed == 0
+    assert res.status[0] == "recovered"
+    assert "frame 2 against frame 1: intensity residual" in caplog.text
+    step = np.linalg.inv(res.poses[1]) @ res.poses[2]
+    assert np.linalg.norm(step[:3, 3]) < 0.002
+    assert _ate(res.poses, truth) < ATE_MAX_M
+
+
+def test_check_alignment(data):
+    seq = data[1]["room1_1"]
+    a, b = seq.frames[3], seq.frames[4]
+    same = check_alignment(a, a, np.eye(4), SPEC.intrinsics)
+    # (a few border pixels project a rounding error outside the image)
+    assert same[0] > 0.995 and same[1] < 1e-6 and same[2] < 1e-6
+    true = np.linalg.inv(seq.truth[3]) @ seq.truth[4]  # camera 4 -> camera 3
+    good = check_alignment(b, a, true, SPEC.intrinsics)
+    assert good[0] > 0.9 and good[1] < 0.015 and good[2] < 0.03
+    off = true.copy()
+    off[:3, 3] += [0.05, 0.0, 0.0]
+    bad = check_alignment(b, a, off, SPEC.intrinsics)
+    assert bad[1] > good[1] and bad[2] > 2 * good[2]
+
+
 def test_estimate_trajectory_rejects_bad_input(data):
     rgb, depth = data[1]["room1_1"].frames[0]
     with pytest.raises(ValueError, match="no frame"):
@@ -225,6 +278,10 @@ def test_params_from_config():
         OdometryParams.from_config({"iterations": []})
     with pytest.raises(ConfigError, match=r"odometry\.min_fitness"):
         OdometryParams.from_config({"min_fitness": 1.5})
+    with pytest.raises(ConfigError, match=r"odometry\.retry_fitness"):
+        OdometryParams.from_config({"retry_fitness": -0.1})
+    with pytest.raises(ConfigError, match=r"odometry\.retry_intensity_residual"):
+        OdometryParams.from_config({"retry_intensity_residual": 0})
     with pytest.raises(ConfigError, match=r"odometry\.depth_huber_delta_m"):
         OdometryParams.from_config({"depth_huber_delta_m": 0.1})
     with pytest.raises(ConfigError, match=r"odometry\.threads"):

@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+import rliac.config
 from rliac.data.synthetic import SyntheticSpec, render_sequence, sequence_names
 from rliac.errors import DataError
 from rliac.formats.cache import SALIENT, UNKNOWN, read_cache
 from rliac.formats.frame_arrays import read_frame_arrays, write_frame_arrays
-from rliac.formats.frames import Intrinsics, frame_paths
+from rliac.formats.frames import Intrinsics, frame_paths, labels_path, read_boxes, write_boxes
 from rliac.formats.ground_poses import read_ground_poses
 from rliac.formats.npz import savez_compressed
 from rliac.formats.regions import read_regions
@@ -32,6 +34,7 @@ SPEC = SyntheticSpec(
     height=120,
 )
 FEAT = FeatureParams(width=160, superpixels=150)
+REPO = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
@@ -198,3 +201,110 @@ def test_npz_writer_is_reproducible(tmp_path):
 def test_missing_sequence_is_named(building):
     with pytest.raises(DataError, match="room9_1"):
         jobs.open_sequence(building / "ds", "room9_1")
+
+
+def test_a_room_without_labels_is_refused(building, tmp_path):
+    ds = _copy(building, tmp_path)
+    mat = labels_path(ds, "room1", "room1_1")
+    mat.unlink()
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    out = tmp_path / "out" / "g.npz"
+    with pytest.raises(DataError, match=r"room1/room1_1\.mat: labels file of room sequence"):
+        jobs.groundtruth_job(
+            ds, None, "room1_1", k, SegmentationParams(), FEAT, out, require_labels=True
+        )
+    assert not out.exists()
+
+
+def test_labels_with_fewer_cells_are_refused(building, tmp_path):
+    ds = _copy(building, tmp_path)
+    mat = labels_path(ds, "room1", "room1_1")
+    write_boxes(mat, read_boxes(mat)[:-1])
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    with pytest.raises(DataError, match=r"room1_1\.mat: has 11 frame cell\(s\)"):
+        jobs.groundtruth_job(ds, None, "room1_1", k, SegmentationParams(), FEAT, tmp_path / "g")
+    assert not (tmp_path / "g").exists()
+
+
+def test_boxes_make_masks_of_the_objects(building, outputs, tmp_path):
+    # Real-data path on the synthetic room: its .mat boxes and depth, no exact masks.
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    jobs.groundtruth_job(
+        building / "ds", None, "room1_1", k, SegmentationParams(), FEAT, tmp_path / "b.npz"
+    )
+    boxes = read_frame_arrays(tmp_path / "b.npz")
+    exact = read_frame_arrays(outputs / "gt.npz").arrays["groundtruth"]
+    g = boxes.arrays["groundtruth"]
+    assert "approximation" in boxes.meta["source"]
+    salient = g == SALIENT
+    assert salient.any()
+    # Most of what the boxes call salient is an object in the exact masks.
+    assert np.mean(exact[salient] == SALIENT) > 0.8
+
+
+def test_groundtruth_from_the_segmentation(building, outputs, tmp_path):
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    ds = _copy(building, tmp_path)
+    labels_path(ds, "room1", "room1_1").unlink()  # no labels needed
+    seg = read_frame_arrays(outputs / "seg.npz")
+    jobs.groundtruth_job(
+        ds,
+        None,
+        "room1_1",
+        k,
+        SegmentationParams(),
+        FEAT,
+        tmp_path / "from_file.npz",
+        source="segmentation",
+        segmentation_path=outputs / "seg.npz",
+        require_labels=True,
+    )
+    got = read_frame_arrays(tmp_path / "from_file.npz")
+    assert np.array_equal(got.frames, seg.frames)
+    assert np.array_equal(got.arrays["groundtruth"], seg.arrays["segmentation"])
+    assert "depth segmentation" in got.meta["source"]
+    # Without the segmentation file the masks are made again, with the same seeds.
+    jobs.groundtruth_job(
+        ds,
+        None,
+        "room1_1",
+        k,
+        SegmentationParams(),
+        FEAT,
+        tmp_path / "again.npz",
+        source="segmentation",
+    )
+    again = read_frame_arrays(tmp_path / "again.npz").arrays["groundtruth"]
+    assert np.array_equal(again, seg.arrays["segmentation"])
+    # A segmentation of another sequence is refused, naming the file.
+    jobs.segmentation_job(ds, "background_1", k, SegmentationParams(), FEAT, tmp_path / "bg.npz")
+    with pytest.raises(DataError, match="bg.npz: frame numbers differ"):
+        jobs.groundtruth_job(
+            ds,
+            None,
+            "room1_1",
+            k,
+            SegmentationParams(),
+            FEAT,
+            tmp_path / "x.npz",
+            source="segmentation",
+            segmentation_path=tmp_path / "bg.npz",
+        )
+    assert not (tmp_path / "x.npz").exists()
+
+
+@pytest.mark.parametrize("source", ["labels", "segmentation"])
+def test_report_says_when_the_masks_come_from_the_segmentation(source):
+    # The first page of the report, rendered as Snakemake renders it.
+    from types import SimpleNamespace
+
+    import jinja2
+    from docutils.core import publish_parts
+
+    text = (REPO / "workflow" / "report" / "workflow.rst").read_text()
+    config = rliac.config.validate_config({"experiment": "x", "groundtruth": {"source": source}})
+    env = jinja2.Environment(trim_blocks=True, lstrip_blocks=True)
+    rst = env.from_string(text).render(snakemake=SimpleNamespace(config=config), files=[])
+    html = publish_parts(rst, writer="html")["html_body"]
+    notice = "Evaluation masks from the depth segmentation, not from labels"
+    assert (notice in html) == (source == "segmentation")

@@ -77,9 +77,16 @@ rule features:
 
 rule groundtruth:
     """Evaluation masks: exact on the synthetic building; .mat boxes intersected with
-    depth above the support plane on real data (an approximation)."""
+    depth above the support plane on real data (an approximation); or, with
+    groundtruth.source: segmentation, the depth segmentation itself."""
     input:
         unpack(sequence_inputs),
+        # the segmentation, when the evaluation masks are taken from it
+        segmentation=lambda w: (
+            f"{PERC}/segmentation/{w.sequence}.npz"
+            if config["groundtruth"]["source"] == "segmentation"
+            else []
+        ),
     output:
         f"{PERC}/groundtruth/{{sequence}}.npz",
     log:
@@ -96,6 +103,8 @@ rule groundtruth:
         segmentation=config["segmentation"],
         features=config["features"],
         seed=config["seed"],
+        source=config["groundtruth"]["source"],
+        role=lambda w: ROLE_OF[w.sequence],
     script:
         "../scripts/groundtruth.py"
 

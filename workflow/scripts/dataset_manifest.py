@@ -31,6 +31,7 @@ def main(snakemake, logger):
         gt_root,
         Intrinsics.from_dict(params.camera),
         [tuple(s) for s in params.sequences],
+        groundtruth_source=params.groundtruth_source,
     )
     write_manifest(snakemake.output[0], manifest)
     logger.info("wrote %s (%d sequences)", snakemake.output[0], len(manifest.sequences))

@@ -24,6 +24,9 @@ def main(snakemake, logger):
         FeatureParams.from_config(snakemake.params.features),
         snakemake.output[0],
         seed=snakemake.params.seed,
+        source=snakemake.params.source,
+        segmentation_path=snakemake.input.get("segmentation") or None,
+        require_labels=snakemake.params.role == "room",
         logger=logger,
     )
 

@@ -9,12 +9,18 @@ the only thing later stages need to find their input frames::
       "groundtruth_root": "results/default/data/groundtruth",  # null for real data
       "intrinsics": {"fx": 570.3, "fy": 570.3, "cx": 319.5, "cy": 239.5,
                      "width": 640, "height": 480},
+      "groundtruth_source": "labels",            # or "segmentation" (groundtruth.source)
       "sequences": [
         {"scene": "room1", "sequence": "room1_1", "role": "room",
          "frames": 180, "width": 640, "height": 480, "labels": true},
         {"scene": "background", "sequence": "background_1", "role": "corridor", ...}
       ]
     }
+
+``labels`` says whether the sequence has a ``.mat`` labels file; with
+``groundtruth_source`` ``"labels"`` every real room sequence has one
+(:func:`rliac.data.prepare.build_manifest` refuses it otherwise).  A manifest without
+``groundtruth_source`` (written before the key existed) reads as ``"labels"``.
 
 Paths are as the workflow sees them (relative to its working directory, unless they
 were given as absolute paths in the configuration).
@@ -52,6 +58,7 @@ class Manifest:
     groundtruth_root: str | None
     intrinsics: Intrinsics
     sequences: tuple[SequenceEntry, ...] = field(default_factory=tuple)
+    groundtruth_source: str = "labels"
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -59,6 +66,7 @@ class Manifest:
             "dataset_root": self.dataset_root,
             "groundtruth_root": self.groundtruth_root,
             "intrinsics": self.intrinsics.to_dict(),
+            "groundtruth_source": self.groundtruth_source,
             "sequences": [asdict(s) for s in self.sequences],
         }
 
@@ -89,6 +97,7 @@ def read_manifest(path: str | Path) -> Manifest:
             groundtruth_root=d.get("groundtruth_root"),
             intrinsics=Intrinsics.from_dict(d["intrinsics"]),
             sequences=seqs,
+            groundtruth_source=d.get("groundtruth_source", "labels"),
         )
     except FileNotFoundError:
         raise DataError(f"dataset manifest not found: {path}") from None

@@ -19,7 +19,14 @@ import numpy as np
 from rliac.errors import DataError
 from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN, FrameRecord, write_cache
 from rliac.formats.frame_arrays import read_frame_arrays, write_frame_arrays
-from rliac.formats.frames import Intrinsics, Sequence, index_dataset, read_depth, read_frame
+from rliac.formats.frames import (
+    Intrinsics,
+    Sequence,
+    index_dataset,
+    labels_path,
+    read_depth,
+    read_frame,
+)
 from rliac.formats.ground_poses import read_ground_poses, write_ground_poses
 from rliac.formats.groundtruth import info_path, mask_path, poses_path, read_info, read_mask
 from rliac.formats.regions import write_regions
@@ -135,6 +142,15 @@ def segmentation_job(
     write_frame_arrays(out_path, [f.index for f in seq.frames], {"segmentation": stack}, meta)
 
 
+MASK_SOURCES = {
+    "exact": "exact object masks",
+    "boxes": "boxes intersected with depth above the support plane (approximation)",
+    "segmentation": "depth segmentation of the frames (no labels: the learner is evaluated "
+    "against the labels it learns from, on the held-out frames)",
+}
+"""The ``source`` recorded in the metadata of an evaluation-mask file, by kind."""
+
+
 def groundtruth_job(
     dataset_root: str | Path,
     groundtruth_root: str | Path | None,
@@ -145,56 +161,116 @@ def groundtruth_job(
     out_path: str | Path,
     *,
     seed: int = 0,
+    source: str = "labels",
+    segmentation_path: str | Path | None = None,
+    require_labels: bool = False,
     logger: logging.Logger | None = None,
 ) -> None:
     """Evaluation masks of every frame -> ``out_path`` (``groundtruth`` (N, h, w) uint8).
 
-    Exact object masks where the dataset has them (the synthetic building); otherwise
-    the ``.mat`` boxes intersected with the depth standing above the support plane --
-    an automatic approximation of the paper's hand-made masks.  A sequence without a
-    labels file (the corridor's ``background``) has nothing salient.
+    With ``source`` ``"labels"`` (configuration key ``groundtruth.source``): exact
+    object masks where the dataset has them (the synthetic building, under
+    ``groundtruth_root``); otherwise the ``.mat`` boxes intersected with the depth
+    standing above the support plane -- an automatic approximation of the paper's
+    hand-made masks.  A sequence without a labels file (the corridor's ``background``)
+    has nothing salient; with ``require_labels`` (a room) it is refused instead, since
+    its masks would say that nothing in the room is salient.
+
+    With ``source`` ``"segmentation"``: the three-state masks of the depth segmentation
+    (salient / not salient / unknown = not evaluated), read from ``segmentation_path``
+    (the segmentation job's output) or, without it, made again with the same
+    parameters and seeds.  The simulation evaluates on held-out frames only, so the
+    learner is scored against its teacher's labels on frames it never trained on: an
+    approximation for recordings without labels, said so in the report.
+
+    Raises
+    ------
+    DataError
+        If a frame, a mask or the labels file is unreadable, a required labels file is
+        missing, or the segmentation file does not match the sequence's frames.
     """
     logger = logger or log
+    if source not in ("labels", "segmentation"):
+        raise ValueError(f"source must be 'labels' or 'segmentation', got {source!r}")
     seq = open_sequence(dataset_root, sequence)
     params = _segmentation_params(params, features)
-    exact = groundtruth_root is not None
-    boxes = None if exact else seq.boxes()
-    truths = []
-    with Progress(len(seq), f"groundtruth {sequence}", logger=logger) as progress:
-        for k, frame in enumerate(seq.frames):
-            depth = read_depth(frame.depth_path)
-            shape = feature_shape(depth.shape[0], depth.shape[1], features)
-            if exact:
-                inst = read_mask(mask_path(groundtruth_root, seq.scene, sequence, frame.index))
-                if inst.shape != depth.shape:
-                    raise DataError(
-                        f"{mask_path(groundtruth_root, seq.scene, sequence, frame.index)}: "
-                        f"mask is {inst.shape}, frame is {depth.shape}"
-                    )
-                truths.append(groundtruth_from_instance_mask(inst, shape))
-            else:
-                truths.append(
-                    groundtruth_from_boxes(
-                        depth,
-                        boxes[k],
-                        intrinsics,
-                        params,
-                        shape,
-                        seed=frame_seed(seed, sequence, frame.index),
-                    )
+    want = np.array([f.index for f in seq.frames])
+    if source == "segmentation":
+        kind = "segmentation"
+        if segmentation_path is not None:
+            seg = read_frame_arrays(segmentation_path, ["segmentation"])
+            if not np.array_equal(seg.frames, want):
+                raise DataError(
+                    f"{segmentation_path}: frame numbers differ from the dataset's for "
+                    f"{sequence}; rerun the segmentation"
                 )
-            progress.update()
+            stack = seg.arrays["segmentation"]
+        else:
+            masks = []
+            for frame in seq.frames:
+                depth = read_depth(frame.depth_path)
+                s = frame_seed(seed, sequence, frame.index)
+                try:
+                    masks.append(segment(depth, intrinsics, params, seed=s))
+                except ValueError as exc:
+                    raise DataError(f"{frame.depth_path}: {exc}") from None
+            stack = np.stack(masks)
+        depth = read_depth(seq.frames[0].depth_path)
+        shape = feature_shape(depth.shape[0], depth.shape[1], features)
+        if stack.shape[1:] != shape:
+            raise DataError(
+                f"{segmentation_path}: masks of {stack.shape[2]}x{stack.shape[1]} pixels, "
+                f"the features' grid is {shape[1]}x{shape[0]}; rerun the segmentation"
+            )
+        logger.info(
+            "%s: evaluation masks from the depth segmentation (groundtruth.source: "
+            "segmentation), %.1f%% of the pixels salient, %.1f%% not evaluated",
+            sequence,
+            100 * float(np.mean(stack == SALIENT)),
+            100 * float(np.mean(stack == UNKNOWN)),
+        )
+    else:
+        exact = groundtruth_root is not None
+        kind = "exact" if exact else "boxes"
+        if not exact and require_labels and seq.labels_path is None:
+            raise DataError(
+                f"{labels_path(dataset_root, seq.scene, sequence)}: labels file of room "
+                f"sequence '{sequence}' does not exist; without it every evaluation mask "
+                f"would hold nothing salient (set groundtruth.source: segmentation to "
+                f"evaluate against the depth segmentation instead)"
+            )
+        boxes = None if exact else seq.boxes()
+        truths = []
+        with Progress(len(seq), f"groundtruth {sequence}", logger=logger) as progress:
+            for k, frame in enumerate(seq.frames):
+                depth = read_depth(frame.depth_path)
+                shape = feature_shape(depth.shape[0], depth.shape[1], features)
+                if exact:
+                    path = mask_path(groundtruth_root, seq.scene, sequence, frame.index)
+                    inst = read_mask(path)
+                    if inst.shape != depth.shape:
+                        raise DataError(f"{path}: mask is {inst.shape}, frame is {depth.shape}")
+                    truths.append(groundtruth_from_instance_mask(inst, shape))
+                else:
+                    truths.append(
+                        groundtruth_from_boxes(
+                            depth,
+                            boxes[k],
+                            intrinsics,
+                            params,
+                            shape,
+                            seed=frame_seed(seed, sequence, frame.index),
+                        )
+                    )
+                progress.update()
+        stack = np.stack(truths)
     meta = {
         "kind": "groundtruth",
         "sequence": sequence,
         "encoding": MASK_ENCODING,
-        "source": "exact object masks"
-        if exact
-        else "boxes intersected with depth above the support plane (approximation)",
+        "source": MASK_SOURCES[kind],
     }
-    write_frame_arrays(
-        out_path, [f.index for f in seq.frames], {"groundtruth": np.stack(truths)}, meta
-    )
+    write_frame_arrays(out_path, [f.index for f in seq.frames], {"groundtruth": stack}, meta)
 
 
 def regions_job(
@@ -327,7 +403,8 @@ def odometry_job(
     """Camera trajectory (TUM) and the robot's ground-plane poses (TSV) of a sequence.
 
     ``out_steps`` (optional) gets a JSON record of every odometry step: its status
-    (``ok`` / ``recovered`` / ``failed``), fitness and inlier RMSE, and the counts.
+    (``ok`` / ``recovered`` / ``failed``), fitness, inlier RMSE and intensity residual,
+    and the counts.
     """
     logger = logger or log
     result = run_odometry(
@@ -350,6 +427,7 @@ def odometry_job(
             "status": list(result.status),
             "fitness": [round(float(v), 6) for v in result.fitness],
             "inlier_rmse_m": [round(float(v), 6) for v in result.inlier_rmse_m],
+            "intensity_residual": [round(float(v), 6) for v in result.intensity_residual],
         }
         write_text(out_steps, json.dumps(record, indent=1) + "\n")
     logger.info(

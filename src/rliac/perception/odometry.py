@@ -19,40 +19,61 @@ Conventions
 
 Algorithm
 ---------
-1. Each frame is reduced by the integer factor ``f = 1 / params.scale`` (default 2:
-   640x480 is processed at 320x240).  Depth is clipped to ``depth_max_m`` and reduced
-   by 2x2 (``f`` x ``f``) block means; a block with a missing pixel, or whose depths
-   span more than ``depth_diff_max_m``, becomes missing.  This keeps the sample at the
-   block centre (where the scaled intrinsics put it) and averages the Kinect's depth
-   quantisation; sub-sampling or nearest-neighbour resizing shifts the depth map by
-   half a pixel and drifts several times more on the synthetic rooms.  Colour is
-   block-averaged too (kept as uint8; Open3D converts it to grey intensities in [0, 1]).
+1. Each frame is reduced by the integer factor ``f = 1 / params.scale`` (default 1:
+   640x480 frames are processed at full resolution).  Depth is clipped to
+   ``depth_max_m`` and reduced by ``f`` x ``f`` block means; a block with a missing
+   pixel, or whose depths span more than ``depth_diff_max_m``, becomes missing.  This
+   keeps the sample at the block centre (where the scaled intrinsics put it) and
+   averages the Kinect's depth quantisation; sub-sampling or nearest-neighbour
+   resizing shifts the depth map by half a pixel.  Grey levels (BT.601 weights, in
+   [0, 1]) are block-averaged too.
 2. Each frame gets a pyramid of ``len(params.iterations)`` levels, each half the size
-   of the next, by the same block means (built once per frame; it serves as source and
-   then as target).  ``open3d.t.pipelines.odometry.rgbd_odometry_multi_scale`` refines
-   ``T_r_k`` with ``params.method`` (Hybrid = photometric + geometric terms) one level
-   at a time, coarse to fine, with ``params.iterations[level]`` Gauss-Newton steps,
-   starting from the constant-motion prediction (the previous frame-to-frame
-   motion).  Open3D's own pyramid is not used: its grey-image reduction reads memory
-   that depends on where the buffers lie, so its coarse levels, and the result, vary
-   from run to run; for the same reason colour is passed as uint8.
+   of the next (levels narrower than 40 pixels are left out, with their iterations:
+   160x120 frames get three), and one coarser level for the retries of step 4, by the
+   same block means, with everything Open3D's one-iteration kernels
+   (``open3d.t.pipelines.odometry.compute_odometry_result_*``) need: depth
+   (NaN where missing), grey levels, their 3x3 Sobel gradients and the vertex map.  It
+   is built once per frame and serves as source and then as target, for every attempt
+   (Open3D's ``rgbd_odometry_multi_scale`` rebuilds both pyramids on every call, and
+   its grey-image reduction reads memory that depends on where the buffers lie, so its
+   coarse levels, and the result, vary from run to run).  ``T_r_k`` is refined with
+   ``params.method`` (Hybrid = photometric + geometric terms) one level at a time,
+   coarse to fine, with at most ``params.iterations[level]`` Gauss-Newton steps (fewer
+   once an update moves less than 1e-5 m and rad), starting from the constant-motion
+   prediction (the previous frame-to-frame motion).  At every level but the first used
+   the source points are those of the level below (a quarter of the pixels, each the
+   mean of a 2x2 block) while the target is taken at the level's full resolution: the
+   kernels' cost is proportional to the source points, and the full-resolution target
+   keeps the accuracy (at 640x480, one iteration costs a quarter of a dense one).
 3. The estimate is checked, independently of Open3D's own numbers: the valid depth
-   pixels of frame ``k`` (all of them up to 320x240, a regular subsample beyond) are
+   pixels of frame ``k`` (all of them up to 160x120, a regular subsample beyond) are
    moved by ``T_r_k``, projected into frame ``r`` and compared with its depth there
    (bilinear where the four neighbours agree, else the nearest pixel).  *fitness* is
    the fraction of frame ``k``'s valid pixels whose depth agrees within
-   ``depth_diff_max_m``, *inlier RMSE* the RMS depth difference of those pixels (m).
-   A step is accepted if ``fitness >= min_fitness``, ``inlier RMSE <=
-   max_inlier_rmse_m`` and the motion per frame is within ``max_translation_m`` and
-   ``max_rotation_deg``.  (Open3D's own fitness is divided by all pixels, and its
-   ``inlier_rmse`` is a mean Huber loss mixing depth and intensity, not a distance.)
-4. If the check fails, the step is re-run with ``params.method`` from the identity,
-   then with each of ``params.recovery_methods`` from the prediction; the first
-   estimate that passes makes the step ``"recovered"``.  If none passes the step is
-   ``"failed"``: the pose is the constant-motion prediction, and the frame is not
-   used as a reference, so the next frame is registered against the last accepted
-   frame (at most ``max_skipped_frames`` frames back; after that the current frame
-   becomes the reference, unless it has almost no depth).
+   ``depth_diff_max_m``, *inlier RMSE* the RMS depth difference of those pixels (m),
+   *intensity residual* the standard deviation of their grey-level differences (the
+   mean difference, an exposure change, removed).  (Open3D's own fitness is divided by
+   all pixels, and its ``inlier_rmse`` is a mean Huber loss mixing depth and
+   intensity, not a distance.)  An estimate is *plausible* if ``fitness >=
+   min_fitness``, ``inlier RMSE <= max_inlier_rmse_m``, intensity residual ``<=
+   max_intensity_residual`` and the motion per frame is within ``max_translation_m``
+   and ``max_rotation_deg``.
+4. A first estimate that is plausible, with ``fitness >= retry_fitness`` and an
+   intensity residual ``<= retry_intensity_residual``, is kept (``"ok"``).  Otherwise
+   the step is estimated again: with ``params.method`` from the identity, from the
+   identity with one pyramid level more (coarser, for a larger motion; it is built for
+   every frame, and left out where it would be narrower than 40 pixels), then with
+   each of ``params.recovery_methods`` from the prediction, each of those refined by
+   ``params.method`` from where it ended.  Of the plausible estimates whose fitness
+   is within 0.05 of the best, the one whose grey levels agree best is kept
+   (``"ok"`` if it is the first, else ``"recovered"``): depth alone (point-to-plane)
+   survives an exposure change or a fast motion that sends the hybrid estimate into
+   the wrong basin, but slides along planes by several millimetres where the hybrid
+   estimate does not, and the grey levels tell the two apart.  If no estimate is
+   plausible the step is ``"failed"``: the pose is the constant-motion prediction,
+   and the frame is not used as a reference, so the next frame is registered against
+   the last accepted frame (at most ``max_skipped_frames`` frames back; after that
+   the current frame becomes the reference, unless it has almost no depth).
 
 Determinism
 -----------
@@ -71,10 +92,12 @@ up direction (in the world frame of the poses) is, in order of preference: the `
 argument; the normal of the largest plane found by RANSAC (seeded, so deterministic;
 2 cm inlier band, least-squares refit) in the depth of the given ``frames`` whose normal
 is within 35 degrees of the cameras' mean up axis (-y: the floor or a table top,
-parallel to it); the normal of the plane of the camera centres, when
-they span two directions (a robot driving on a floor keeps its camera at a constant
-height); when they span a line, the cameras' mean -y axis made orthogonal to it; else
-the cameras' mean -y axis.  It is always oriented to agree with the cameras' -y axis.
+parallel to it), or failing that within 60 degrees (a camera looking down at a table
+by more than 35 degrees; beyond 45 degrees a wall may be nearer the axis); the normal
+of the plane of the camera centres, when they span two directions (a robot driving on
+a floor keeps its camera at a constant height); when they span a line, the cameras'
+mean -y axis made orthogonal to it; else the cameras' mean -y axis.  It is always
+oriented to agree with the cameras' -y axis.
 
 The ground frame has its z axis up, its origin below the first camera centre and its
 x axis along the first camera's heading (optical axis projected on the plane); y is
@@ -87,6 +110,7 @@ is therefore at ``(0, 0, 0)``.
 from __future__ import annotations
 
 import contextlib
+import functools
 import logging
 import math
 import time
@@ -110,6 +134,7 @@ __all__ = [
     "STATUSES",
     "OdometryParams",
     "OdometryResult",
+    "check_alignment",
     "estimate_trajectory",
     "estimate_up",
     "ground_plane_poses",
@@ -122,8 +147,9 @@ METHODS = ("hybrid", "point_to_plane", "intensity")
 STATUSES = ("ok", "recovered", "failed")
 """Outcomes of an odometry step."""
 
+_MIN_LEVEL_WIDTH = 40  # pyramid levels narrower than this (pixels) are left out
 _MIN_REFERENCE_VALID = 0.05  # a frame with fewer valid depth pixels never becomes a reference
-_UP_MAX_ANGLE_DEG = 35.0
+_UP_MAX_ANGLE_DEG = (35.0, 60.0)  # tried in turn
 _PLANE_INLIER_M = 0.02
 _PLANE_ITERATIONS = 2000
 _PLANE_SAMPLE = 4000
@@ -145,12 +171,18 @@ class OdometryParams:
         the default), ``"point_to_plane"`` (geometry only) or ``"intensity"``.
     iterations : tuple of int
         Gauss-Newton iterations per pyramid level, coarse to fine (one level each, the
-        last at the processing size); default ``(10, 5, 3)``, Open3D's default.
+        last at the processing size); default ``(10, 10, 10, 4)``: at 640x480 the
+        levels are 80x60, 160x120, 320x240 and 640x480.  Iterations at the finest
+        levels cost the most (one at 640x480 takes as long as four at 320x240) and
+        converge slowly (Open3D's projective association rounds to the pixel), so the
+        levels below do most of the work.
     scale : float
-        Processing scale, ``1 / f`` for an integer ``f`` (1.0, 0.5, 0.25, ...).  The
-        default 0.5 runs 640x480 frames at 320x240, about 40 frames/s on one core
-        against 8-14 at full resolution; on synthetic 60-frame sequences (3 m of path)
-        the trajectory error is 0.4-2.8 cm against 0.3-1.2 cm at full resolution.
+        Processing scale of the finest level, ``1 / f`` for an integer ``f`` (1.0, 0.5,
+        0.25, ...); default 1.0, full resolution.  On the real RGB-D Scenes sample the
+        default's frame-to-frame motions are within about 1 mm and 0.05 degrees (RMS)
+        of Open3D's own multi-scale odometry run to convergence at full resolution, at
+        about 24 frames/s on one core; ``0.5`` (the default before) is twice as fast
+        and twice as far (`benchmarks/bench_odometry.py`).
     depth_max_m : float
         Depth beyond this is ignored (m); default 4.0, the Kinect's useful range.
     depth_diff_max_m : float
@@ -163,20 +195,40 @@ class OdometryParams:
     intensity_huber_delta : float
         Huber threshold of the intensity residuals (intensities in [0, 1]); default 0.1.
     max_translation_m : float
-        Largest plausible camera translation per frame (m); default 0.15.
+        Largest plausible camera translation per frame (m); default 0.3, twice the
+        largest step of the hand-held camera of the real sample (0.14 m).
     max_rotation_deg : float
-        Largest plausible camera rotation per frame (degrees); default 10.
+        Largest plausible camera rotation per frame (degrees); default 15, about three
+        times the largest of the real sample (5.4 degrees).
     min_fitness : float
-        Smallest accepted fraction of the source frame's valid depth pixels that
-        agree with the reference frame after alignment; default 0.5.
+        Smallest fraction of the source frame's valid depth pixels that agree with the
+        reference frame after alignment: with less, an estimate has failed; default
+        0.5.  Correct steps have 0.83-0.96 on the real sample, 0.9-0.98 on the
+        synthetic rooms (less when the camera moves fast: part of the frame leaves the
+        other's view).
     max_inlier_rmse_m : float
-        Largest accepted RMS depth difference of those pixels (m); default 0.03.  The
-        Kinect's own noise gives 0.01-0.02 m on correct steps; residuals of a wrong
-        alignment spread over the whole +-``depth_diff_max_m`` band (RMS about 0.04).
+        Largest RMS depth difference of those pixels (m) of an estimate that has not
+        failed; default 0.03.  The Kinect's own noise gives 0.008-0.016 m on correct
+        steps of the real sample; residuals of a wrong alignment spread over the whole
+        +-``depth_diff_max_m`` band (RMS about 0.04).
+    max_intensity_residual : float
+        Largest standard deviation of the grey-level differences of those pixels (grey
+        levels in [0, 1], exposure change removed) of an estimate that has not failed;
+        default 0.12, twice the largest of a correct step on the real sample (0.06,
+        across an exposure change).  Estimates in the wrong basin give 0.1-0.2.
+    retry_fitness : float
+        A first estimate with a lower fitness is estimated again from other starts and
+        with the recovery methods, and the best estimate kept; default 0.7.
+    retry_intensity_residual : float
+        The same for a first estimate whose grey levels disagree more than this
+        (standard deviation of the differences, grey levels in [0, 1], exposure change
+        removed); default 0.05.  Correct steps give 0.011-0.032 on the real sample and
+        at most 0.022 on the synthetic rooms; the hybrid estimates that land in the
+        wrong basin on real frames (fast motion, exposure change) give 0.06-0.2.
     recovery_methods : tuple of str
-        Methods tried, from the constant-motion prediction, when a step fails the
-        check (after ``method`` from the identity); default
-        ``("point_to_plane", "intensity")``.
+        Methods tried, from the constant-motion prediction, when a step is retried
+        (after ``method`` from the identity); each estimate is also refined by
+        ``method`` from where it ended; default ``("point_to_plane", "intensity")``.
     max_skipped_frames : int
         At most this many consecutive failed frames are skipped as references;
         default 2.
@@ -187,16 +239,19 @@ class OdometryParams:
     """
 
     method: str = "hybrid"
-    iterations: tuple[int, ...] = (10, 5, 3)
-    scale: float = 0.5
+    iterations: tuple[int, ...] = (10, 10, 10, 4)
+    scale: float = 1.0
     depth_max_m: float = 4.0
     depth_diff_max_m: float = 0.07
     depth_huber_delta_m: float = 0.05
     intensity_huber_delta: float = 0.1
-    max_translation_m: float = 0.15
-    max_rotation_deg: float = 10.0
+    max_translation_m: float = 0.3
+    max_rotation_deg: float = 15.0
     min_fitness: float = 0.5
     max_inlier_rmse_m: float = 0.03
+    max_intensity_residual: float = 0.12
+    retry_fitness: float = 0.7
+    retry_intensity_residual: float = 0.05
     recovery_methods: tuple[str, ...] = ("point_to_plane", "intensity")
     max_skipped_frames: int = 2
     threads: int = 1
@@ -230,8 +285,10 @@ class OdometryParams:
             "max_translation_m",
             "max_rotation_deg",
             "max_inlier_rmse_m",
+            "max_intensity_residual",
+            "retry_intensity_residual",
         )
-        for key in (*positive, "min_fitness"):
+        for key in (*positive, "min_fitness", "retry_fitness"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, int | float | np.number):
                 fail(key, f"expected a number, got {value!r}")
@@ -241,8 +298,9 @@ class OdometryParams:
         for key in positive:
             if getattr(self, key) <= 0:
                 fail(key, f"must be > 0, got {getattr(self, key)}")
-        if not 0.0 <= self.min_fitness <= 1.0:
-            fail("min_fitness", f"must be in [0, 1], got {self.min_fitness}")
+        for key in ("min_fitness", "retry_fitness"):
+            if not 0.0 <= getattr(self, key) <= 1.0:
+                fail(key, f"must be in [0, 1], got {getattr(self, key)}")
         if self.scale > 1.0 or abs(1.0 / self.scale - round(1.0 / self.scale)) > 1e-6:
             fail(
                 "scale",
@@ -313,6 +371,9 @@ class OdometryResult:
         failed steps; NaN if Open3D raised).
     inlier_rmse_m : np.ndarray
         (N-1,) float64 RMS depth difference of those pixels (m), same rules.
+    intensity_residual : np.ndarray
+        (N-1,) float64 standard deviation of their grey-level differences (grey levels
+        in [0, 1], the mean difference removed), same rules.
     reference : np.ndarray
         (N-1,) int64 index of the frame each step was registered against.
     method : tuple of str
@@ -325,6 +386,7 @@ class OdometryResult:
     status: tuple[str, ...]
     fitness: np.ndarray
     inlier_rmse_m: np.ndarray
+    intensity_residual: np.ndarray
     reference: np.ndarray
     method: tuple[str, ...]
     seconds: float
@@ -357,14 +419,39 @@ class OdometryResult:
 # --------------------------------------------------------------------------- frames
 
 
+# RGB -> grey in [0, 1] with the ITU-R BT.601 weights of Open3D's RGBToGray, (1, 3).
+_GREY_ROW = np.array([[0.299, 0.587, 0.114]], dtype=np.float32) / np.float32(255.0)
+
+
+@dataclass
+class _Level:
+    """One pyramid level of a frame, as Open3D's one-iteration odometry kernels take it.
+
+    Every image is an (h, w, 1) float32 tensor (``vertex``: (h, w, 3)); a missing depth
+    is NaN, as in Open3D's own multi-scale odometry.  The tensors share memory with the
+    NumPy arrays in ``keep``.
+    """
+
+    depth: Any  # metres
+    intensity: Any  # grey levels in [0, 1]
+    depth_dx: Any  # 3x3 Sobel responses (Open3D's kernels scale them by 1/8)
+    depth_dy: Any
+    intensity_dx: Any
+    intensity_dy: Any
+    depth_nan: np.ndarray  # (h, w) float32, NaN = missing
+    keep: list[np.ndarray]
+    vertex: Any = None  # camera coordinates (m) of every pixel, made when first needed
+    normal: Any = None  # (h, w, 3) unit normals, made when point_to_plane needs them
+
+
 @dataclass
 class _Prepared:
     """One frame at the processing resolution and its pyramid."""
 
-    levels: list[Any]  # open3d.t.geometry.RGBDImage per level, coarse to fine
+    levels: list[_Level]  # coarse to fine
     depth_m: np.ndarray  # (h, w) float32 metres at the processing size, 0 = missing
+    grey: np.ndarray  # (h, w) float32 grey levels in [0, 1] at the processing size
     valid_fraction: float
-    keep: list[np.ndarray]  # arrays the Open3D images may share memory with
 
 
 def _reduce_depth(depth_m: np.ndarray, f: int, diff_max_m: float) -> np.ndarray:
@@ -395,14 +482,23 @@ def _reduce(intr: Intrinsics, f: int) -> Intrinsics:
     return Intrinsics(intr.fx, intr.fy, intr.cx, intr.cy, w * f, h * f).scaled(w, h)
 
 
-class _Preparer:
-    """Checks frames and converts them to Open3D image pyramids.
+def _sobel(image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """3x3 Sobel responses along x and y, (h, w) float32 each (NaN spreads to neighbours)."""
+    return (
+        cv2.Sobel(image, cv2.CV_32F, 1, 0, ksize=3, borderType=cv2.BORDER_REPLICATE),
+        cv2.Sobel(image, cv2.CV_32F, 0, 1, ksize=3, borderType=cv2.BORDER_REPLICATE),
+    )
 
-    The pyramid is built here (2x2 block means of colour and depth, see
-    :func:`_reduce_depth`) rather than by Open3D: its grey-image pyramid reads memory
-    that depends on where the buffers lie, which makes the coarse levels, and so the
-    result, vary from run to run.  Each frame's pyramid is built once and serves as
-    source and then as target.
+
+class _Preparer:
+    """Checks frames and converts them to the pyramids of Open3D's odometry kernels.
+
+    Open3D's ``rgbd_odometry_multi_scale`` rebuilds both pyramids (grey images,
+    gradients, vertex maps) on every call; here each frame's pyramid is built once and
+    serves as source and then as target, and every attempt at a step reuses it.  The
+    pyramid is made with NumPy and OpenCV (2x2 block means, see :func:`_reduce_depth`):
+    Open3D's grey-image reduction reads memory that depends on where the buffers lie,
+    which makes the coarse levels, and so the result, vary from run to run.
     """
 
     def __init__(self, intrinsics: Intrinsics, params: OdometryParams, o3d: Any) -> None:
@@ -420,8 +516,19 @@ class _Preparer:
                     f"{intr.width}x{intr.height} images (other aspect ratio)"
                 )
             intr = intr.scaled(width, height)
-        n_levels = len(self.params.iterations)
+        its = self.params.iterations
+        wanted = len(its) + 1  # one level more, for the retry with a coarser pyramid
+        n_levels = wanted
         f = self.params.factor
+        while n_levels > 1 and width // (f << (n_levels - 1)) < _MIN_LEVEL_WIDTH:
+            n_levels -= 1  # small frames: the coarsest levels are left out
+        # Iterations per level (coarse to fine; None: level not used).
+        if n_levels == wanted:
+            self.schedule: tuple[int | None, ...] = (None, *its)
+            self.coarse_schedule: tuple[int, ...] | None = (its[0], *its)
+        else:
+            self.schedule = tuple(its[len(its) - n_levels :])
+            self.coarse_schedule = None
         if height // (f << (n_levels - 1)) < 4 or width // (f << (n_levels - 1)) < 4:
             raise ValueError(
                 f"frames of {width}x{height} are too small for scale "
@@ -440,8 +547,27 @@ class _Preparer:
         v = (np.arange(h, dtype=np.float32) - np.float32(self.proc.cy)) / np.float32(self.proc.fy)
         self.ray_x = np.broadcast_to(u[None, :], (h, w))
         self.ray_y = np.broadcast_to(v[:, None], (h, w))
-        # The check uses every pixel up to 320x240, a regular subsample beyond.
-        self.check_step = max(1, round(math.sqrt(w * h / (320 * 240))))
+        # The check uses every pixel up to 160x120, a regular subsample beyond.
+        self.check_step = max(1, round(math.sqrt(w * h / (160 * 120))))
+
+    def _level(self, depth_m: np.ndarray, intensity: np.ndarray) -> _Level:
+        tensor = self.o3d.core.Tensor.from_numpy
+        depth_nan = np.where(depth_m > 0, depth_m, np.float32(np.nan))
+        arrays = [depth_nan, intensity, *_sobel(depth_nan), *_sobel(intensity)]
+        arrays = [np.ascontiguousarray(a[..., None]) for a in arrays]
+        return _Level(*(tensor(a) for a in arrays), depth_nan, arrays)
+
+    def vertex(self, frame: _Prepared, level: int) -> Any:
+        """Vertex map (h, w, 3) of a level (made once; NaN where depth is missing).
+
+        The finest level's is needed only by point-to-plane (as target): a level's
+        source points are those of the level below.
+        """
+        lev = frame.levels[level]
+        if lev.vertex is None:
+            image = self.o3d.t.geometry.Image(lev.depth)
+            lev.vertex = image.create_vertex_map(self.level_K[level], math.nan).as_tensor()
+        return lev.vertex
 
     def __call__(self, rgb: np.ndarray, depth_mm: np.ndarray, k: int) -> _Prepared:
         rgb = np.asarray(rgb)
@@ -464,40 +590,69 @@ class _Preparer:
                 f"frame {k + 1}: size {depth_mm.shape} differs from the first frame's {self.size}"
             )
         diff_max = self.params.depth_diff_max_m
-        geo = self.o3d.t.geometry
-        levels: list[Any] = []
-        keep: list[np.ndarray] = []
-        depth_m = colour = None
+        levels: list[_Level] = []
+        depth_m = grey = fine = None
         for i, intr in enumerate(reversed(self.level_intrinsics)):  # fine to coarse
             f = self.params.factor if i == 0 else 2
             h, w = intr.height, intr.width
             if i == 0:
                 d = depth_mm[: h * f, : w * f].astype(np.float32) * np.float32(0.001)
                 d[d > self.params.depth_max_m] = 0.0
-                c = rgb[: h * f, : w * f]
+                c = cv2.transform(rgb[: h * f, : w * f].astype(np.float32), _GREY_ROW)
             else:
-                d, c = depth_m[: h * f, : w * f], colour[: h * f, : w * f]
+                d, c = depth_m[: h * f, : w * f], grey[: h * f, : w * f]
             depth_m = np.ascontiguousarray(_reduce_depth(d, f, diff_max))
-            # Colour stays uint8: Open3D's grey conversion of float32 colour also varies
-            # with the buffer's placement.
-            colour = np.ascontiguousarray(
+            grey = np.ascontiguousarray(
                 c if f == 1 else cv2.resize(c, (w, h), interpolation=cv2.INTER_AREA)
             )
-            levels.append(geo.RGBDImage(geo.Image(colour), geo.Image(depth_m)))
-            keep += [colour, depth_m]
+            levels.append(self._level(depth_m, grey))
             if i == 0:
-                fine = depth_m
+                fine, fine_grey = depth_m, grey
         valid = float(np.count_nonzero(fine)) / fine.size
-        return _Prepared(levels[::-1], fine, valid, keep)
+        return _Prepared(levels[::-1], fine, fine_grey, valid)
 
-    def check(self, src: _Prepared, tgt: _Prepared, T: np.ndarray) -> tuple[float, float]:
-        """(fitness, inlier RMSE m) of ``T`` (source-to-target) on two frames."""
+    def normals(self, frame: _Prepared, level: int) -> Any:
+        """Unit normals of a level (made once), from its depth smoothed as Open3D does.
+
+        Open3D's point-to-plane odometry smooths the target depth (a 5x5 filter whose
+        weights are nearly Gaussian with sigma 10 px) before taking normals; here a 5x5
+        Gaussian of the same sigma over the valid pixels only (normalised convolution),
+        so that a hole does not spread over its neighbours.
+        """
+        lev = frame.levels[level]
+        if lev.normal is None:
+            valid = np.isfinite(lev.depth_nan)
+            blur = functools.partial(
+                cv2.GaussianBlur, ksize=(5, 5), sigmaX=10.0, borderType=cv2.BORDER_REPLICATE
+            )
+            weight = blur(valid.astype(np.float32))
+            total = blur(np.where(valid, lev.depth_nan, np.float32(0.0)))
+            smooth = np.full(valid.shape, np.nan, np.float32)
+            np.divide(total, weight, out=smooth, where=valid)
+            smooth = np.ascontiguousarray(smooth[..., None])
+            lev.keep.append(smooth)
+            image = self.o3d.t.geometry.Image(self.o3d.core.Tensor.from_numpy(smooth))
+            vertex = image.create_vertex_map(self.level_K[level], math.nan)
+            lev.normal = vertex.create_normal_map(math.nan).as_tensor()
+        return lev.normal
+
+    def check(self, src: _Prepared, tgt: _Prepared, T: np.ndarray) -> tuple[float, float, float]:
+        """(fitness, inlier RMSE m, intensity residual) of ``T`` (source-to-target).
+
+        The valid depth pixels of the source (on a regular grid of at most 160x120) are
+        moved by ``T`` and projected into the target.  *fitness*: the fraction of them
+        whose depth agrees with the target's within ``depth_diff_max_m`` (bilinear
+        target depth where its four neighbours agree, else the nearest pixel);
+        *inlier RMSE*: the RMS depth difference of those inliers (m); *intensity
+        residual*: the standard deviation of their grey-level differences (target
+        minus source, in [0, 1]; the mean difference, an exposure change, removed).
+        """
         step = self.check_step
         depth = src.depth_m[::step, ::step]
         valid = depth > 0
         n = int(np.count_nonzero(valid))
         if n == 0 or not np.all(np.isfinite(T)):
-            return 0.0, math.inf
+            return 0.0, math.inf, math.inf
         z = depth[valid]
         pts = np.stack(
             [self.ray_x[::step, ::step][valid] * z, self.ray_y[::step, ::step][valid] * z, z]
@@ -528,12 +683,24 @@ class _Preparer:
         inl = (zt > 0) & (diff <= self.params.depth_diff_max_m)
         n_in = int(np.count_nonzero(inl))
         if n_in == 0:
-            return 0.0, math.inf
+            return 0.0, math.inf, math.inf
         rmse = float(np.sqrt(np.mean(np.square(diff[inl], dtype=np.float64))))
-        return n_in / n, rmse
+        g = tgt.grey
+        a, b = a[inl], b[inl]
+        u0, v0 = u0[inl], v0[inl]
+        gt = (1 - b) * ((1 - a) * g[v0, u0] + a * g[v0, u0 + 1]) + b * (
+            (1 - a) * g[v0 + 1, u0] + a * g[v0 + 1, u0 + 1]
+        )
+        gs = src.grey[::step, ::step][valid][inside][inl]
+        photometric = float(np.std(gt - gs, dtype=np.float64))
+        return n_in / n, rmse, photometric
 
 
 # --------------------------------------------------------------------------- odometry
+
+
+_CONVERGED = 1e-5  # an update moving less than this (m, rad) ends the iterations of a level
+_FITNESS_TIE = 0.05  # estimates this close to the best fitness are compared by intensity
 
 
 def _rotation_deg(R: np.ndarray) -> float:
@@ -556,6 +723,22 @@ def _open3d_threads(o3d: Any, threads: int) -> Iterator[None]:
         yield
     finally:
         o3d.utility.set_max_threads(int(previous))
+
+
+@dataclass(frozen=True)
+class _Estimate:
+    """One attempt at a step: how it was made, its transform and its check."""
+
+    attempt: int  # 0 = the first
+    method: str
+    start: str  # "the prediction", "the identity" or "the <method> estimate"
+    T: np.ndarray | None
+    fitness: float
+    rmse: float
+    photometric: float
+    plausible: bool  # passes the failure thresholds and the motion bounds
+    good: bool  # also within the retry thresholds
+    reason: str  # what it fell short of
 
 
 def estimate_trajectory(
@@ -595,49 +778,110 @@ def estimate_trajectory(
     logger = logger or logging.getLogger("rliac.odometry")
     o3d = import_open3d()
     od = o3d.t.pipelines.odometry
-    o3d_method = {
-        "hybrid": od.Method.Hybrid,
-        "point_to_plane": od.Method.PointToPlane,
-        "intensity": od.Method.Intensity,
-    }
-    criteria = [od.OdometryConvergenceCriteria(n) for n in params.iterations]
-    loss = od.OdometryLossParams(
-        params.depth_diff_max_m, params.depth_huber_delta_m, params.intensity_huber_delta
-    )
+    trunc = params.depth_diff_max_m
+    depth_huber = params.depth_huber_delta_m
+    intensity_huber = params.intensity_huber_delta
     prepare = _Preparer(intrinsics, params, o3d)
 
+    def iterate(method: str, src: _Prepared, tgt: _Prepared, level: int, first: int, T: Any) -> Any:
+        """One Gauss-Newton step of Open3D's kernel at ``level`` (its update)."""
+        # The source points of a level are those of the next coarser one: a quarter
+        # of the pixels, at the target's full resolution (at the first level used, its
+        # own pixels).
+        source_level = level - 1 if level > first else level
+        s = src.levels[source_level]
+        t = tgt.levels[level]
+        K = prepare.level_K[level]
+        s_vertex = prepare.vertex(src, source_level)
+        if method == "hybrid":
+            return od.compute_odometry_result_hybrid(
+                s.depth,
+                t.depth,
+                s.intensity,
+                t.intensity,
+                t.depth_dx,
+                t.depth_dy,
+                t.intensity_dx,
+                t.intensity_dy,
+                s_vertex,
+                K,
+                T,
+                trunc,
+                depth_huber,
+                intensity_huber,
+            )
+        if method == "intensity":
+            return od.compute_odometry_result_intensity(
+                s.depth,
+                t.depth,
+                s.intensity,
+                t.intensity,
+                t.intensity_dx,
+                t.intensity_dy,
+                s_vertex,
+                K,
+                T,
+                trunc,
+                intensity_huber,
+            )
+        normal = prepare.normals(tgt, level)
+        return od.compute_odometry_result_point_to_plane(
+            s_vertex, prepare.vertex(tgt, level), normal, K, T, trunc, depth_huber
+        )
+
     def register(
-        src: _Prepared, tgt: _Prepared, method: str, init: np.ndarray
+        src: _Prepared, tgt: _Prepared, method: str, init: np.ndarray, coarse: bool = False
     ) -> np.ndarray | None:
         T = o3d.core.Tensor(init)
         finest = len(src.levels) - 1
-        for level, (s_img, t_img) in enumerate(zip(src.levels, tgt.levels, strict=True)):
-            try:
-                T = od.rgbd_odometry_multi_scale(
-                    s_img,
-                    t_img,
-                    prepare.level_K[level],
-                    T,
-                    1.0,
-                    params.depth_max_m,
-                    criteria[level : level + 1],
-                    o3d_method[method],
-                    loss,
-                ).transformation
-            except RuntimeError:
-                # Open3D raises when the normal equations are singular (no or too few
-                # correspondences); a coarse level is then skipped, the finest is fatal.
-                if level == finest:
-                    return None
+        schedule = prepare.coarse_schedule if coarse else prepare.schedule
+        first = next(i for i, n in enumerate(schedule) if n is not None)
+        for level, n_iter in enumerate(schedule):
+            for _ in range(n_iter or 0):
+                try:
+                    delta = iterate(method, src, tgt, level, first, T).transformation
+                except RuntimeError:
+                    # Open3D raises when no pixel has a correspondence (or the normal
+                    # equations are singular): a coarse level is skipped, the finest
+                    # is fatal.
+                    if level == finest:
+                        return None
+                    break
+                T = delta.matmul(T)
+                d = delta.numpy()
+                if (
+                    np.abs(d[:3, 3]).max() < _CONVERGED
+                    and np.abs(d[:3, :3] - np.eye(3)).max() < _CONVERGED
+                ):
+                    break
         out = T.numpy().astype(np.float64)
         return out if np.all(np.isfinite(out)) else None
 
-    def judge(
-        src: _Prepared, tgt: _Prepared, T: np.ndarray | None, gap: int
-    ) -> tuple[bool, float, float, str]:
+    def estimate(
+        src: _Prepared,
+        tgt: _Prepared,
+        attempt: int,
+        method: str,
+        init: np.ndarray,
+        start: str,
+        gap: int,
+        coarse: bool = False,
+    ) -> _Estimate:
+        T = register(src, tgt, method, init, coarse)
         if T is None:
-            return False, math.nan, math.nan, "Open3D found no solution"
-        fitness, rmse = prepare.check(src, tgt, T)
+            return _Estimate(
+                attempt,
+                method,
+                start,
+                None,
+                math.nan,
+                math.nan,
+                math.nan,
+                False,
+                False,
+                "Open3D found no solution",
+            )
+        fitness, rmse, photometric = prepare.check(src, tgt, T)
         trans = float(np.linalg.norm(T[:3, 3])) / gap
         rot = _rotation_deg(T[:3, :3]) / gap
         reasons = []
@@ -645,17 +889,51 @@ def estimate_trajectory(
             reasons.append(f"fitness {fitness:.2f} < {params.min_fitness:g}")
         if rmse > params.max_inlier_rmse_m:
             reasons.append(f"inlier RMSE {rmse:.3f} m > {params.max_inlier_rmse_m:g}")
+        if photometric > params.max_intensity_residual:
+            reasons.append(
+                f"intensity residual {photometric:.3f} > {params.max_intensity_residual:g}"
+            )
         if trans > params.max_translation_m:
             reasons.append(f"translation {trans:.3f} m/frame > {params.max_translation_m:g}")
         if rot > params.max_rotation_deg:
             reasons.append(f"rotation {rot:.1f} deg/frame > {params.max_rotation_deg:g}")
-        return not reasons, fitness, rmse, "; ".join(reasons)
+        plausible = not reasons
+        if plausible:
+            if fitness < params.retry_fitness:
+                reasons.append(f"fitness {fitness:.2f} < {params.retry_fitness:g}")
+            if photometric > params.retry_intensity_residual:
+                reasons.append(
+                    f"intensity residual {photometric:.3f} > {params.retry_intensity_residual:g}"
+                )
+        return _Estimate(
+            attempt,
+            method,
+            start,
+            T,
+            fitness,
+            rmse,
+            photometric,
+            plausible,
+            plausible and not reasons,
+            "; ".join(reasons),
+        )
+
+    def best_of(estimates: list[_Estimate]) -> _Estimate | None:
+        """The plausible estimate whose intensities agree best, among those whose
+        fitness is within ``_FITNESS_TIE`` of the highest (None if none is plausible)."""
+        plausible = [e for e in estimates if e.plausible]
+        if not plausible:
+            return None
+        top = max(e.fitness for e in plausible)
+        close = [e for e in plausible if e.fitness >= top - _FITNESS_TIE]
+        return min(close, key=lambda e: (e.photometric, e.attempt))
 
     t0 = time.perf_counter()
     poses: list[np.ndarray] = []
     status: list[str] = []
     fit_list: list[float] = []
     rmse_list: list[float] = []
+    photo_list: list[float] = []
     refs: list[int] = []
     used: list[str] = []
     velocity = np.eye(4)  # motion per frame, T_{k-1,k}
@@ -670,38 +948,65 @@ def estimate_trajectory(
                 continue
             gap = k - ref_idx
             predicted = np.linalg.inv(poses[ref_idx]) @ poses[k - 1] @ velocity
-            attempts = [(params.method, predicted)]
-            if not np.allclose(predicted, np.eye(4), rtol=0.0, atol=1e-9):
-                attempts.append((params.method, np.eye(4)))
-            attempts += [(m, predicted) for m in params.recovery_methods]
-            accepted = None
-            first = (math.nan, math.nan, "")
-            for i, (method, init) in enumerate(attempts):
-                T = register(cur, ref, method, init)
-                ok, fitness, rmse, reason = judge(cur, ref, T, gap)
-                if i == 0:
-                    first = (fitness, rmse, reason)
-                if ok:
-                    accepted = (i, method, T, fitness, rmse)
-                    break
+            first = estimate(cur, ref, 0, params.method, predicted, "the prediction", gap)
+            estimates = [first]
+            if not first.good:
+                if not np.allclose(predicted, np.eye(4), rtol=0.0, atol=1e-9):
+                    estimates.append(
+                        estimate(cur, ref, 1, params.method, np.eye(4), "the identity", gap)
+                    )
+                if prepare.coarse_schedule is not None:
+                    estimates.append(
+                        estimate(
+                            cur,
+                            ref,
+                            len(estimates),
+                            params.method,
+                            np.eye(4),
+                            "the identity, with one pyramid level more",
+                            gap,
+                            coarse=True,
+                        )
+                    )
+                for m in params.recovery_methods:
+                    rec = estimate(cur, ref, len(estimates), m, predicted, "the prediction", gap)
+                    estimates.append(rec)
+                    if rec.T is not None and m != params.method:
+                        estimates.append(
+                            estimate(
+                                cur,
+                                ref,
+                                len(estimates),
+                                params.method,
+                                rec.T,
+                                f"the {m} estimate",
+                                gap,
+                            )
+                        )
+            best = best_of(estimates)
             refs.append(ref_idx)
-            if accepted is not None:
-                i, method, T, fitness, rmse = accepted
-                status.append("ok" if i == 0 else "recovered")
-                if i:
+            if best is not None:
+                status.append("ok" if best.attempt == 0 else "recovered")
+                if best.attempt:
                     logger.info(
-                        "odometry: frame %d against frame %d: %s; recovered with %s from %s",
+                        "odometry: frame %d against frame %d: %s; recovered with %s from %s "
+                        "(fitness %.2f, inlier RMSE %.3f m, intensity residual %.3f)",
                         k + 1,
                         ref_idx + 1,
-                        first[2],
-                        method,
-                        "the prediction" if attempts[i][1] is predicted else "the identity",
+                        first.reason,
+                        best.method,
+                        best.start,
+                        best.fitness,
+                        best.rmse,
+                        best.photometric,
                     )
-                poses.append(poses[ref_idx] @ T)
-                velocity = T if gap == 1 else _fraction(T, 1.0 / gap)
+                poses.append(poses[ref_idx] @ best.T)
+                velocity = best.T if gap == 1 else _fraction(best.T, 1.0 / gap)
                 ref, ref_idx = cur, k
+                fitness, rmse, method = best.fitness, best.rmse, best.method
+                photometric = best.photometric
             else:
-                fitness, rmse = first[0], first[1]
+                fitness, rmse, photometric = first.fitness, first.rmse, first.photometric
                 status.append("failed")
                 method = "constant_velocity"
                 poses.append(poses[ref_idx] @ predicted)
@@ -714,13 +1019,14 @@ def estimate_trajectory(
                     "predicted from the previous motion%s",
                     k + 1,
                     ref_idx + 1,
-                    first[2],
+                    first.reason,
                     "; it becomes the reference" if switch else "",
                 )
                 if switch:
                     ref, ref_idx = cur, k
             fit_list.append(fitness)
             rmse_list.append(rmse)
+            photo_list.append(photometric)
             used.append(method)
     if not poses:
         raise ValueError("estimate_trajectory: no frame")
@@ -735,6 +1041,7 @@ def estimate_trajectory(
         status=tuple(status),
         fitness=np.array(fit_list, dtype=np.float64),
         inlier_rmse_m=np.array(rmse_list, dtype=np.float64),
+        intensity_residual=np.array(photo_list, dtype=np.float64),
         reference=np.array(refs, dtype=np.int64),
         method=tuple(used),
         seconds=seconds,
@@ -749,6 +1056,37 @@ def estimate_trajectory(
         result.n_failed,
     )
     return result
+
+
+def check_alignment(
+    source: tuple[np.ndarray, np.ndarray],
+    target: tuple[np.ndarray, np.ndarray],
+    T: np.ndarray,
+    intrinsics: Intrinsics,
+    params: OdometryParams | None = None,
+) -> tuple[float, float, float]:
+    """The check of step 3 (module docstring) of one source-to-target motion.
+
+    Parameters
+    ----------
+    source, target : (rgb, depth_mm)
+        Two frames: ``rgb`` (H, W, 3) uint8, ``depth_mm`` (H, W) uint16 millimetres.
+    T : np.ndarray
+        (4, 4) float64 transform mapping points of the source camera into the target's.
+    intrinsics : Intrinsics
+        Scaled to the frames' size if it describes another size.
+    params : OdometryParams, optional
+        ``scale``, ``depth_max_m`` and ``depth_diff_max_m`` are used.
+
+    Returns
+    -------
+    (fitness, inlier_rmse_m, intensity_residual) : tuple of float
+    """
+    params = params or OdometryParams()
+    prepare = _Preparer(intrinsics, params, import_open3d())
+    src = prepare(source[0], source[1], 0)
+    tgt = prepare(target[0], target[1], 1)
+    return prepare.check(src, tgt, np.asarray(T, dtype=np.float64))
 
 
 def run_odometry(
@@ -831,8 +1169,8 @@ def _check_poses(poses: np.ndarray) -> np.ndarray:
     return poses
 
 
-def _plane_up(points: np.ndarray, up_guess: np.ndarray) -> np.ndarray | None:
-    """Normal (3,) of the largest plane within 35 deg of ``up_guess``, or None.
+def _plane_up(points: np.ndarray, up_guess: np.ndarray, max_angle_deg: float) -> np.ndarray | None:
+    """Normal (3,) of the largest plane within ``max_angle_deg`` of ``up_guess``, or None.
 
     RANSAC with a fixed seed: plane hypotheses from random point triples, scored on a
     subsample of at most ``_PLANE_SAMPLE`` points, the best refitted by least squares
@@ -851,7 +1189,7 @@ def _plane_up(points: np.ndarray, up_guess: np.ndarray) -> np.ndarray | None:
     normals = normals[good] / norms[good, None]
     a = a[good]
     normals *= np.where(normals @ up_guess >= 0, 1.0, -1.0)[:, None]
-    cos_max = math.cos(math.radians(_UP_MAX_ANGLE_DEG))
+    cos_max = math.cos(math.radians(max_angle_deg))
     keep = normals @ up_guess >= cos_max
     if not np.any(keep):
         return None
@@ -929,9 +1267,11 @@ def estimate_up(
             clouds.append(cam @ poses[i, :3, :3].T + poses[i, :3, 3])
             guesses.append(axes_up[i])
         if clouds:
-            normal = _plane_up(np.concatenate(clouds), _unit(np.mean(guesses, axis=0)))
-            if normal is not None:
-                return normal, "plane"
+            cloud, guess = np.concatenate(clouds), _unit(np.mean(guesses, axis=0))
+            for max_angle_deg in _UP_MAX_ANGLE_DEG:
+                normal = _plane_up(cloud, guess, max_angle_deg)
+                if normal is not None:
+                    return normal, "plane"
     centres = poses[:, :3, 3]
     if len(centres) >= 3:
         centred = centres - centres.mean(axis=0)
