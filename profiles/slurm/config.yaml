@@ -83,6 +83,7 @@ default-resources:
 
 groups:
   simulate: sweep
+  simulate_scenario: sweep
   odometry: perception
   segmentation: perception
   features: perception
@@ -111,6 +112,9 @@ set-threads:
   samples: 1
   navigation_graph: 1
   simulate: 1
+  simulate_scenario: 1
+  scenario_claims: 1
+  ablation: 1
 
 set-resources:
   synthesize_sequence:
@@ -158,3 +162,12 @@ set-resources:
   simulate:
     mem_mb: 1500
     runtime: 3
+  simulate_scenario:
+    mem_mb: 1500
+    runtime: 3
+  scenario_claims:
+    mem_mb: 2000
+    runtime: 5
+  ablation:
+    mem_mb: 2000
+    runtime: 5

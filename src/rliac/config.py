@@ -11,6 +11,7 @@ message with :func:`describe_validation_error`.
 from __future__ import annotations
 
 import copy
+import functools
 import math
 import re
 from importlib import resources
@@ -43,7 +44,14 @@ def schema_path() -> Path:
 
 
 def load_schema() -> dict[str, Any]:
-    with open(schema_path(), encoding="utf-8") as fh:
+    """The configuration schema (parsed once per version of the file; a copy)."""
+    path = schema_path()
+    return copy.deepcopy(_parsed_schema(str(path), path.stat().st_mtime_ns))
+
+
+@functools.lru_cache(maxsize=4)
+def _parsed_schema(path: str, mtime_ns: int) -> dict[str, Any]:
+    with open(path, encoding="utf-8") as fh:
         return yaml.safe_load(fh)
 
 
@@ -60,9 +68,10 @@ def _with_defaults(validator_class):  # the recipe of the jsonschema FAQ, as sna
     return validators.extend(validator_class, {"properties": set_defaults})
 
 
-def key_of(error: jsonschema.ValidationError) -> str:
-    """Dotted name of the configuration key an error is about (``dataset.archives[0].url``)."""
-    parts: list[str] = []
+def key_of(error: jsonschema.ValidationError, prefix: str = "") -> str:
+    """Dotted name of the configuration key an error is about (``dataset.archives[0].url``),
+    after ``prefix`` if given (``scenarios.define.x`` for a scenario's merged configuration)."""
+    parts: list[str] = [prefix] if prefix else []
     for p in error.absolute_path:
         if isinstance(p, int):
             parts.append(f"[{p}]")
@@ -77,27 +86,39 @@ def key_of(error: jsonschema.ValidationError) -> str:
     return key or "<top level>"
 
 
-def describe_validation_error(error: jsonschema.ValidationError, source: str = "config") -> str:
-    """One clear sentence naming the offending key, what is wrong and what is allowed."""
+def describe_validation_error(
+    error: jsonschema.ValidationError, source: str = "config", key_prefix: str = ""
+) -> str:
+    """One clear sentence naming the offending key (after ``key_prefix``, if given), what
+    is wrong and what is allowed."""
     error = jsonschema.exceptions.best_match([error]) if error.context else error
-    key = key_of(error)
+    key = key_of(error, key_prefix)
     if error.validator == "additionalProperties":
         allowed = ", ".join(sorted(error.schema.get("properties", {})))
         return f"{source}: unknown key '{key}' (allowed here: {allowed})"
     return f"{source}: invalid value for '{key}': {error.message}"
 
 
-def validate_config(config: dict[str, Any], source: str = "config") -> dict[str, Any]:
+def validate_config(
+    config: dict[str, Any],
+    source: str = "config",
+    *,
+    key_prefix: str = "",
+    consistency: bool = True,
+) -> dict[str, Any]:
     """Validate ``config`` in place, fill schema defaults, and return it.
 
-    Raises :class:`ConfigError` naming the first offending key.
+    Raises :class:`ConfigError` naming the first offending key (after ``key_prefix``:
+    ``scenarios.define.<name>`` for a scenario's merged configuration). With
+    ``consistency`` (the default), :func:`check_consistency` follows.
     """
     schema = load_schema()
     validator = _with_defaults(Draft202012Validator)(schema)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
     if errors:
-        raise ConfigError(describe_validation_error(errors[0], source))
-    check_consistency(config, source)
+        raise ConfigError(describe_validation_error(errors[0], source, key_prefix))
+    if consistency:
+        check_consistency(config, source)
     return config
 
 
@@ -231,8 +252,9 @@ def _check_building(config: dict[str, Any], source: str) -> None:
 
 def check_consistency(config: dict[str, Any], source: str = "config") -> None:
     """Checks that the schema cannot express: finite numbers, names matched in full,
-    strategies and motivations that exist, a building that can be made, and keys that
-    depend on each other.  Raises :class:`ConfigError` naming the key."""
+    strategies and motivations that exist, a building that can be made, keys that
+    depend on each other, and every scenario of ``scenarios.define`` merged and validated
+    (:mod:`rliac.scenarios`).  Raises :class:`ConfigError` naming the key."""
     _check_values(config, [], source)
     _check_name(config["experiment"], "experiment", "experiment", source)
     ds = config["dataset"]
@@ -284,6 +306,11 @@ def check_consistency(config: dict[str, Any], source: str = "config") -> None:
                 f"{combo[1]!r}, which the sweep does not run (see simulation.strategies, "
                 "simulation.motivations and simulation.motivation_strategy)"
             )
+    scenarios = config.get("scenarios") or {}
+    if scenarios.get("define") or scenarios.get("run"):
+        from rliac.scenarios import load_scenarios
+
+        load_scenarios(config, source)  # each scenario merged and validated
 
 
 def sweep_combos(config: dict[str, Any]) -> list[tuple[str, str]]:

@@ -9,7 +9,10 @@ from snakemake.utils import validate
 
 import rliac.config
 import rliac.data.fingerprint
+import rliac.data.prepare
+import rliac.errors
 import rliac.layout as layout
+import rliac.scenarios
 
 try:
     validate(config, "../schemas/config.schema.yaml", set_default=True)
@@ -47,6 +50,9 @@ SIM = config["simulation"]
 RUN_COMBOS = rliac.config.sweep_combos(config)
 SYN_ROOT = str(layout.synthetic_dataset_root(config))
 SYN_GT = str(layout.synthetic_groundtruth_root(config))
+# every scenario of scenarios.define (merged and validated above), and those that run
+SCENARIOS = rliac.scenarios.load_scenarios(config)
+SCENARIOS_RUN = [SCENARIOS[name] for name in rliac.scenarios.selected(config)]
 
 
 wildcard_constraints:
@@ -56,6 +62,8 @@ wildcard_constraints:
     strategy=r"[a-z][a-z0-9_]*",
     motivation=r"[a-z][a-z0-9_]*",
     seed=r"[0-9]+",
+    # a defined scenario's name (a pattern that matches nothing when none is defined)
+    scenario="|".join(SCENARIOS) if SCENARIOS else r"(?!x)x",
 
 
 def synthetic_sequence_outputs(scene, sequence):
@@ -84,6 +92,12 @@ if SOURCE != "synthetic" and DATASET_ROOT and not Path(DATASET_ROOT).is_dir():
         f"path is taken from the working directory, {Path.cwd()}); set it to the folder "
         "that holds the extracted RGB-D Scenes v1 scene folders"
     )
+# Room sequences without usable labels stop the run before any job (a download is
+# checked once it is there).
+try:
+    rliac.data.prepare.check_labels(config)
+except rliac.errors.RliacError as exc:
+    raise WorkflowError(str(exc)) from None
 
 
 def dataset_inputs(wildcards=None):
@@ -120,6 +134,7 @@ def manifest_params():
         "sequences": [list(s) for s in SEQUENCES],
         "camera": rliac.config.intrinsics(config).to_dict(),
         "files": files,
+        "groundtruth_source": config["groundtruth"]["source"],
     }
 
 
@@ -198,4 +213,56 @@ def results_targets():
     out = [f"{TABLES}/claims.tsv", f"{TABLES}/summary.tsv", f"{RESULTS}/config.yaml"]
     for name in FIGURE_NAMES.values():
         out += [f"{FIGURES}/{name}.png", f"{FIGURES}/{name}.pdf"]
+    return out
+
+
+# Scenarios (rliac.scenarios; rules in scenarios.smk): a scenario reruns under
+# results/<experiment>/scenarios/<name>/ the runs its overrides affect, and reads the
+# others from the base sweep.
+def scenario_section(wildcards, section):
+    """A section of the merged configuration of the scenario of ``wildcards``; refuses a
+    run that the scenario does not rerun (it is the base sweep's)."""
+    scenario = SCENARIOS[wildcards.scenario]
+    if hasattr(wildcards, "strategy") and not scenario.reruns_run(
+        wildcards.strategy, wildcards.motivation
+    ):
+        base = rliac.scenarios.run_table(
+            RESULTS,
+            wildcards.graph,
+            wildcards.strategy,
+            wildcards.motivation,
+            wildcards.seed,
+        )
+        raise WorkflowError(
+            f"scenario {scenario.name} does not change the runs of {wildcards.strategy} with "
+            f"{wildcards.motivation} (its overrides: {scenario.changes()}); it reads the "
+            f"base run {base} (set 'scenarios.define.{scenario.name}.reruns: all' to rerun "
+            "every run)"
+        )
+    return scenario.config[section]
+
+
+def scenario_run_inputs(wildcards):
+    """Every run table the claims of a scenario read: its own, the base sweep's."""
+    runs = rliac.scenarios.scenario_runs(SCENARIOS[wildcards.scenario], RESULTS)
+    return [path for path, _ in runs]
+
+
+def ablation_inputs():
+    """The claims tables of the ablation: the base experiment's, then each scenario's."""
+    names = [rliac.scenarios.BASE] + [s.name for s in SCENARIOS_RUN]
+    return [rliac.scenarios.claims_table(RESULTS, name) for name in names]
+
+
+def scenario_targets():
+    """What the scenarios of scenarios.run make (nothing when none runs): their claims
+    tables (and so their runs), and the ablation table and figure."""
+    if not SCENARIOS_RUN:
+        return []
+    out = ablation_inputs()[1:]
+    out += [
+        f"{TABLES}/ablation.tsv",
+        f"{FIGURES}/ablation.png",
+        f"{FIGURES}/ablation.pdf",
+    ]
     return out

@@ -1,0 +1,54 @@
+# The ablation: the default experiment and, beside it, one scenario per choice on which
+# the paper, the authors' code (cececr/RL-IAC-cpp) and other readings differ, each
+# switched alone from the default (the paper's reading; README, "Where this
+# reproduction departs from the paper").
+#
+#   snakemake --cores 2 --configfile config/ablation.yaml
+#
+# runs the default experiment (config/config.yaml; experiment: default, so its runs are
+# the same files) and every scenario below: a scenario reruns, under
+# results/default/scenarios/<name>/, only the runs its key can change
+# (rliac.scenarios.AFFECTS), and takes the others from the default sweep. Results:
+# results/default/tables/ablation.tsv and figures/ablation.png, in the report under
+# "Which choices decide which claims". On the small CI building (ci.yaml last, so that
+# its experiment name wins):
+#
+#   snakemake --cores 2 --configfile config/ablation.yaml config/ci.yaml
+experiment: default
+
+scenarios:
+  define:
+    uncertainty_paper:
+      description: the uncertainty motivation as printed, mean(-|E - 0.5|)
+      progress: {uncertainty: paper}
+    epsilon_trip:
+      description: RL-IAC's random choice is a trip to a random region, then learn
+      simulation: {epsilon_move: trip}
+    learn_grabs_fresh:
+      description: every learn grabs a new random frame of the region
+      simulation: {learn_grabs: fresh}
+    learn_grabs_authors:
+      description: the authors' code, every displacement followed by a learn
+      simulation: {learn_grabs: authors}
+    features_4:
+      description: 4 candidate features per split (the classical random forest)
+      learner: {max_features: 4}
+    one_class_train:
+      description: the first update trains on one class if that is all there is
+      learner: {one_class_start: train}
+    error_all_frames:
+      description: the overall error over every evaluation frame, corridor included
+      results: {overall_error: error_all_frames}
+    undefined_f1_repeat:
+      description: an undefined region F1 repeats the previous error (authors' code)
+      progress: {undefined_f1: repeat}
+    gamma_03:
+      description: the authors' discount, gamma 0.3
+      planner: {gamma: 0.3}
+    time_aware:
+      description: RL-IAC's planner discounts per simulated second (an extension)
+      planner: {mode: time_aware}
+    iac_epsilon_03:
+      description: IAC picks a random region 30 % of the time (authors' code)
+      simulation: {iac_epsilon: 0.3}
+  run: all

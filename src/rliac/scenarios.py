@@ -1,0 +1,452 @@
+"""Scenarios: named sets of configuration overrides, run beside the base experiment.
+
+A *scenario* (in the manner of PyPSA-Eur's) is a name and a set of overrides of the
+configuration's later stages, written under ``scenarios.define`` (config/README.md)::
+
+    scenarios:
+      define:
+        gamma_03:
+          description: the authors' discount
+          planner: {gamma: 0.3}
+      run: [gamma_03]            # or: all; default []: no scenario runs
+
+Its *merged configuration* is the experiment's with the overrides merged in (mappings
+key by key, anything else replaced), validated against the schema before any job
+(:func:`load_scenarios`): an error names the key as written, e.g.
+``scenarios.define.gamma_03.planner.gama``. Overrides may touch only the stages after
+perception: the run-level keys of ``simulation`` (not the sweep's own ``graphs``,
+``strategies``, ``motivations``, ``motivation_strategy``, nor ``grid``, which the
+learning samples depend on; ``seeds`` may be overridden), ``learner``, ``progress``,
+``planner`` and ``results``. The data, the perception and the samples are the base
+experiment's.
+
+Only what differs is rerun. :data:`AFFECTS` says which runs each configuration key can
+change; a scenario reruns, under its own folder, the runs that one of its overridden
+keys affects (all of them with ``reruns: all``) and takes every other run from the
+base sweep (the same seed gives the same run). Its outputs::
+
+    results/<experiment>/scenarios/<name>/runs/<graph>/<strategy>/<motivation>/seed<k>.tsv
+    results/<experiment>/scenarios/<name>/tables/claims.tsv
+
+and, over the base experiment (``default``) and every scenario that runs, the
+ablation (:mod:`rliac.analysis.ablation`): ``results/<experiment>/tables/ablation.tsv``
+and ``figures/ablation.png``.
+"""
+
+from __future__ import annotations
+
+import copy
+import fnmatch
+import re
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from rliac.errors import ConfigError
+
+NAME_PATTERN = re.compile(r"[a-z][a-z0-9_]*")
+"""A scenario's name, matched in full (it is a folder name and a column label)."""
+
+BASE = "default"
+"""The name the base experiment goes by in the ablation table; no scenario may take it."""
+
+SECTIONS = ("simulation", "learner", "progress", "planner", "results")
+"""The configuration sections a scenario may override."""
+
+SWEEP_KEYS = ("graphs", "strategies", "motivations", "motivation_strategy", "grid")
+"""Keys of ``simulation`` a scenario may not override: the sweep stays the base one (and
+``grid``: the learning samples, shared with the base experiment, are made on it)."""
+
+RERUNS = ("auto", "all")
+"""Values of a scenario's ``reruns``: the runs its keys affect (:data:`AFFECTS`), or all."""
+
+
+# --- which configuration keys affect which runs -----------------------------------------
+
+
+@dataclass(frozen=True)
+class Runs:
+    """A set of runs of the sweep, described in words and decided per run by
+    ``select(strategy_class, motivation)``."""
+
+    description: str
+    select: Callable[[type, str], bool] = field(repr=False, compare=False)
+
+    def __call__(self, strategy_class: type, motivation: str) -> bool:
+        return bool(self.select(strategy_class, motivation))
+
+
+def _rliac_class() -> type:
+    from rliac.explore.strategies import RLIAC
+
+    return RLIAC
+
+
+def _iac_class() -> type:
+    from rliac.explore.strategies import IAC
+
+    return IAC
+
+
+EVERY_RUN = Runs("every run", lambda cls, m: True)
+NO_RUN = Runs("no run (the analysis only, or which runs rather than how)", lambda cls, m: False)
+RLIAC_RUNS = Runs(
+    "the RL-IAC strategies (subclasses of rliac.explore.strategies.RLIAC)",
+    lambda cls, m: issubclass(cls, _rliac_class()),
+)
+IAC_RUNS = Runs(
+    "IAC (rliac.explore.strategies.IAC and its subclasses)",
+    lambda cls, m: issubclass(cls, _iac_class()),
+)
+UNCERTAINTY_RUNS = Runs(
+    "the runs driven by the motivation uncertainty", lambda cls, m: m == "uncertainty"
+)
+
+AFFECTS: tuple[tuple[str, Runs], ...] = (
+    ("simulation.seeds", NO_RUN),
+    ("simulation.epsilon", RLIAC_RUNS),
+    ("simulation.epsilon_move", RLIAC_RUNS),
+    ("simulation.iac_epsilon", IAC_RUNS),
+    ("progress.uncertainty", UNCERTAINTY_RUNS),
+    ("planner.*", RLIAC_RUNS),
+    ("results.*", NO_RUN),
+)
+"""Which runs a configuration key can change: ``(pattern, runs)``, the first pattern
+(:mod:`fnmatch`, on the dotted key) that matches decides; a key no pattern matches
+changes every run (conservative). Each entry is what the code reads: only RL-IAC's
+``plan`` reads ``epsilon`` and ``epsilon_move``, only IAC's ``iac_epsilon``, only RL-IAC
+builds a planner, only the uncertainty motivation reads the uncertainty's form, the
+results stage reads ``results`` after the runs, and ``seeds`` says how many runs there
+are, not what one run does. ``tests/test_scenarios.py`` checks each entry on a small
+world: a run that a key does not affect is byte-identical with and without it.
+
+A strategy or motivation that is not one of rliac's own (a plugin) is conservatively
+taken to be affected by every key whose runs are not :data:`NO_RUN`."""
+
+
+def runs_affected_by(key: str) -> Runs:
+    """The runs the dotted configuration key ``key`` can change (:data:`AFFECTS`)."""
+    for pattern, runs in AFFECTS:
+        if fnmatch.fnmatchcase(key, pattern):
+            return runs
+    return EVERY_RUN
+
+
+def _own(cls: type, module: str) -> bool:
+    return cls.__module__ == module
+
+
+def affects(key: str, strategy: str, motivation: str) -> bool:
+    """Whether the configuration key ``key`` can change a run of ``strategy`` driven by
+    ``motivation`` (both registered names)."""
+    from rliac.explore.plugins import load_plugins
+    from rliac.explore.progress import MOTIVATIONS
+    from rliac.explore.strategies import STRATEGIES
+
+    runs = runs_affected_by(key)
+    if runs is NO_RUN:
+        return False
+    load_plugins()
+    try:
+        cls = STRATEGIES[strategy]
+        mot = MOTIVATIONS[motivation]
+    except KeyError as exc:
+        raise ConfigError(f"scenarios: unknown strategy or motivation {exc.args[0]!r}") from None
+    if not (_own(cls, "rliac.explore.strategies") and _own(mot, "rliac.explore.progress")):
+        return True  # a plugin: it may read any key
+    return runs(cls, motivation)
+
+
+# --- merging and validation -------------------------------------------------------------
+
+
+def merge(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """A deep copy of ``base`` with ``overrides`` merged in: mappings key by key,
+    anything else (numbers, strings, lists, null) replaced."""
+    out = copy.deepcopy(dict(base))
+    for key, value in overrides.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def leaf_keys(overrides: Mapping[str, Any], prefix: str = "") -> list[str]:
+    """The dotted keys of the values ``overrides`` sets (``planner.gamma``), sorted (an
+    empty mapping sets nothing: merged, it changes nothing)."""
+    out = []
+    for key, value in overrides.items():
+        dotted = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, Mapping):
+            out += leaf_keys(value, dotted)
+        else:
+            out.append(dotted)
+    return sorted(out)
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _text(value: Any) -> str:
+    if isinstance(value, bool):
+        return str(value).lower()
+    if value is None:
+        return "null"
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_text(v) for v in value) + "]"
+    return str(value)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One scenario: its ``name``, its ``overrides`` (section -> keys, as written), the
+    ``config`` it runs with (the experiment's, the overrides merged in, validated, every
+    default filled in; its own ``scenarios`` section is empty), ``reruns`` (:data:`RERUNS`) and
+    a one-line ``description`` (may be empty)."""
+
+    name: str
+    overrides: Mapping[str, Any]
+    config: Mapping[str, Any]
+    reruns: str = "auto"
+    description: str = ""
+    _decided: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    @property
+    def keys(self) -> list[str]:
+        """The dotted keys the scenario overrides, sorted."""
+        return leaf_keys(self.overrides)
+
+    def changes(self) -> str:
+        """The overrides in one line: ``planner.gamma=0.3, planner.mode=exact``."""
+
+        def value(key: str) -> Any:
+            v: Any = self.overrides
+            for part in key.split("."):
+                v = v[part]
+            return v
+
+        return ", ".join(f"{k}={_text(value(k))}" for k in self.keys)
+
+    def reruns_run(self, strategy: str, motivation: str) -> bool:
+        """Whether the scenario reruns the runs of ``strategy`` with ``motivation``
+        (else it takes them from the base sweep)."""
+        if self.reruns == "all":
+            return True
+        pair = (strategy, motivation)
+        if pair not in self._decided:
+            self._decided[pair] = any(affects(k, strategy, motivation) for k in self.keys)
+        return self._decided[pair]
+
+
+def defined(config: Mapping[str, Any]) -> dict[str, Any]:
+    """``scenarios.define`` of a configuration ({} if there is none)."""
+    section = config.get("scenarios") or {}
+    return dict(section.get("define") or {})
+
+
+def selected(config: Mapping[str, Any]) -> list[str]:
+    """The names of the scenarios that run (``scenarios.run``; ``all``: every defined
+    one, in the order of ``define``), checked to be defined."""
+    section = config.get("scenarios") or {}
+    run = section.get("run", [])
+    names = defined(config)
+    if run == "all":
+        return list(names)
+    if isinstance(run, str) or not isinstance(run, Sequence):
+        raise ConfigError(
+            f"config: invalid value for 'scenarios.run': {run!r} (a list of scenario names, or all)"
+        )
+    for i, name in enumerate(run):
+        if name not in names:
+            raise ConfigError(
+                f"config: invalid value for 'scenarios.run[{i}]': {name!r} is not defined in "
+                f"scenarios.define (defined: {', '.join(names) or 'none'})"
+            )
+    if len(set(run)) != len(run):
+        raise ConfigError("config: invalid value for 'scenarios.run': a scenario is listed twice")
+    return list(run)
+
+
+def _check_overrides(name: str, spec: Mapping[str, Any], source: str) -> None:
+    where = f"scenarios.define.{name}"
+    if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
+        raise ConfigError(
+            f"{source}: invalid scenario name {name!r} in 'scenarios.define' (it must match "
+            f"{NAME_PATTERN.pattern} in full: lower-case letters, digits and _)"
+        )
+    if name == BASE:
+        raise ConfigError(
+            f"{source}: invalid scenario name '{BASE}' in 'scenarios.define': it names the base "
+            "experiment in the ablation table"
+        )
+    if not isinstance(spec, Mapping):
+        raise ConfigError(f"{source}: invalid value for '{where}': expected a mapping of overrides")
+    allowed = set(SECTIONS) | {"reruns", "description"}
+    for key, value in spec.items():
+        if key not in allowed:
+            raise ConfigError(
+                f"{source}: unknown key '{where}.{key}' (allowed here: "
+                f"{', '.join(sorted(allowed))}; a scenario overrides only the stages after "
+                "perception)"
+            )
+        if key in SECTIONS and not isinstance(value, Mapping):
+            raise ConfigError(
+                f"{source}: invalid value for '{where}.{key}': expected a mapping of keys"
+            )
+    reruns = spec.get("reruns", "auto")
+    if reruns not in RERUNS:
+        raise ConfigError(
+            f"{source}: invalid value for '{where}.reruns': {reruns!r} (one of {', '.join(RERUNS)})"
+        )
+    for key in SWEEP_KEYS:
+        if key in (spec.get("simulation") or {}):
+            raise ConfigError(
+                f"{source}: invalid key '{where}.simulation.{key}': a scenario keeps the base "
+                f"sweep ({', '.join(SWEEP_KEYS)}: the graphs, strategies and motivations of "
+                "the runs, and the grid the learning samples are made on); seeds may be "
+                "overridden"
+            )
+    overrides = {k: spec[k] for k in SECTIONS if k in spec}
+    if not leaf_keys(overrides):
+        raise ConfigError(f"{source}: '{where}' overrides nothing")
+
+
+def build_scenario(
+    config: Mapping[str, Any], name: str, spec: Mapping[str, Any], source: str = "config"
+) -> Scenario:
+    """The scenario ``name`` of ``spec`` (its entry in ``scenarios.define``) over the
+    validated ``config``: checked, merged and validated; :class:`ConfigError` naming
+    ``scenarios.define.<name>.<section>.<key>``."""
+    from rliac.config import check_consistency, validate_config
+
+    _check_overrides(name, spec, source)
+    overrides = _plain({k: spec[k] for k in SECTIONS if k in spec})
+    base = {k: v for k, v in _plain(config).items() if k != "scenarios"}
+    merged = merge(base, overrides)
+    prefix = f"scenarios.define.{name}"
+    validate_config(merged, source=source, key_prefix=prefix, consistency=False)
+    check_consistency(merged, f"{source}, {prefix}")
+    return Scenario(
+        name=name,
+        overrides=overrides,
+        config=merged,
+        reruns=str(spec.get("reruns", "auto")),
+        description=str(spec.get("description", "") or ""),
+    )
+
+
+def load_scenarios(config: Mapping[str, Any], source: str = "config") -> dict[str, Scenario]:
+    """Every scenario of ``scenarios.define``, checked, merged into the validated
+    ``config`` and validated, in the order of ``define`` (``scenarios.run`` checked too).
+    :class:`ConfigError` naming the key of the first problem."""
+    out = {
+        name: build_scenario(config, name, spec, source) for name, spec in defined(config).items()
+    }
+    selected(config)
+    return out
+
+
+def scenarios_to_run(config: Mapping[str, Any], source: str = "config") -> list[Scenario]:
+    """The scenarios of ``scenarios.run``, in its order (:func:`load_scenarios`)."""
+    every = load_scenarios(config, source)
+    return [every[name] for name in selected(config)]
+
+
+# --- paths ------------------------------------------------------------------------------
+
+
+def run_table(root: str, graph: str, strategy: str, motivation: str, seed: int) -> str:
+    """``<root>/runs/<graph>/<strategy>/<motivation>/seed<k>.tsv``."""
+    return f"{root}/runs/{graph}/{strategy}/{motivation}/seed{seed}.tsv"
+
+
+def scenario_dir(experiment_dir: str, name: str) -> str:
+    """``<experiment_dir>/scenarios/<name>``: everything the scenario makes."""
+    return f"{experiment_dir}/scenarios/{name}"
+
+
+def claims_table(experiment_dir: str, name: str) -> str:
+    """The claims table of the base experiment (``name`` :data:`BASE`) or of a scenario."""
+    root = experiment_dir if name == BASE else scenario_dir(experiment_dir, name)
+    return f"{root}/tables/claims.tsv"
+
+
+def _sweep(config: Mapping[str, Any]) -> Iterable[tuple[str, str, str, int]]:
+    from rliac.config import sweep_combos
+
+    sim = config["simulation"]
+    for graph in sim["graphs"]:
+        for strategy, motivation in sweep_combos(config):
+            for k in range(int(sim["seeds"])):
+                yield graph, strategy, motivation, k
+
+
+def base_runs(config: Mapping[str, Any], experiment_dir: str) -> list[str]:
+    """Every run table of the base sweep."""
+    return [run_table(experiment_dir, *run) for run in _sweep(config)]
+
+
+def scenario_runs(
+    scenario: Scenario, experiment_dir: str, scenarios_dir: str | None = None
+) -> list[tuple[str, bool]]:
+    """Every run table the scenario's claims read, in sweep order, as ``(path, rerun)``:
+    under the scenario's folder (``rerun`` True) the runs its overrides affect, the
+    others the base sweep's (with its seeds, when ``simulation.seeds`` is overridden:
+    a base run of seed ``k`` is the same file whatever the number of seeds).
+    ``scenarios_dir``: where the scenarios' folders are (default
+    ``<experiment_dir>/scenarios``)."""
+    if scenarios_dir is None:
+        own = scenario_dir(experiment_dir, scenario.name)
+    else:
+        own = f"{scenarios_dir}/{scenario.name}"
+    out = []
+    for graph, strategy, motivation, k in _sweep(scenario.config):
+        rerun = scenario.reruns_run(strategy, motivation)
+        root = own if rerun else experiment_dir
+        out.append((run_table(root, graph, strategy, motivation, k), rerun))
+    return out
+
+
+def rerun_combos(scenario: Scenario) -> list[tuple[str, str]]:
+    """The (strategy, motivation) pairs of the sweep that the scenario reruns."""
+    from rliac.config import sweep_combos
+
+    return [(s, m) for s, m in sweep_combos(scenario.config) if scenario.reruns_run(s, m)]
+
+
+__all__ = [
+    "AFFECTS",
+    "BASE",
+    "EVERY_RUN",
+    "IAC_RUNS",
+    "NAME_PATTERN",
+    "NO_RUN",
+    "RERUNS",
+    "RLIAC_RUNS",
+    "SECTIONS",
+    "SWEEP_KEYS",
+    "UNCERTAINTY_RUNS",
+    "Runs",
+    "Scenario",
+    "affects",
+    "base_runs",
+    "build_scenario",
+    "claims_table",
+    "defined",
+    "leaf_keys",
+    "load_scenarios",
+    "merge",
+    "rerun_combos",
+    "run_table",
+    "runs_affected_by",
+    "scenario_dir",
+    "scenario_runs",
+    "scenarios_to_run",
+    "selected",
+]

@@ -1,0 +1,684 @@
+"""Scenarios (rliac.scenarios) and the ablation (rliac.analysis.ablation): overrides
+merged and refused naming the key, the table of which keys affect which runs checked
+against the simulation, the runs a scenario reruns and those it takes from the base
+sweep, the ablation table, sentences and figure on fake sweeps, the `rliac results
+ablation` command, and the workflow on the CI subset with two scenarios."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+import rliac.config as rc
+from rliac import scenarios as sc
+from rliac.analysis.ablation import (
+    ABLATION_COLUMNS,
+    VERDICT_COLORS,
+    ablation_figure,
+    ablation_job,
+    ablation_table,
+    claim_sentence,
+    read_ablation,
+    summary_sentences,
+)
+from rliac.errors import ConfigError, DataError
+from rliac.formats.result_tables import read_claims
+
+from .conftest import REPO, run_snakemake, tree_digest
+from .fake_runs import write_fake_sweep
+
+FIG7 = ["rnd", "iac", "rnd_learn", "rliac_forward", "rliac_backward"]
+MOTIVATIONS = ["progress", "error", "novelty", "uncertainty"]
+RLIAC = {"rliac_forward", "rliac_backward", "rliac_time_aware"}
+
+
+def _config(scenarios: dict, run="all", **sections) -> dict:
+    cfg = {"experiment": "t", "scenarios": {"define": scenarios, "run": run}, **sections}
+    return rc.validate_config(cfg)
+
+
+# --- merging and validation -------------------------------------------------------------
+
+
+def test_merge_is_deep_and_leaves_the_base_alone():
+    base = {"planner": {"gamma": 0.1, "mode": "paper"}, "results": {"fig6": {"graph": "short"}}}
+    merged = sc.merge(base, {"planner": {"gamma": 0.3}, "results": {"fig6": {"frames": 4}}})
+    assert merged == {
+        "planner": {"gamma": 0.3, "mode": "paper"},
+        "results": {"fig6": {"graph": "short", "frames": 4}},
+    }
+    assert base["planner"]["gamma"] == 0.1 and "frames" not in base["results"]["fig6"]
+    assert sc.leaf_keys({"planner": {"gamma": 0.3}, "results": {"fig6": {"frames": 4}}}) == [
+        "planner.gamma",
+        "results.fig6.frames",
+    ]
+
+
+def test_a_scenario_runs_with_the_merged_and_validated_configuration():
+    cfg = _config(
+        {"g": {"description": "authors' gamma", "planner": {"gamma": 0.3}}},
+        simulation={"seeds": 4},
+    )
+    (s,) = sc.scenarios_to_run(cfg)
+    assert s.name == "g" and s.description == "authors' gamma" and s.reruns == "auto"
+    assert s.config["planner"]["gamma"] == 0.3
+    assert s.config["planner"]["mode"] == "paper"  # defaults filled in
+    assert s.config["simulation"]["seeds"] == 4  # the experiment's own values kept
+    assert cfg["planner"]["gamma"] == 0.1  # the experiment itself unchanged
+    assert s.changes() == "planner.gamma=0.3"
+    assert sc.selected(_config({"g": {"planner": {"gamma": 0.3}}}, run=[])) == []
+
+
+@pytest.mark.parametrize(
+    ("scenarios", "run", "message"),
+    [
+        ({"g": {"planner": {"gama": 0.3}}}, "all", "unknown key 'scenarios.define.g.planner.gama'"),
+        (
+            {"g": {"planner": {"gamma": 3}}},
+            "all",
+            "invalid value for 'scenarios.define.g.planner.gamma'",
+        ),
+        (
+            {"g": {"learner": {"max_features": 0}}},
+            "all",
+            "'scenarios.define.g.learner.max_features'",
+        ),
+        ({"g": {"features": {"width": 80}}}, "all", "unknown key 'scenarios.define.g.features'"),
+        (
+            {"g": {"simulation": {"graphs": ["short"]}}},
+            "all",
+            "'scenarios.define.g.simulation.graphs': a scenario keeps the base sweep",
+        ),
+        ({"g": {"simulation": {"grid": 8}}}, "all", "'scenarios.define.g.simulation.grid'"),
+        ({"g": {"reruns": "some", "planner": {"gamma": 0.3}}}, "all", "scenarios.define.g.reruns"),
+        ({"g": {"description": "nothing"}}, "all", "'scenarios.define.g' overrides nothing"),
+        ({"g": {"planner": {}}}, "all", "'scenarios.define.g' overrides nothing"),
+        ({"Gamma": {"planner": {"gamma": 0.3}}}, "all", "'scenarios.define'"),
+        ({"default": {"planner": {"gamma": 0.3}}}, "all", "it names the base experiment"),
+        ({"g": {"planner": {"gamma": 0.3}}}, ["h"], "'scenarios.run[0]': 'h' is not defined"),
+        ({"g": {"planner": {"gamma": 0.3}}}, "every", "'scenarios.run'"),
+        (
+            {"g": {"results": {"fig6": {"strategy": "nope"}}}},
+            "all",
+            "scenarios.define.g: invalid value for 'results.fig6.strategy'",
+        ),
+    ],
+)
+def test_bad_scenarios_are_refused_naming_the_key(scenarios, run, message):
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        _config(scenarios, run=run)
+
+
+def test_the_shipped_ablation_is_valid_and_switches_one_choice_each():
+    cfg = rc.load_config(REPO / "config" / "ablation.yaml")
+    chosen = sc.scenarios_to_run(cfg)
+    names = [s.name for s in chosen]
+    assert names == [
+        "uncertainty_paper",
+        "epsilon_trip",
+        "learn_grabs_fresh",
+        "learn_grabs_authors",
+        "features_4",
+        "one_class_train",
+        "error_all_frames",
+        "undefined_f1_repeat",
+        "gamma_03",
+        "time_aware",
+        "iac_epsilon_03",
+    ]
+    assert cfg["experiment"] == "default"  # its base runs are the default experiment's
+    for s in chosen:
+        (key,) = s.keys  # one choice per scenario
+        section, name = key.split(".")
+        assert s.config[section][name] != cfg[section][name], key  # not the default value
+        assert s.description
+
+
+# --- which keys affect which runs ----------------------------------------------------------
+
+
+def test_the_affects_table_reads_the_keys_as_documented():
+    assert sc.runs_affected_by("planner.gamma") is sc.RLIAC_RUNS
+    assert sc.runs_affected_by("results.fig6.frames") is sc.NO_RUN
+    assert sc.runs_affected_by("learner.max_features") is sc.EVERY_RUN
+    assert sc.runs_affected_by("simulation.learn_grabs") is sc.EVERY_RUN
+    assert sc.affects("simulation.epsilon", "rliac_time_aware", "progress")
+    assert not sc.affects("simulation.epsilon", "iac", "progress")
+    assert sc.affects("simulation.iac_epsilon", "iac", "progress")
+    assert not sc.affects("simulation.iac_epsilon", "rnd", "progress")
+    assert sc.affects("progress.uncertainty", "rliac_backward", "uncertainty")
+    assert not sc.affects("progress.uncertainty", "rliac_backward", "novelty")
+    assert not sc.affects("results.overall_error", "rnd", "progress")
+    assert not sc.affects("simulation.seeds", "rnd", "progress")
+
+
+def test_a_plugin_strategy_is_affected_by_every_run_key(monkeypatch):
+    from rliac.explore import strategies
+
+    class Plugin(strategies.Strategy):
+        def plan(self, view):
+            return [strategies.LEARN]
+
+    Plugin.__module__ = "someone.elses.plugin"
+    monkeypatch.setitem(strategies.STRATEGIES, "plugin_x", Plugin)
+    assert sc.affects("planner.gamma", "plugin_x", "progress")
+    assert sc.affects("simulation.iac_epsilon", "plugin_x", "progress")
+    assert not sc.affects("results.alpha", "plugin_x", "progress")
+
+
+@pytest.fixture(scope="module")
+def tiny_world():
+    """The small hand-made building of tests/test_simulate.py."""
+    from rliac.explore.simulate import prepare
+
+    from .test_simulate import _graph, _samples, _table
+
+    rng = np.random.default_rng(0)
+    samples = {
+        "ra_1": _samples("ra_1", rng, True),
+        "rb_1": _samples("rb_1", rng, True),
+        "corr_1": _samples("corr_1", rng, False),
+    }
+    g = _graph()
+    regions, evaluation = prepare(g, {s: _table(s) for s in samples}, samples)
+    return g, regions, evaluation
+
+
+def _run_bytes(world, path: Path, strategy: str, motivation: str, cfg: dict) -> bytes:
+    """A run's table and planning records (what its TSV and MCAP hold), as bytes."""
+    from rliac.explore.simulate import SimulationParams, simulate
+    from rliac.formats.runs import write_run_table
+
+    g, regions, evaluation = world
+    table, records = simulate(
+        g,
+        regions,
+        evaluation,
+        strategy,
+        motivation,
+        3,
+        SimulationParams.from_config(cfg["simulation"]),
+        learner_config=cfg["learner"],
+        progress_config=cfg["progress"],
+        planner_config=cfg["planner"],
+    )
+    write_run_table(path, table)
+    return path.read_bytes() + json.dumps(records, sort_keys=True).encode()
+
+
+# one override per entry of AFFECTS that reaches a run, and one key that affects every run
+OVERRIDES = [
+    ("simulation", "epsilon", 0.6),
+    ("simulation", "epsilon_move", "trip"),
+    ("simulation", "iac_epsilon", 0.6),
+    ("progress", "uncertainty", "paper"),
+    ("planner", "gamma", 0.9),
+    ("planner", "mode", "time_aware"),
+    ("learner", "max_features", 3),
+]
+
+
+@pytest.mark.parametrize(("section", "key", "value"), OVERRIDES, ids=lambda v: str(v))
+def test_a_run_the_table_says_a_key_does_not_affect_is_byte_identical(
+    tiny_world, tmp_path, section, key, value
+):
+    """Every run is simulated with and without the override: those that AFFECTS says the
+    key cannot change are byte-identical (table and planning records), and some of
+    those it says it can change do change (the entry is not vacuous)."""
+    from rliac.explore.strategies import STRATEGIES
+
+    base = rc.validate_config(
+        {
+            "experiment": "t",
+            "simulation": {"time_budget_s": 120.0},
+            "learner": {"n_estimators": 8, "max_depth": 6, "trees_per_update": 2},
+            "planner": {"episodes": 50, "horizon_s": 200.0},
+        }
+    )
+    over = sc.merge(base, {section: {key: value}})
+    dotted = f"{section}.{key}"
+    changed, affected = [], []
+    builtin = [s for s, cls in STRATEGIES.items() if cls.__module__ == "rliac.explore.strategies"]
+    for strategy in sorted(builtin):
+        for motivation in ("progress", "uncertainty"):
+            same = _run_bytes(tiny_world, tmp_path / "a.tsv", strategy, motivation, base) == (
+                _run_bytes(tiny_world, tmp_path / "b.tsv", strategy, motivation, over)
+            )
+            if sc.affects(dotted, strategy, motivation):
+                affected.append((strategy, motivation))
+                changed += [] if same else [(strategy, motivation)]
+            else:
+                assert same, f"{dotted} changed {strategy}/{motivation}, which AFFECTS excludes"
+    assert affected and changed, f"{dotted}: no affected run changed ({affected})"
+
+
+# --- which runs a scenario reruns --------------------------------------------------------
+
+
+def test_a_scenario_reruns_only_the_runs_its_keys_affect():
+    cfg = _config(
+        {
+            "gamma": {"planner": {"gamma": 0.3}},
+            "unc": {"progress": {"uncertainty": "paper"}},
+            "iac": {"simulation": {"iac_epsilon": 0.3}},
+            "alpha": {"results": {"alpha": 0.1}},
+            "trees": {"learner": {"max_features": 4}},
+            "everything": {"reruns": "all", "results": {"alpha": 0.1}},
+            "more": {"simulation": {"seeds": 12}, "planner": {"gamma": 0.3}},
+        },
+        simulation={"seeds": 10},
+    )
+    every = sc.load_scenarios(cfg)
+    combos = rc.sweep_combos(cfg)
+    assert len(combos) == 9
+    assert sc.rerun_combos(every["gamma"]) == [
+        c for c in combos if c[0] in RLIAC
+    ]  # rliac_forward, rliac_backward x 4 motivations, rliac_time_aware
+    assert sc.rerun_combos(every["unc"]) == [("rliac_backward", "uncertainty")]
+    assert sc.rerun_combos(every["iac"]) == [("iac", "progress")]
+    assert sc.rerun_combos(every["alpha"]) == []
+    assert sc.rerun_combos(every["trees"]) == combos
+    assert sc.rerun_combos(every["everything"]) == combos
+
+    root = "results/t"
+    runs = sc.scenario_runs(every["iac"], root)
+    assert len(runs) == 2 * 9 * 10
+    own = [p for p, rerun in runs if rerun]
+    assert own == [
+        f"results/t/scenarios/iac/runs/{g}/iac/progress/seed{k}.tsv"
+        for g in ("short", "long")
+        for k in range(10)
+    ]
+    base = sc.base_runs(cfg, root)
+    assert [p for p, rerun in runs if not rerun] == [p for p in base if "/iac/" not in p]
+    # more seeds: the affected runs under the scenario, every seed; the others from the
+    # base sweep, whose seeds 10 and 11 are the same files a larger base sweep would make
+    more = sc.scenario_runs(every["more"], root)
+    assert len(more) == 2 * 9 * 12
+    assert "results/t/runs/short/rnd/progress/seed11.tsv" in [p for p, _ in more]
+    assert "results/t/scenarios/more/runs/long/rliac_backward/error/seed11.tsv" in [
+        p for p, _ in more
+    ]
+    assert sc.claims_table(root, "iac") == "results/t/scenarios/iac/tables/claims.tsv"
+    assert sc.claims_table(root, sc.BASE) == "results/t/tables/claims.tsv"
+
+
+# --- the ablation on fake sweeps ------------------------------------------------------------
+
+SPEEDS = dict(zip(FIG7, [0.1, 0.3, 1.0, 3.0, 10.0], strict=True))
+FAKE_SIM = {
+    "graphs": ["short", "long"],
+    "seeds": 5,
+    "time_budget_s": 300,
+    "strategies": FIG7,
+    "motivations": MOTIVATIONS,
+}
+FAKE_SCENARIOS = {
+    # RL-IAC made the slowest learner: its runs are rerun (fake: written slow)
+    "slow_rliac": {"description": "a slower planner", "planner": {"gamma": 0.3}},
+    # the analysis only: no run is rerun
+    "all_frames": {"results": {"overall_error": "error_all_frames"}},
+}
+
+
+def _fake_experiment(root: Path) -> tuple[Path, dict]:
+    """A fake sweep at ``root/runs``, the runs of scenario slow_rliac (RL-IAC 200 times
+    slower) at ``root/scenarios/slow_rliac/runs``, navigation graphs at ``root/graphs``
+    and the configuration at ``root/config.yaml``."""
+    from rliac.formats.graph import write_graph
+
+    from .test_analysis import fake_graph
+
+    def combos(speeds, backward_speed):
+        out = {(g, s, "progress"): {"speed": v} for g in FAKE_SIM["graphs"] for s, v in speeds}
+        for g in FAKE_SIM["graphs"]:
+            for m, share in zip(MOTIVATIONS[1:], (0.1, 0.2, 0.3), strict=True):
+                out[(g, "rliac_backward", m)] = {"speed": backward_speed, "corridor_share": share}
+        return out
+
+    write_fake_sweep(root, combos(SPEEDS.items(), 2.0), seeds=5)
+    slow = [(s, 0.05) for s in ("rliac_forward", "rliac_backward")]
+    write_fake_sweep(root / "scenarios" / "slow_rliac", combos(slow, 0.05), seeds=5)
+    (root / "graphs").mkdir()
+    for g in FAKE_SIM["graphs"]:
+        write_graph(root / "graphs" / f"{g}.json", fake_graph([False, True, True, False]))
+    cfg = {
+        "experiment": "t",
+        "simulation": FAKE_SIM,
+        "results": {"bootstrap": 300},
+        "scenarios": {"define": FAKE_SCENARIOS, "run": "all"},
+    }
+    (root / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return root, rc.load_config(root / "config.yaml")
+
+
+@pytest.fixture(scope="module")
+def fake_ablation(tmp_path_factory):
+    """The ablation of the fake experiment, made by `rliac results ablation`."""
+    from rliac.cli import main
+
+    root, cfg = _fake_experiment(tmp_path_factory.mktemp("fake") / "exp")
+    out = root / "ablation"
+    args = ["results", "ablation", "--runs", str(root / "runs"), "--config"]
+    assert main([*args, str(root / "config.yaml"), "--out", str(out)]) == 0
+    return root, cfg, out
+
+
+def _rows(table: pd.DataFrame, claim: str, graph: str) -> dict[str, pd.Series]:
+    sel = table[(table["id"] == claim) & (table["graph"] == graph)]
+    return {r.scenario: r for _, r in sel.iterrows()}
+
+
+def test_the_ablation_table_puts_each_scenarios_claims_beside_the_defaults(fake_ablation):
+    root, cfg, out = fake_ablation
+    table = read_ablation(out / "ablation.tsv")
+    assert list(table.columns) == ABLATION_COLUMNS
+    default = read_claims(out / "claims.tsv")
+    names = ["default", "slow_rliac", "all_frames"]
+    assert len(table) == len(default) * len(names)
+    # claim-major, the scenarios in order, default first
+    assert list(table["scenario"][: len(names)]) == names
+    assert list(dict.fromkeys(zip(table["id"], table["graph"], strict=True))) == list(
+        zip(default["id"], default["graph"], strict=True)
+    )
+    for name in names:
+        path = out / "claims.tsv" if name == "default" else out / f"scenarios/{name}/claims.tsv"
+        claims = read_claims(path)
+        mine = table[table["scenario"] == name].reset_index(drop=True)
+        assert list(mine["verdict"]) == list(claims["verdict"])
+        np.testing.assert_allclose(mine["effect"], claims["effect"], rtol=1e-5)
+        assert list(mine["default_verdict"]) == list(default["verdict"])
+    changes = dict(zip(table["scenario"], table["changes"], strict=True))
+    assert changes == {
+        "default": "",
+        "slow_rliac": "planner.gamma=0.3",
+        "all_frames": "results.overall_error=error_all_frames",
+    }
+    # RL-IAC made slow: no longer fastest; the claims without RL-IAC read the base runs
+    fastest = _rows(table, "fig7-rliac-fastest", "short")
+    assert fastest["default"].verdict == "holds"
+    assert fastest["slow_rliac"].verdict == "contradicted"
+    assert fastest["slow_rliac"].effect < 0 < fastest["default"].effect
+    for claim in ("fig7-iac-beats-rnd", "fig7-rndlearn-beats-iac", "fig6-rooms-differ"):
+        rows = _rows(table, claim, "short")
+        assert rows["slow_rliac"].effect == rows["default"].effect, claim
+        assert rows["slow_rliac"].ci_low == rows["default"].ci_low, claim
+
+
+def test_the_sentences_are_generated_from_the_numbers(fake_ablation):
+    _, _, out = fake_ablation
+    table = read_ablation(out / "ablation.tsv")
+    text = (out / "ablation_sentences.rst").read_text()
+    rows = _rows(table, "fig7-rliac-fastest", "short")
+    expected = claim_sentence(list(rows.values()))
+    assert expected.startswith("fig7-rliac-fastest (short) holds by default (effect ")
+    slow = rows["slow_rliac"]
+    assert (
+        f"slow_rliac, where it is contradicted (effect {slow.effect:.2f} "
+        f"[{slow.ci_low:.2f}, {slow.ci_high:.2f}])" in expected
+    )
+    n_claims = len(dict.fromkeys(zip(table["id"], table["graph"], strict=True)))
+    bullets = [line for line in text.splitlines() if line.startswith("- ")]
+    assert len(bullets) == n_claims
+    assert expected.replace("_", "\\_") in text
+    page = (out / "ablation.html").read_text()
+    assert page.count("<tr>") == n_claims + 1
+    assert summary_sentences(table)[0] in page
+
+
+def _row(scenario, verdict, effect, low, high, default="holds"):
+    return {
+        "scenario": scenario,
+        "id": "fig7-x",
+        "graph": "short",
+        "scope": "paper",
+        "verdict": verdict,
+        "default_verdict": default,
+        "effect": effect,
+        "ci_low": low,
+        "ci_high": high,
+    }
+
+
+def test_a_claim_sentence_names_the_scenarios_that_change_its_verdict():
+    base = _row("default", "holds", 0.1, 0.05, 0.15)
+    same = _row("a", "holds", 0.12, 0.06, 0.2)
+    reversed_ = _row("b", "contradicted", -0.08, -0.12, -0.03)
+    unsure = _row("c", "inconclusive", 0.01, -0.04, 0.05)
+    assert claim_sentence([base, same, reversed_]) == (
+        "fig7-x (short) holds by default (effect 0.10 [0.05, 0.15]) and under every "
+        "scenario but b, where it is contradicted (effect -0.08 [-0.12, -0.03])."
+    )
+    assert claim_sentence([base, same]) == (
+        "fig7-x (short) holds by default (effect 0.10 [0.05, 0.15]) and under every scenario."
+    )
+    also = _row("e", "holds", 0.3, 0.2, 0.4)
+    assert claim_sentence([base, same, also]).endswith(
+        "and under every scenario (effects from 0.12 to 0.30)."
+    )
+    assert claim_sentence([base, reversed_, unsure]) == (
+        "fig7-x (short) holds by default (effect 0.10 [0.05, 0.15]) and under no "
+        "scenario: under b and c it is inconclusive (effect 0.01 [-0.04, 0.05]) or is "
+        "contradicted (effect -0.08 [-0.12, -0.03])."
+    )
+    nan = _row("d", "not tested", math.nan, math.nan, math.nan)
+    assert "d, where it is not tested (no effect computed)" in claim_sentence([base, same, nan])
+
+
+def test_the_summary_counts_the_paper_rows_each_scenario_changes():
+    rows = []
+    for claim, verdicts in (("c1", ["holds", "holds", "contradicted"]), ("c2", ["holds"] * 3)):
+        for scenario, verdict in zip(["default", "a", "b"], verdicts, strict=True):
+            rows.append(_row(scenario, verdict, 0.1, 0.0, 0.2) | {"id": claim})
+    ext = _row("b", "inconclusive", 0.0, -0.1, 0.1) | {"id": "c3", "scope": "extension"}
+    table = pd.DataFrame([*rows, ext])
+    assert summary_sentences(table) == [
+        "Of the 2 claims as the paper states them (scope paper), 1 keep their default "
+        "verdict under all 2 scenarios.",
+        "Scenarios that change a paper verdict: b (1 row). No paper verdict changes under a.",
+    ]
+
+
+def test_the_figure_colours_each_cell_by_its_verdict(fake_ablation, tmp_path):
+    from matplotlib.colors import to_hex
+    from matplotlib.patches import Rectangle
+
+    _, _, out = fake_ablation
+    table = read_ablation(out / "ablation.tsv")
+    fig = ablation_figure(table)
+    (ax,) = fig.axes
+    cells = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_fill()]
+    frames = [p for p in ax.patches if isinstance(p, Rectangle) and not p.get_fill()]
+    scenarios = list(dict.fromkeys(table["scenario"]))
+    labels = [t.get_text() for t in ax.get_yticklabels()]
+    assert len(cells) == len(table) and len(labels) == len(table) // len(scenarios)
+    by_cell = {}
+    for r in table.itertuples():
+        label = f"{r.id} ({r.graph})" + ("" if r.scope == "paper" else " [ext.]")
+        by_cell[(labels.index(label), scenarios.index(r.scenario))] = r
+    for cell in cells:
+        r = by_cell[(int(cell.get_y()), int(cell.get_x()))]
+        assert to_hex(cell.get_facecolor()) == VERDICT_COLORS[r.verdict]
+    # a frame exactly on each cell whose verdict differs from the default's
+    framed = {(int(f.get_y()), int(f.get_x())) for f in frames}
+    assert len(framed) == len(frames)
+    changed = {k for k, r in by_cell.items() if r.verdict != r.default_verdict}
+    assert framed == changed and changed
+    assert all(to_hex(f.get_edgecolor()) == "#000000" for f in frames)
+    texts = {t.get_text() for t in ax.texts}
+    assert f"{table.effect.iloc[0]:+.2f}" in texts
+    # the paper rows come first
+    paper = table[table.scope == "paper"]
+    assert labels[0] == f"{paper.id.iloc[0]} ({paper.graph.iloc[0]})"
+    # the same table gives the same bytes
+    assert (out / "ablation.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    from rliac.analysis.ablation import plot_ablation
+
+    plot_ablation(table, [a])
+    plot_ablation(table, [b])
+    assert a.read_bytes() == b.read_bytes()
+
+
+def test_the_ablation_job_refuses_a_table_without_the_default(fake_ablation, tmp_path):
+    _, _, out = fake_ablation
+    with pytest.raises(DataError, match="base experiment"):
+        ablation_table({"slow_rliac": read_claims(out / "scenarios/slow_rliac/claims.tsv")})
+    with pytest.raises(DataError, match="nope.tsv"):
+        ablation_job(
+            {"default": tmp_path / "nope.tsv"},
+            {},
+            tmp_path / "a.tsv",
+            tmp_path / "a.html",
+            tmp_path / "a.rst",
+            [tmp_path / "a.png"],
+        )
+    assert not (tmp_path / "a.tsv").exists()
+
+
+def test_rliac_results_ablation_names_a_missing_scenario_run(tmp_path, capsys):
+    from rliac.cli import main
+
+    root, _ = _fake_experiment(tmp_path / "exp")
+    gone = root / "scenarios/slow_rliac/runs/long/rliac_forward/progress/seed3.tsv"
+    gone.unlink()
+    args = ["results", "ablation", "--runs", str(root / "runs"), "--config"]
+    assert main([*args, str(root / "config.yaml"), "--out", str(tmp_path / "out")]) == 2
+    assert "slow_rliac/runs/long/rliac_forward/progress/seed3.tsv" in capsys.readouterr().err
+    assert not (tmp_path / "out" / "ablation.tsv").exists()
+
+
+# --- the workflow on the CI subset ------------------------------------------------------------
+
+CI_SCENARIOS = {
+    "iac_random": {"description": "IAC's random choice", "simulation": {"iac_epsilon": 0.5}},
+    "unc_paper": {"progress": {"uncertainty": "paper"}},
+}
+
+
+def _jobs(out: str) -> dict[str, int]:
+    """The job counts of a dry run's summary table."""
+    counts = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit() and parts[0] not in ("total", "job"):
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+def test_two_scenarios_on_the_ci_subset(ci_data, tmp_path):
+    """Two scenarios beside the finished CI experiment: only their runs are planned (the
+    base runs are the same files, not recomputed), their outputs are apart, the ablation
+    compares them, and one scenario run is remade alone by its path."""
+    work = tmp_path / "w"
+    shutil.copytree(ci_data / "results", work / "results")
+    shutil.copytree(
+        ci_data / ".snakemake",
+        work / ".snakemake",
+        ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
+    )
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    cfg["scenarios"] = {"define": CI_SCENARIOS, "run": "all"}
+    path = tmp_path / "ci_scenarios.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    res = work / "results/ci"
+    base_before = tree_digest(res / "runs")
+
+    def snake(*args, check=True):
+        return run_snakemake(work, *args, "--configfile", str(path), check=check)
+
+    # the whole experiment: the scenarios add only their own jobs to what the same
+    # experiment without scenarios would run (nothing, on a finished run)
+    ci = ["-n", "--cores", "1", "--configfile", str(REPO / "config" / "ci.yaml")]
+    without = _jobs(run_snakemake(work, *ci, check=True).stdout)
+    planned = _jobs(snake("-n", "--cores", "1").stdout)
+    added = {k: n - without.get(k, 0) for k, n in planned.items() if n != without.get(k, 0)}
+    added.pop("all", None)
+    added.pop("experiment_config", None)  # its configuration gained the scenarios
+    seeds, graphs = cfg["simulation"]["seeds"], 2
+    # iac runs for one, rliac_backward/uncertainty runs for the other
+    assert added == {"simulate_scenario": 2 * graphs * seeds, "scenario_claims": 2, "ablation": 1}
+
+    targets = ["results/ci/tables/ablation.tsv", "results/ci/figures/ablation.png"]
+    snake(*targets, "--cores", "2")
+    assert tree_digest(res / "runs") == base_before  # the base runs untouched
+    own = {}
+    for name in CI_SCENARIOS:
+        folder = res / f"scenarios/{name}/runs"
+        own[name] = sorted(str(p.relative_to(folder)) for p in folder.rglob("*.tsv"))
+    assert own == {
+        "iac_random": [f"{g}/iac/progress/seed{k}.tsv" for g in ("long", "short") for k in (0, 1)],
+        "unc_paper": [
+            f"{g}/rliac_backward/uncertainty/seed{k}.tsv" for g in ("long", "short") for k in (0, 1)
+        ],
+    }
+    # apart: a scenario's run differs from the base run of the same seed
+    for name, runs in own.items():
+        for run in runs:
+            mine = (res / f"scenarios/{name}/runs/{run}").read_bytes()
+            assert mine != (res / f"runs/{run}").read_bytes(), (name, run)
+            assert (res / f"scenarios/{name}/runs/{run}").with_suffix(".mcap").is_file()
+    table = read_ablation(res / "tables/ablation.tsv")
+    assert list(dict.fromkeys(table.scenario)) == ["default", "iac_random", "unc_paper"]
+    assert (res / "scenarios/iac_random/tables/claims.tsv").is_file()
+    base_claims = read_claims(res / "tables/claims.tsv")
+    assert list(table[table.scenario == "default"].verdict) == list(base_claims.verdict)
+    log = (res / "logs/scenarios/unc_paper/claims.log").read_text()
+    assert "read 36 run tables" in log
+    assert list((res / "benchmarks/scenarios/iac_random/simulate").rglob("seed*.tsv"))
+
+    # one scenario run remade alone, by its path, to the same bytes
+    target = res / "scenarios/iac_random/runs/short/iac/progress/seed1.tsv"
+    before = target.read_bytes()
+    target.unlink()
+    proc = snake(str(target.relative_to(work)), "--cores", "1")
+    out = proc.stdout + proc.stderr
+    assert "1 of 1 steps (100%) done" in out and "simulate_scenario" in out
+    assert target.read_bytes() == before
+
+    # a run the scenario does not change is refused by its path, naming the base run
+    proc = snake(
+        "results/ci/scenarios/iac_random/runs/short/rnd/progress/seed0.tsv", "-n", check=False
+    )
+    assert proc.returncode != 0
+    assert "results/ci/runs/short/rnd/progress/seed0.tsv" in proc.stdout + proc.stderr
+
+
+def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
+    """A dry run of config/ablation.yaml: the default experiment's jobs, and for each
+    scenario the runs AFFECTS says it changes (none for an analysis-only key)."""
+    cfg = rc.load_config(REPO / "config" / "ablation.yaml")
+    sim = cfg["simulation"]
+    expected = sum(
+        len(sc.rerun_combos(s)) * len(sim["graphs"]) * sim["seeds"]
+        for s in sc.scenarios_to_run(cfg)
+    )
+    proc = run_snakemake(
+        tmp_path, "-n", "--cores", "2", "--configfile", str(REPO / "config" / "ablation.yaml")
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    jobs = _jobs(proc.stdout)
+    # per seed: 5 scenarios rerun all 18 groups, 3 the 12 of RL-IAC, 2 two, 1 none
+    assert jobs["simulate_scenario"] == expected == (5 * 18 + 3 * 12 + 2 * 2) * sim["seeds"]
+    assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"]
+    assert jobs["scenario_claims"] == 11 and jobs["ablation"] == 1
+    assert not (tmp_path / "results").exists()
+
+
+def test_a_typo_in_a_scenario_stops_the_workflow_before_any_job(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        "experiment: bad\nscenarios:\n  define:\n    g:\n      planner: {gama: 0.3}\n  run: all\n"
+    )
+    proc = run_snakemake(tmp_path, "--cores", "1", "--configfile", str(path))
+    assert proc.returncode != 0
+    assert "unknown key 'scenarios.define.g.planner.gama'" in proc.stdout + proc.stderr
+    assert not (tmp_path / "results").exists()
