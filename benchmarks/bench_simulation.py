@@ -147,7 +147,9 @@ def main() -> None:
         base_s = now.pop("rliac_backward (exact planner)")["median_s"]
         print(f"{'run':<24} {'median s':>9} {'frames':>7} {'x exact':>8}")
         for key, v in now.items():
-            print(f"{key:<24} {v['median_s']:9.2f} {v['frames']:7.0f} {v['median_s'] / base_s:8.2f}")
+            print(
+                f"{key:<24} {v['median_s']:9.2f} {v['frames']:7.0f} {v['median_s'] / base_s:8.2f}"
+            )
         return
     base, now = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
