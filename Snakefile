@@ -22,6 +22,7 @@ include: "workflow/rules/data.smk"
 include: "workflow/rules/perception.smk"
 include: "workflow/rules/explore.smk"
 include: "workflow/rules/results.smk"
+include: "workflow/rules/scenarios.smk"
 
 
 rule all:
@@ -29,5 +30,7 @@ rule all:
     input:
         MANIFEST,
         perception_targets(),
+        f"{QC}/learnability.tsv",
         run_targets(),
         results_targets(),
+        scenario_targets(),

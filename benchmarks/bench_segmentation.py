@@ -8,9 +8,10 @@ room of the default building) into 320x240 three-state masks:
 ``full-res``     the same pipeline with ``processing_width=640`` (geometry on every
                  pixel), the baseline;
 ``open3d``       Open3D ``segment_plane`` (up to 3 planes of >= 5% of the points, any
-                 orientation) then ``cluster_dbscan`` on the rest, clusters of 0.05-0.6 m
-                 diagonal not touching the border salient, on the same 160-wide grid of
-                 points (sampled by nearest neighbour), with ``open3d.utility.random.seed``.
+                 orientation) then ``cluster_dbscan`` on the rest, clusters of 0.05-0.85 m
+                 diagonal (the authors' range) not touching the border salient, on the
+                 same 160-wide grid of points (sampled by nearest neighbour), with
+                 ``open3d.utility.random.seed``.
 
 Each method is printed with its frames/s, its time per frame as a multiple of the
 baseline's, and the pooled salient / not-salient precision and recall against the exact
@@ -90,7 +91,7 @@ def open3d_segment(
             m = cl == c
             q = pts[rest[m]]
             diag = float(np.linalg.norm(q.max(0) - q.min(0)))
-            if 0.05 <= diag <= 0.6 and not border[m].any():
+            if 0.05 <= diag <= 0.85 and not border[m].any():
                 labels[flat[rest[m]]] = SALIENT
     labels = labels.reshape(hp, wp)
     ho, wo = output_shape(big_h, big_w, SegmentationParams(output_width=out_width))

@@ -13,7 +13,7 @@ synthetic:
   frames_per_corridor: 16
   width: 160
   height: 120
-  max_depth_m: 4.0
+  max_depth_m: 5.0
   fps: 5.0
 
 # Perception at the CI resolution (160x120 frames).

@@ -15,5 +15,5 @@ synthetic:
   frames_per_corridor: 120
   width: 640
   height: 480
-  max_depth_m: 4.0
+  max_depth_m: 5.0
   fps: 5.0

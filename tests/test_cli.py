@@ -11,12 +11,14 @@ from rliac.cli import main
 from rliac.formats.frames import Box, frame_paths, labels_path, write_boxes, write_depth, write_rgb
 
 
-def _tiny_dataset(root, frames=3, size=(12, 16)):
+def _tiny_dataset(root, frames=3, size=(12, 16), corridor=False):
     h, w = size
+    sequences = [("desk", "desk_1")] + ([("background", "background_1")] if corridor else [])
     for i in range(1, frames + 1):
-        rgb_p, depth_p = frame_paths(root, "desk", "desk_1", i)
-        write_rgb(rgb_p, np.full((h, w, 3), i, np.uint8))
-        write_depth(depth_p, np.full((h, w), 1000 + i, np.uint16))
+        for scene, seq in sequences:
+            rgb_p, depth_p = frame_paths(root, scene, seq, i)
+            write_rgb(rgb_p, np.full((h, w, 3), i, np.uint8))
+            write_depth(depth_p, np.full((h, w), 1000 + i, np.uint16))
     write_boxes(
         labels_path(root, "desk", "desk_1"),
         [[Box("bowl", 1, 2, 5, 3, 7)]] + [[] for _ in range(frames - 1)],
@@ -31,6 +33,7 @@ def _real_config(tmp_path, room_sequences):
             "source": "rgbd-scenes",
             "root": str(tmp_path / "ds"),
             "room_sequences": room_sequences,
+            "corridor_sequences": ["background_1"],
         },
     }
     path = tmp_path / "tiny.yaml"
@@ -82,19 +85,19 @@ def test_missing_root_is_a_clear_error(tmp_path, capsys):
 
 
 def test_prepare_on_a_real_layout_folder(tmp_path, capsys):
-    _tiny_dataset(tmp_path / "ds", size=(480, 640))
+    _tiny_dataset(tmp_path / "ds", size=(480, 640), corridor=True)
     path = _real_config(tmp_path, ["desk_1"])
     out = tmp_path / "dataset.json"
     assert main(["prepare", "--config", str(path), "--out", str(out), "--all-frames"]) == 0
     from rliac.formats.manifest import read_manifest
 
     m = read_manifest(out)
-    assert [s.sequence for s in m.sequences] == ["desk_1"]
+    assert [s.sequence for s in m.sequences] == ["desk_1", "background_1"]
     assert m.sequences[0].frames == 3 and m.groundtruth_root is None
 
 
 def test_prepare_refuses_a_missing_sequence(tmp_path, capsys):
-    _tiny_dataset(tmp_path / "ds", size=(480, 640))
+    _tiny_dataset(tmp_path / "ds", size=(480, 640), corridor=True)
     path = _real_config(tmp_path, ["desk_1", "table_1"])
     assert main(["prepare", "--config", str(path), "--out", str(tmp_path / "m.json")]) == 2
     err = capsys.readouterr().err
@@ -103,7 +106,7 @@ def test_prepare_refuses_a_missing_sequence(tmp_path, capsys):
 
 
 def test_prepare_refuses_frames_that_do_not_match_the_camera(tmp_path, capsys):
-    _tiny_dataset(tmp_path / "ds", size=(12, 16))
+    _tiny_dataset(tmp_path / "ds", size=(12, 16), corridor=True)
     path = _real_config(tmp_path, ["desk_1"])
     assert main(["prepare", "--config", str(path), "--out", str(tmp_path / "m.json")]) == 2
     assert "camera" in capsys.readouterr().err
@@ -227,3 +230,42 @@ def test_results_commands_on_a_fake_sweep(tmp_path, capsys):
     assert (out / "fig7_error_vs_time.png").stat().st_size > 0
     assert main(["results", "summary", "--runs", str(tmp_path / "none"), "--out", str(out)]) == 2
     assert "no run tables" in capsys.readouterr().err
+
+
+def test_results_claims_reads_the_navigation_graphs(tmp_path, capsys):
+    from rliac.formats.graph import write_graph
+    from rliac.formats.result_tables import read_claims
+
+    from .fake_runs import write_fake_sweep
+    from .test_analysis import fake_graph
+
+    combos = {("long", "rliac_backward", "novelty"): {"corridor_share": 0.5}}
+    write_fake_sweep(tmp_path, combos, seeds=5)
+    cfg = tmp_path / "c.yaml"
+    sim = {"graphs": ["long"], "seeds": 5, "time_budget_s": 300, "motivations": ["novelty"]}
+    res = {"fig6": {"graph": "long", "strategy": "rliac_backward", "motivation": "novelty"}}
+    cfg.write_text(yaml.safe_dump({"experiment": "t", "simulation": sim, "results": res}))
+    args = ["results", "claims", "--runs", str(tmp_path / "runs"), "--config", str(cfg)]
+
+    def novelty(out):
+        claims = read_claims(out / "claims.tsv")
+        (row,) = claims[claims.id == "fig9-novelty-corridor"].itertuples()
+        return row
+
+    # no graphs beside the runs: the novelty claim is not tested, saying why
+    assert main([*args, "--out", str(tmp_path / "a")]) == 0
+    assert novelty(tmp_path / "a").verdict == "not tested"
+    assert "navigation graph" in novelty(tmp_path / "a").statistic
+    assert (tmp_path / "a" / "claims_verdicts.rst").read_text().startswith("**Claims as")
+    # the graphs in the runs' sibling folder (the workflow's layout) are found
+    (tmp_path / "graphs").mkdir()
+    write_graph(tmp_path / "graphs" / "long.json", fake_graph([False, True]))  # half corridor
+    assert main([*args, "--out", str(tmp_path / "b")]) == 0
+    row = novelty(tmp_path / "b")
+    assert row.verdict != "not tested" and "regions of graph long: 0.5" in row.statistic
+    # an explicit folder without the graph: refused, naming the file
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert main([*args, "--graphs", str(empty), "--out", str(tmp_path / "c")]) == 2
+    assert str(empty / "long.json") in capsys.readouterr().err
+    assert not (tmp_path / "c" / "claims.tsv").exists()

@@ -86,11 +86,15 @@ def test_mask_shape_and_values(results):
 
 
 def test_rooms_high_salient_precision_partial_recall(results):
+    """With the authors' object-size rule (the defaults), nothing of the rooms' furniture
+    (office chairs, side tables, the wall display, cabinets) passes for an object."""
+    assert SegmentationParams().max_diagonal_m == 0.85
+    assert SegmentationParams().max_height_m is None
     rooms = _rooms(results)
     assert len(rooms) == 3
     for name, pairs in rooms.items():
         a = accumulate(precision_recall(p, t) for p, t in pairs)
-        # measured 0.98-1.00 precision, recall 0.28-0.90 (the segmentation is partial)
+        # measured precision 1.00, recall 0.53-0.85 (the segmentation is partial)
         assert a["salient_precision"] >= 0.9, (name, a)
         assert 0.1 < a["salient_recall"] < 0.97, (name, a)
         assert a["not_salient_precision"] >= 0.98, (name, a)
@@ -122,16 +126,18 @@ def test_pixels_without_depth_are_unknown(building, results):
 
 
 def test_screen_is_not_salient():
-    seq = build_sequence_scene(SPEC, "room3", "room3_1")  # faces the monitor
+    # frames across room3's whole arc: the wall display faces the camera on part of it
+    spec = SyntheticSpec(rooms=3, frames_per_room=180, width=320, height=240)
+    seq = build_sequence_scene(spec, "room3", "room3_1")
     seen = 0
-    for i in range(seq.n_frames):
+    for i in range(0, seq.n_frames, 30):
         fr = seq.render(i)
         pred = segment(fr.depth_mm, SPEC.intrinsics)
         screen = fr.screen  # same resolution as the mask here (320x240)
         seen += int(screen.sum())
         assert not (pred[screen] == SALIENT).any()
         assert (pred[screen] == UNKNOWN).all()
-    assert seen > 1000, "the monitor's screen should be visible in room3"
+    assert seen > 1000, "the display's screen should be visible in room3"
 
 
 def test_planes_found(building):
@@ -140,13 +146,13 @@ def test_planes_found(building):
     kinds = [p.kind for p in res.planes]
     assert KIND_FLOOR in kinds and KIND_SUPPORT in kinds
     assert res.up is not None and abs(np.linalg.norm(res.up) - 1) < 1e-9
-    assert res.up[1] < -0.8  # the camera's -y axis, tilted
+    assert res.up[1] < -0.6  # the camera's -y axis, tilted (looking down 20-50 degrees)
     for p in res.planes:
         assert abs(np.linalg.norm(p.normal) - 1) < 1e-9 and p.area_m2 > 0
     floor = next(p for p in res.planes if p.kind == KIND_FLOOR)
     table = next(p for p in res.planes if p.kind == KIND_SUPPORT)
-    assert 0.9 < floor.offset < 1.2  # camera height 0.95-1.15 m
-    assert 0.15 < floor.offset - table.offset < 0.9
+    assert 1.1 < floor.offset < 1.55  # camera height 1.2-1.45 m (+- 4 cm wobble)
+    assert 0.65 < floor.offset - table.offset < 0.85  # table height 0.72-0.77 m
 
 
 def test_deterministic(building):
@@ -155,17 +161,20 @@ def test_deterministic(building):
         a = segment(depth, k, seed=3)
         b = segment(depth.copy(), k, seed=3)
         assert a.tobytes() == b.tobytes()
-    # another seed samples other hypotheses but finds the same scene structure
+    # another seed samples other hypotheses but finds the same objects and supports (a
+    # wall at the depth limit, 3.3-3.5 m away, may be found by one seed only)
     c = segment(depth, k, seed=4)
-    assert (a == c).mean() > 0.95
+    assert ((a == SALIENT) == (c == SALIENT)).mean() > 0.99
+    assert (a == c).mean() > 0.85
 
 
 # --------------------------------------------------------------------------- hand-made scene
 
 
-def _table_with_box(width=320, height=240, box=True):
-    """Depth (mm) of a horizontal plane 0.5 m below a camera pitched 30 degrees down, with
-    a 10 cm cube standing on it 1 m ahead; also the cube's pixel mask."""
+def _table_with_box(width=320, height=240, box=True, tall=0.1, wide=0.1, below=0.5):
+    """Depth (mm) of a horizontal plane ``below`` m below a camera pitched 30 degrees
+    down, with a box ``wide`` m across, 10 cm deep and ``tall`` m high standing on it 1 m
+    ahead; also the box's pixel mask."""
     k = Intrinsics.rgbd_scenes().scaled(width, height)
     u, v = np.meshgrid(np.arange(width), np.arange(height))
     ray_c = np.stack([(u - k.cx) / k.fx, (v - k.cy) / k.fy, np.ones_like(u, float)], -1)
@@ -179,12 +188,12 @@ def _table_with_box(width=320, height=240, box=True):
         ]
     )  # world_from_camera
     ray_w = ray_c @ rot.T
-    t_plane = np.where(ray_w[..., 1] < -1e-9, -0.5 / np.minimum(ray_w[..., 1], -1e-9), np.inf)
+    t_plane = np.where(ray_w[..., 1] < -1e-9, -below / np.minimum(ray_w[..., 1], -1e-9), np.inf)
     t = t_plane.copy()
     on_box = np.zeros((height, width), bool)
     if box:
-        lo = np.array([-0.05, -0.5, 0.95])
-        hi = np.array([0.05, -0.4, 1.05])
+        lo = np.array([-wide / 2, -below, 0.95])
+        hi = np.array([wide / 2, -below + tall, 1.05])
         with np.errstate(divide="ignore", invalid="ignore"):
             t1 = (lo - 0) / ray_w
             t2 = (hi - 0) / ray_w
@@ -215,6 +224,24 @@ def test_hand_made_box_on_plane():
     # without the box nothing is salient
     empty, _, _ = _table_with_box(box=False)
     assert not (segment(empty, k) == SALIENT).any()
+
+
+def test_tall_objects_are_salient_by_default():
+    """The authors' rule sets no height limit: a 10 x 10 x 45 cm box standing on the
+    table (diagonal 0.47 m) is an object, unless ``max_height_m`` is set below 0.45 m."""
+    depth, on_box, k = _table_with_box(tall=0.45, below=0.75)
+    assert on_box.sum() > 400
+    pred = segment(depth, k, SegmentationParams(output_width=320))
+    assert (pred[on_box] == SALIENT).mean() > 0.6
+    strict = SegmentationParams(output_width=320, max_diagonal_m=0.6, max_height_m=0.38)
+    assert not (segment(depth, k, strict) == SALIENT).any()
+    # a box lying across the table, 0.9 m long (beyond the authors' 0.85 m), is none
+    long_depth, long_box, _ = _table_with_box(wide=0.9)
+    assert long_box.sum() > 1000
+    assert not (segment(long_depth, k)[long_box] == SALIENT).any()
+    assert (
+        segment(long_depth, k, SegmentationParams(max_diagonal_m=1.0))[long_box] == SALIENT
+    ).mean() > 0.5
 
 
 def test_floor_objects_need_floor_supports_objects():
@@ -300,6 +327,15 @@ def test_params_from_config():
         SegmentationParams.from_config({"normal_angle_deg": -1})
     with pytest.raises(ConfigError, match="segmentation: expected a mapping"):
         SegmentationParams.from_config([1, 2])
+    # max_height_m: a positive number, or None for no limit (the default)
+    assert SegmentationParams.from_config({"max_height_m": None}).max_height_m is None
+    assert SegmentationParams.from_config({"max_height_m": 0.38}).max_height_m == 0.38
+    with pytest.raises(ConfigError, match=r"segmentation\.max_height_m: must be > 0"):
+        SegmentationParams.from_config({"max_height_m": 0})
+    with pytest.raises(ConfigError, match=r"segmentation\.max_height_m: expected a number"):
+        SegmentationParams.from_config({"max_height_m": "tall"})
+    with pytest.raises(ConfigError, match=r"segmentation\.max_diagonal_m: expected a number"):
+        SegmentationParams.from_config({"max_diagonal_m": None})
 
 
 # --------------------------------------------------------------------------- evaluation masks

@@ -10,7 +10,15 @@ import pytest
 
 from rliac.data import synthetic as syn
 from rliac.data.synthetic import SyntheticSpec
-from rliac.data.synthetic_scene import CATEGORIES, MIN_DEPTH_M
+from rliac.data.synthetic_scene import (
+    CAMERA_ABOVE_TABLE_M,
+    CATEGORIES,
+    DISPARITY_STEP_PER_M,
+    DISTORTION_PER_M,
+    MIN_DEPTH_M,
+    OBJECTS_PER_ROOM,
+    depth_sigma_m,
+)
 from rliac.errors import ConfigError
 from rliac.formats.frames import index_dataset, read_frame
 from rliac.formats.groundtruth import info_path, mask_path, poses_path, read_info, read_mask
@@ -81,7 +89,7 @@ def test_boxes_match_masks(building):
         seq = seqs[name]
         info = read_info(info_path(gt, seq.scene, name))
         objects = {o["instance"]: o for o in info["objects"]}
-        assert 4 <= len(objects) <= 8
+        assert OBJECTS_PER_ROOM[0] <= len(objects) <= OBJECTS_PER_ROOM[1]
         assert {o["category"] for o in objects.values()} <= set(CATEGORIES)
         for fr, boxes in zip(seq.frames, seq.boxes(), strict=True):
             mask = read_mask(mask_path(gt, seq.scene, name, fr.index))
@@ -120,8 +128,13 @@ def test_poses_are_smooth_and_gravity_aligned(building):
         world = np.array(info["world_from_first_camera"])
         in_room = world @ poses
         down = in_room[:, :3, 1]  # camera y axis in the z-up room frame
-        assert (down @ [0, 0, -1] > np.cos(np.radians(35))).all()
-        assert 0.9 <= in_room[:, 2, 3].min() and in_room[:, 2, 3].max() <= 1.25
+        assert (down @ [0, 0, -1] > np.cos(np.radians(50))).all()  # looking down at most 50
+        # 0.45-0.7 m above a table of 0.72-0.77 m, +- 4 cm of wobble
+        lo, hi = 0.72 + CAMERA_ABOVE_TABLE_M[0] - 0.05, 0.77 + CAMERA_ABOVE_TABLE_M[1] + 0.05
+        assert lo <= in_room[:, 2, 3].min() and in_room[:, 2, 3].max() <= hi
+        if scene != "background":
+            above = in_room[:, 2, 3].mean() - info["table"]["centre_m"][2]
+            assert CAMERA_ABOVE_TABLE_M[0] - 0.01 < above < CAMERA_ABOVE_TABLE_M[1] + 0.01
         assert info["camera_height_m"] == pytest.approx(in_room[:, 2, 3].mean(), abs=1e-6)
 
 
@@ -136,7 +149,7 @@ def test_info_difficulty_and_intrinsics(building):
 
 
 def test_depth_agrees_with_geometry_and_screen_has_none():
-    # the whole arc (the monitor faces the camera on part of it)
+    # the whole arc (the wall display faces the camera on part of it)
     seq = syn.build_sequence_scene(
         dataclasses.replace(TINY, frames_per_room=180), "room1", "room1_1"
     )
@@ -144,7 +157,11 @@ def test_depth_agrees_with_geometry_and_screen_has_none():
     for i in range(0, 180, 12):
         fr = seq.render(i)
         near = (fr.depth_mm > 0) & (fr.z_true_m < 1.5)
-        errors.append(np.abs(fr.depth_mm[near] / 1000.0 - fr.z_true_m[near]))
+        z = fr.z_true_m[near].astype(np.float64)
+        # the sensor model's standard deviation: noise, distortion and quantisation
+        step = DISPARITY_STEP_PER_M * z * z
+        sigma = np.sqrt(depth_sigma_m(z) ** 2 + (DISTORTION_PER_M * z * z) ** 2 + step**2 / 12)
+        errors.append((fr.depth_mm[near] / 1000.0 - z) / sigma)
         screen_px += int(fr.screen.sum())
         assert not fr.depth_mm[fr.screen].any()
         assert not fr.mask[fr.screen].any()  # the screen is not a ground-truth object
@@ -152,8 +169,10 @@ def test_depth_agrees_with_geometry_and_screen_has_none():
         assert (fr.mask > 0).sum() > (fr.mask[fr.depth_mm > 0] > 0).sum()
     err = np.concatenate(errors)
     assert err.size > 1000
-    assert np.median(err) < 0.004
-    assert np.percentile(err, 99) < 0.03
+    # errors in units of the model's standard deviation: unbiased, about 1, no outliers
+    assert abs(np.median(err)) < 0.3
+    assert 0.6 < 1.4826 * np.median(np.abs(err - np.median(err))) < 1.4
+    assert np.percentile(np.abs(err), 99) < 4.0
     assert screen_px > 0
 
 
@@ -218,13 +237,56 @@ def _colour_purity(rgbs, masks, bins=8):
 
 
 def test_rooms_differ_in_colour_difficulty():
+    """Objects stand out less, in colour and in saturation, in harder rooms."""
+    import cv2
+
     spec = dataclasses.replace(TINY, rooms=3, frames_per_room=40)
-    purity = []
+    purity, contrast = [], []
     for r in (1, 2, 3):
         seq = syn.build_sequence_scene(spec, f"room{r}", f"room{r}_1")
         frames = [seq.render(i) for i in range(0, 40, 5)]
         purity.append(_colour_purity([f.rgb for f in frames], [f.mask for f in frames]))
-    assert purity[0] > purity[1] + 0.05 > purity[2] + 0.1
+        sat = [cv2.cvtColor(f.rgb, cv2.COLOR_RGB2HSV)[..., 1] / 255.0 for f in frames]
+        obj = np.mean([s_[f.mask > 0].mean() for s_, f in zip(sat, frames, strict=True)])
+        bg = np.mean([s_[f.mask == 0].mean() for s_, f in zip(sat, frames, strict=True)])
+        contrast.append(obj - bg)
+    # measured: purity 0.91, 0.91, 0.79; saturation contrast 0.61, 0.52, 0.09
+    assert purity[2] < min(purity[:2]) - 0.05
+    assert contrast[0] > contrast[1] + 0.05 > contrast[2] + 0.1
+
+
+def test_object_hues_keep_their_margin_from_the_room_palette():
+    """Object colours never share a hue with the room's palette (every room stays
+    learnable); from the easiest to the hardest room the palette has more hues, the
+    objects more hues and the margin shrinks; it is at most 0.45 of the palette's widest
+    hue gap (evenly spread palettes)."""
+    import colorsys
+
+    from rliac.data.synthetic_scene import (
+        OBJECT_HUES,
+        PALETTE_HUES,
+        _free_hue,
+        _hue_distance,
+        _room_style,
+    )
+    from rliac.data.synthetic_scene import object_hue_margin as margin
+
+    assert margin(0.0) > margin(1.0) > 0
+    for d, k in ((0.0, 0), (1.0, 1)):
+        n_palette, n_objects = PALETTE_HUES[k], OBJECT_HUES[k]
+        rng = np.random.default_rng(7)
+        style = _room_style(rng, d)
+        assert (len(style.hues), len(style.object_hues)) == (n_palette, n_objects)
+        hues = [colorsys.rgb_to_hsv(*style.object_colour(rng))[0] for _ in range(200)]
+        assert len(np.unique(np.round(hues, 6))) == n_objects
+        gaps = [_hue_distance(h, style.hues).min() for h in hues]
+        widest = np.diff(np.sort(np.append(style.hues, style.hues.min() + 1))).max()
+        assert min(gaps) >= min(margin(d), 0.45 * widest) - 1e-6
+    rng = np.random.default_rng(0)
+    even = np.arange(5) / 5  # gaps of 0.2: a margin of 0.12 cannot be kept
+    free = np.array([_free_hue(rng, even, 0.12) for _ in range(500)])
+    assert min(_hue_distance(h, even).min() for h in free) >= 0.09 - 1e-9
+    assert np.histogram(free, bins=5, range=(0, 1))[0].min() > 50  # every gap is used
 
 
 def test_failure_leaves_no_partial_sequence(tmp_path, monkeypatch):
@@ -284,3 +346,43 @@ def test_same_files_in_another_process(tmp_path):
     ).stdout.strip()
     rgb, depth, mask = syn.render_frame(TINY, "room2", "room2_1", 5)
     assert out == hashlib.sha256(rgb.tobytes() + depth.tobytes() + mask.tobytes()).hexdigest()
+
+
+# Statistics of the real RGB-D Scenes frames 1-40 of meeting_small_1 (the sample in
+# ../shared/data/rgbd-scenes-v1-sample), measured by benchmarks/bench_realism.py: the
+# mean over frames of the median depth (m), of the share of pixels with depth, of the
+# share the depth segmentation labels salient, and the share of object pixels (estimated:
+# pixels standing on a support, over that estimate's recall on synthetic frames).
+REAL_MEETING_SMALL_1 = {
+    "median_depth_m": 1.54,
+    "with_depth": 0.924,
+    "salient_segmentation": 0.061,
+    "salient_exact": 0.089,
+}
+
+
+def test_frames_are_like_real_frames():
+    """The building is calibrated on real frames: each statistic of 4 frames spread over
+    each room of a 3-room building at 640x480 is within +-30 % of the real sample's."""
+    from rliac.perception.evaluation_masks import groundtruth_from_instance_mask
+    from rliac.perception.segmentation import segment
+
+    spec = SyntheticSpec(rooms=3, frames_per_room=180, corridor_sequences=0)
+    stats = []
+    for r in (1, 2, 3):
+        seq = syn.build_sequence_scene(spec, f"room{r}", f"room{r}_1")
+        for i in (0, 60, 120, 179):
+            fr = seq.render(i)
+            seg = segment(fr.depth_mm, spec.intrinsics)
+            exact = groundtruth_from_instance_mask(fr.mask, seg.shape)
+            stats.append(
+                {
+                    "median_depth_m": np.median(fr.depth_mm[fr.depth_mm > 0]) / 1000,
+                    "with_depth": (fr.depth_mm > 0).mean(),
+                    "salient_segmentation": (seg == 255).mean(),
+                    "salient_exact": (exact == 255).mean(),
+                }
+            )
+    for key, real in REAL_MEETING_SMALL_1.items():
+        synthetic = np.mean([s[key] for s in stats])
+        assert abs(synthetic / real - 1) <= 0.3, (key, synthetic, real)

@@ -12,7 +12,9 @@
     rliac groundtruth --dataset-root DIR --sequence desk_1 --out desk_1_truth.npz
     rliac regions --ground desk_1_ground.tsv --sequence desk_1 --out-dir DIR
     rliac cache build ... / rliac cache show FILE
+    rliac learnability --regions-dir DIR --samples-dir DIR --config config/ci.yaml --out-dir DIR
     rliac results claims --runs results/ci/runs --config config/ci.yaml --out DIR
+    rliac results ablation --runs results/default/runs --config config/ablation.yaml --out DIR
     rliac regression check results/ci/tables/summary.tsv
 
 Errors caused by the input (a missing file, a corrupt image, a bad configuration key)
@@ -180,6 +182,7 @@ def _cmd_prepare(args: argparse.Namespace) -> int:
         rliac.config.intrinsics(config),
         rliac.config.sequences(config),
         check_all_frames=args.all_frames,
+        groundtruth_source=config["groundtruth"]["source"],
     )
     out = Path(args.out or layout.manifest_path(config))
     write_manifest(out, manifest)
@@ -426,6 +429,30 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_learnability(args: argparse.Namespace) -> int:
+    from rliac.explore.learnability import learnability_job
+
+    config = _load(args.config)
+    rooms = args.sequence or [s for _, s, role in _sequences(config) if role == "room"]
+    regions, samples = Path(args.regions_dir), Path(args.samples_dir)
+    out = Path(args.out_dir)
+    learnability_job(
+        rooms,
+        [samples / f"{r}.npz" for r in rooms],
+        [regions / f"{r}_regions.tsv" for r in rooms],
+        [regions / f"{r}_centroids.tsv" for r in rooms],
+        config["learner"],
+        config["seed"],
+        args.seeds or config["simulation"]["seeds"],
+        out / "learnability.tsv",
+        out / "learnability_curves.tsv",
+        out / "learnability.png",
+        logger=log,
+    )
+    print(out / "learnability.tsv")
+    return 0
+
+
 def _run_tables(runs_dir: Path) -> list[Path]:
     paths = sorted(runs_dir.glob("*/*/*/seed*.tsv"))
     if not paths:
@@ -444,9 +471,31 @@ def _cmd_results(args) -> int:
     sim, res = config["simulation"], config["results"]
     if args.what == "summary":
         jobs.summary_job(paths, sim, res, out / "summary.tsv", out / "summary.html", logger=log)
+    elif args.what == "ablation":
+        _results_ablation(args, config)
     elif args.what == "claims":
+        graphs_dir = args.graphs if args.graphs is not None else args.runs.parent / "graphs"
+        graphs = [graphs_dir / f"{g}.json" for g in sorted({p.parts[-4] for p in paths})]
+        found = [g for g in graphs if g.is_file()]
+        if args.graphs is not None and len(found) < len(graphs):
+            missing = ", ".join(str(g) for g in graphs if not g.is_file())
+            raise DataError(f"--graphs: no navigation graph {missing}")
+        if len(found) < len(graphs):
+            log.warning(
+                "no navigation graph for every graph of the runs under %s: the novelty "
+                "claim is not tested there (give --graphs DIR)",
+                graphs_dir,
+            )
         jobs.claims_job(
-            paths, sim, res, config["seed"], out / "claims.tsv", out / "claims.html", logger=log
+            paths,
+            sim,
+            res,
+            config["seed"],
+            out / "claims.tsv",
+            out / "claims.html",
+            out / "claims_verdicts.rst",
+            graph_paths=found,
+            logger=log,
         )
     else:
         from rliac.layout import FIGURE_STEMS
@@ -462,6 +511,61 @@ def _cmd_results(args) -> int:
         )
     print(out)
     return 0
+
+
+def _results_ablation(args, config: dict) -> None:
+    """The claims of the base sweep and of every scenario of ``scenarios.run`` (its own
+    runs under ``--scenarios``, the others the base sweep's), and the ablation table,
+    sentences and figure: the rules scenario_claims and ablation outside Snakemake."""
+    from rliac import scenarios as sc
+    from rliac.analysis.ablation import ablation_job
+    from rliac.analysis.jobs import claims_job
+
+    source = str(args.config) if args.config else "config"
+    chosen = sc.scenarios_to_run(config, source)
+    if not chosen:
+        raise ConfigError(
+            f"{source}: no scenario in scenarios.run, nothing to compare (give --config "
+            "with scenarios, e.g. config/ablation.yaml)"
+        )
+    root = str(args.runs.parent)
+    scen_dir = str(args.scenarios) if args.scenarios is not None else None
+    graphs_dir = args.graphs if args.graphs is not None else args.runs.parent / "graphs"
+    graphs = [graphs_dir / f"{g}.json" for g in config["simulation"]["graphs"]]
+    missing = [str(g) for g in graphs if not g.is_file()]
+    if missing:
+        raise DataError(f"no navigation graph {', '.join(missing)} (give --graphs DIR)")
+    out = args.out
+    tables = {sc.BASE: out / "claims.tsv"}
+    runs = {sc.BASE: sc.base_runs(config, root)}
+    results = {sc.BASE: (config["simulation"], config["results"])}
+    for s in chosen:
+        tables[s.name] = out / "scenarios" / s.name / "claims.tsv"
+        runs[s.name] = [path for path, _ in sc.scenario_runs(s, root, scen_dir)]
+        results[s.name] = (s.config["simulation"], s.config["results"])
+    for name, path in tables.items():
+        sim, res = results[name]
+        claims_job(
+            runs[name],
+            sim,
+            res,
+            config["seed"],
+            path,
+            path.with_suffix(".html"),
+            path.with_name("claims_verdicts.rst"),
+            graph_paths=graphs,
+            logger=log,
+        )
+    ablation_job(
+        tables,
+        {s.name: s.changes() for s in chosen},
+        out / "ablation.tsv",
+        out / "ablation.html",
+        out / "ablation_sentences.rst",
+        [out / "ablation.png", out / "ablation.pdf"],
+        descriptions={s.name: s.description for s in chosen},
+        logger=log,
+    )
 
 
 def _cmd_regression(args) -> int:
@@ -662,11 +766,38 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--out", required=True, type=Path, help="run table (.tsv); log beside it")
     sm.set_defaults(func=_cmd_simulate)
 
+    lb = sub.add_parser(
+        "learnability", help="teacher, ceiling and learning curve per room (rule learnability)"
+    )
+    lb.add_argument("--regions-dir", required=True, type=Path, help="<room>_regions.tsv files")
+    lb.add_argument("--samples-dir", required=True, type=Path, help="<room>.npz sample files")
+    lb.add_argument(
+        "--sequence", action="append", help="a room (repeat; default: the config's rooms)"
+    )
+    lb.add_argument("--seeds", type=int, help="random frame orders (default: simulation.seeds)")
+    lb.add_argument("--config", type=Path, help="seed, learner, simulation and dataset keys")
+    lb.add_argument("--out-dir", required=True, type=Path, help="the tables and the figure")
+    lb.set_defaults(func=_cmd_learnability)
+
     rs = sub.add_parser("results", help="summary, claims or one figure from a folder of run tables")
-    rs.add_argument("what", choices=["summary", "claims", "fig6", "fig7", "fig8", "fig9"])
+    rs.add_argument(
+        "what", choices=["summary", "claims", "fig6", "fig7", "fig8", "fig9", "ablation"]
+    )
     rs.add_argument("--runs", required=True, type=Path, help="results/<experiment>/runs")
     rs.add_argument("--config", type=Path, help="the experiment's configuration file")
     rs.add_argument("--out", required=True, type=Path, help="output folder")
+    rs.add_argument(
+        "--graphs",
+        type=Path,
+        help="claims: folder of the navigation graphs <graph>.json (default: the runs "
+        "folder's sibling graphs/, if there)",
+    )
+    rs.add_argument(
+        "--scenarios",
+        type=Path,
+        help="ablation: folder of the scenarios' outputs, <name>/runs/... (default: the "
+        "runs folder's sibling scenarios/); the scenarios are those of scenarios.run",
+    )
     rs.set_defaults(func=_cmd_results)
 
     rg = sub.add_parser(

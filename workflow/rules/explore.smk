@@ -92,3 +92,42 @@ rule simulate:
         seed=lambda w: run_seed(w),
     script:
         "../scripts/simulate.py"
+
+
+rule learnability:
+    """Per room: the segmentation as a teacher, the ceiling of a forest trained on all
+    training frames, and the learning curve in random frame orders (quality control)."""
+    input:
+        samples=expand(f"{RESULTS}/samples/{{sequence}}.npz", sequence=ROOM_SEQUENCES),
+        frames=expand(
+            f"{PERC}/regions/{{sequence}}_regions.tsv", sequence=ROOM_SEQUENCES
+        ),
+        centroids=expand(
+            f"{PERC}/regions/{{sequence}}_centroids.tsv", sequence=ROOM_SEQUENCES
+        ),
+    output:
+        table=f"{QC}/learnability.tsv",
+        curves=f"{QC}/learnability_curves.tsv",
+        figure=report(
+            f"{QC}/learnability.png",
+            caption="../report/qc_learnability.rst",
+            category="5. Quality control",
+            labels={"figure": "learnability"},
+        ),
+    log:
+        f"{LOGS}/learnability.log",
+    benchmark:
+        f"{BENCH}/learnability.tsv"
+    conda:
+        "../envs/rliac.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    params:
+        rooms=ROOM_SEQUENCES,
+        learner=config["learner"],
+        seed=config["seed"],
+        seeds=SIM["seeds"],
+    script:
+        "../scripts/learnability.py"

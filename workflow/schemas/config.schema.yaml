@@ -125,7 +125,7 @@ properties:
         type: number
         minimum: 0.5
         maximum: 10
-        default: 4.0
+        default: 5.0
       fps:
         type: number
         exclusiveMinimum: 0
@@ -196,9 +196,9 @@ properties:
       max_planes: {type: integer, minimum: 1, maximum: 20, default: 4}
       cluster_distance_m: {type: number, exclusiveMinimum: 0, default: 0.02}
       min_diagonal_m: {type: number, minimum: 0, default: 0.05}
-      max_diagonal_m: {type: number, exclusiveMinimum: 0, default: 0.6}
+      max_diagonal_m: {type: number, exclusiveMinimum: 0, default: 0.85}
       min_height_m: {type: number, minimum: 0, default: 0.025}
-      max_height_m: {type: number, exclusiveMinimum: 0, default: 0.38}
+      max_height_m: {type: [number, "null"], exclusiveMinimum: 0, default: null}
       border_margin: {type: integer, minimum: 0, default: 1}
       floor_supports_objects: {type: boolean, default: false}
   regions:
@@ -237,22 +237,35 @@ properties:
         type: array
         items: {type: integer, minimum: 1}
         minItems: 1
-        default: [10, 5, 3]
-      scale: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+        default: [10, 10, 10, 4]
+      scale: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0}
       depth_max_m: {type: number, exclusiveMinimum: 0, default: 4.0}
       depth_diff_max_m: {type: number, exclusiveMinimum: 0, default: 0.07}
       depth_huber_delta_m: {type: number, exclusiveMinimum: 0, default: 0.05}
       intensity_huber_delta: {type: number, exclusiveMinimum: 0, default: 0.1}
-      max_translation_m: {type: number, exclusiveMinimum: 0, default: 0.15}
-      max_rotation_deg: {type: number, exclusiveMinimum: 0, default: 10.0}
+      max_translation_m: {type: number, exclusiveMinimum: 0, default: 0.3}
+      max_rotation_deg: {type: number, exclusiveMinimum: 0, default: 15.0}
       min_fitness: {type: number, minimum: 0, maximum: 1, default: 0.5}
       max_inlier_rmse_m: {type: number, exclusiveMinimum: 0, default: 0.03}
+      max_intensity_residual: {type: number, exclusiveMinimum: 0, default: 0.12}
+      retry_fitness: {type: number, minimum: 0, maximum: 1, default: 0.7}
+      retry_intensity_residual: {type: number, exclusiveMinimum: 0, default: 0.05}
       recovery_methods:
         type: array
         items: {type: string, enum: [hybrid, point_to_plane, intensity]}
         default: [point_to_plane, intensity]
       max_skipped_frames: {type: integer, minimum: 0, default: 2}
       threads: {type: integer, minimum: 1, default: 1}
+  groundtruth:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Evaluation masks (rliac.perception.jobs.groundtruth_job).
+    properties:
+      source:
+        type: string
+        enum: [labels, segmentation]
+        default: labels
   simulation:
     type: object
     additionalProperties: false
@@ -280,6 +293,9 @@ properties:
       grid: {type: integer, minimum: 2, maximum: 128, default: 16}
       time_budget_s: {type: number, exclusiveMinimum: 0, default: 3000}
       epsilon: {type: number, minimum: 0, maximum: 1, default: 0.1}
+      epsilon_move: {type: string, enum: [action, trip], default: action}
+      iac_epsilon: {type: number, minimum: 0, maximum: 1, default: 0.0}
+      learn_grabs: {type: string, enum: [position, fresh, authors], default: position}
       learn_time_s: {type: number, exclusiveMinimum: 0, default: 1.0}
       max_actions: {type: integer, minimum: 1, default: 200000}
   learner:
@@ -290,11 +306,12 @@ properties:
     properties:
       n_estimators: {type: integer, minimum: 1, default: 30}
       max_depth: {type: integer, minimum: 1, default: 10}
-      max_features: {type: integer, minimum: 1, default: 4}
+      max_features: {type: [integer, "null"], minimum: 1, default: null}
       min_samples_split: {type: integer, minimum: 2, default: 10}
       trees_per_update: {type: integer, minimum: 1, default: 4}
       subsample: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8}
       buffer_size: {type: [integer, "null"], minimum: 1, default: null}
+      one_class_start: {type: string, enum: [wait, train], default: wait}
       tree: {type: string, enum: [hist, random, extra], default: hist}
       vote_cache: {type: integer, minimum: 0, default: 64}
   progress:
@@ -308,6 +325,8 @@ properties:
       history_size: {type: integer, minimum: 1, default: 10}
       min_samples: {type: integer, minimum: 0, default: 3}
       rmax_lp: {type: [number, "null"], default: null}
+      uncertainty: {type: string, enum: [authors, paper], default: authors}
+      undefined_f1: {type: string, enum: [zero, repeat], default: zero}
   planner:
     type: object
     additionalProperties: false
@@ -377,10 +396,13 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          short: {type: number, minimum: 0, maximum: 1, default: 0.7}
-          long: {type: number, minimum: 0, maximum: 1, default: 0.8}
-      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
-      bootstrap: {type: integer, minimum: 100, default: 2000}
+          short: {type: number, minimum: 0, maximum: 1, default: 0.5}
+          long: {type: number, minimum: 0, maximum: 1, default: 0.5}
+      overall_error: {type: string, enum: [error, error_all_frames], default: error}
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.05}
+      equivalence_margin: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1}
+      min_seeds: {type: integer, minimum: 2, default: 5}
+      bootstrap: {type: integer, minimum: 100, default: 10000}
       fig6:
         type: object
         additionalProperties: false
@@ -390,3 +412,33 @@ properties:
           strategy: {type: string, pattern: "^[a-z][a-z0-9_]*$", default: rnd_learn}
           motivation: {type: string, pattern: "^[a-z][a-z0-9_]*$", default: progress}
           frames: {type: [integer, "null"], minimum: 1, default: null}
+  scenarios:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >-
+      Named sets of overrides of the stages after perception, each run beside the base
+      experiment under results/<experiment>/scenarios/<name>/ (rliac.scenarios).
+    properties:
+      define:
+        type: object
+        default: {}
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            description: {type: string}
+            reruns: {type: string, enum: [auto, all]}
+            simulation: {type: object}
+            learner: {type: object}
+            progress: {type: object}
+            planner: {type: object}
+            results: {type: object}
+      run:
+        oneOf:
+          - {type: string, enum: [all]}
+          - type: array
+            items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
+            uniqueItems: true
+        default: []

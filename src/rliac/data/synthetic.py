@@ -4,14 +4,19 @@ The real dataset cannot always be downloaded, so the offline default is a buildi
 ``rooms`` rooms (one sequence each, ``room<r>/room<r>_1``) and ``corridor_sequences``
 corridor sequences (``background/background_<k>``, like the dataset's ``background``
 scene: nothing salient).  The scene model, camera paths and the Kinect noise model are
-described in :mod:`rliac.data.synthetic_scene`; in short: a table with everyday objects
-(categories ``bowl, cap, cereal_box, coffee_mug, flashlight, soda_can``) seen by a
-Kinect on a robot that drives along an arc around it.
+described in :mod:`rliac.data.synthetic_scene`; in short: a small meeting room with a
+table of everyday objects (categories ``bowl, cap, cereal_box, coffee_mug, flashlight,
+soda_can``) and office chairs, seen by a Kinect on a robot that drives along an arc
+around the table.  Camera distance and height, room and object sizes, object counts,
+depth range and depth noise are calibrated on real RGB-D Scenes frames
+(``benchmarks/bench_realism.py``).
 
 Rooms differ in how hard their objects are to tell from the background by colour:
 room ``r`` of ``n`` has ``difficulty = (r - 1) / (n - 1)`` (0.5 for a single room),
 room1 the easiest (saturated objects on a plain neutral table) and room ``n`` the
-hardest (smaller objects coloured like the busy textures of the table, walls and floor).
+hardest (objects coloured like the busy textures of the table, walls and floor).  Every
+room is learnable from its frames; harder rooms need more of them
+(``qc/learnability.tsv``, :mod:`rliac.explore.learnability`).
 
 Files written
 -------------
@@ -60,6 +65,7 @@ from rliac.data.synthetic_scene import (
     BASELINE_M,
     CORRIDOR_STEP_M,
     DISPARITY_STEP_PER_M,
+    DISTORTION_PER_M,
     GRAZING_COS,
     MAX_ARC_STEP_DEG,
     MIN_DEPTH_M,
@@ -133,7 +139,7 @@ class SyntheticSpec:
     frames_per_corridor: int = 120
     width: int = 640
     height: int = 480
-    max_depth_m: float = 4.0
+    max_depth_m: float = 5.0
     fps: float = 5.0
 
     def __post_init__(self) -> None:
@@ -396,6 +402,7 @@ def _info(seq: SequenceScene) -> dict[str, Any]:
         "sensor": {
             "depth_sigma_m": "0.0012 + 0.0019 * (z - 0.4)**2",
             "disparity_step_per_m": DISPARITY_STEP_PER_M,
+            "disparity_distortion_per_m": DISTORTION_PER_M,
             "min_depth_m": MIN_DEPTH_M,
             "baseline_m": BASELINE_M,
             "grazing_cos": GRAZING_COS,

@@ -10,19 +10,25 @@ procedural texture, a gloss value, a "no depth return" flag), a shading model (f
 normals, interpolated vertex normals, or analytic cylinder normals) and an object
 instance (0 for everything that is not a ground-truth object).
 
-* A **room** (gravity-aligned frame, z up, floor at z = 0, origin at the room centre) has
-  a floor, four walls, a ceiling, skirting boards, a table (top + four legs), often a
-  small side table next to it, 4-8 everyday objects standing on these supports (the
-  dataset's categories ``bowl, cap, cereal_box, coffee_mug, flashlight, soda_can``), a
-  computer monitor on the table whose screen returns no depth, and non-salient clutter
-  against the walls: a door in its frame, a cabinet, a radiator, a window, posters,
-  chairs.  A per-room ``difficulty`` ``d`` in [0, 1] sets how far object colours are from
-  the background colours: at 0 the objects have saturated colours on a plain neutral
-  table in a plain room; as ``d`` grows the table becomes a cloth of palette cells (busier
-  and more contrasted), the walls, floor and clutter are pulled towards the same room
-  palette, objects shrink (scale ``1 - 0.35 d``), their colours are pulled towards the
-  colours of the table, walls and floor (by ``OBJECT_COLOUR_MIX * d``) and a fraction
-  ``d / 2`` of them wears the table cloth's own texture.
+* A **room** (gravity-aligned frame, z up, floor at z = 0, origin at the room centre) is
+  a small meeting room like those of RGB-D Scenes v1: a floor, four walls, a ceiling,
+  skirting boards, a table (top + four legs), often a small side table next to it,
+  ``OBJECTS_PER_ROOM`` (5-9) everyday objects of their real sizes standing on these
+  supports (the dataset's categories ``bowl, cap, cereal_box, coffee_mug, flashlight,
+  soda_can``), office chairs pushed in at the table where the camera's arc leaves a gap
+  (a five-star base on casters, an upholstered seat, a backrest above a lumbar gap,
+  mostly armrests) and sometimes one against a wall, a wall-mounted display whose screen
+  returns no depth, and non-salient clutter against the walls: a door in its frame,
+  cabinets, radiators, a window, posters.  A per-room ``difficulty`` ``d`` in [0, 1]
+  sets how far object colours are from the background colours: at 0 the objects have
+  saturated colours on a plain neutral table in a plain room; as ``d`` grows the table
+  becomes a cloth of palette cells (busier and more contrasted), the walls, floor and
+  clutter are pulled towards the same room palette (of ``PALETTE_HUES``, 4 to 7 hues),
+  and the object colours, in ``OBJECT_HUES`` (2 to 8) hues that keep at least
+  ``object_hue_margin(d)`` (0.1 cycles at 0, 0.025 at 1) from every palette hue, go
+  from vivid to the palette's saturation and brightness.  Every room
+  stays learnable from its frames (object and background colours never share a hue);
+  harder rooms need more frames.
 * A **corridor** (x along the corridor) has a floor of irregular tiles, walls with doors,
   light switches, posters and radiators, ceiling lights, and no object.
 
@@ -37,26 +43,39 @@ blur and Gaussian pixel noise, quantised to uint8.
 
 Camera
 ------
-A Kinect on a robot: OpenCV axes (x right, y down, z forward), height about 0.95-1.15 m,
-no systematic roll.  In a room it moves along an arc of 200-300 degrees of an ellipse
-around the table (0.75-1.05 m from its edge, so 1.1-2.1 m from its centre) while
-looking at the table; radius, height, look-at point, yaw, pitch and roll carry smooth
-wobbles that are functions of the arc angle, so a frame-to-frame step is a few cm and
-1-3 degrees.  Short sequences cover a shorter arc (at most ``MAX_ARC_STEP_DEG`` per
-frame) rather than taking larger steps.  In a corridor the camera drives along the
-corridor at ``CORRIDOR_STEP_M`` per frame with smooth lateral, yaw and pitch wobble.
+A Kinect on a robot: OpenCV axes (x right, y down, z forward), ``CAMERA_ABOVE_TABLE_M``
+(0.45-0.7 m) above the table top on average, so about 1.2-1.45 m high, no systematic
+roll.  In a room it moves along an arc of 200-300 degrees of an ellipse around the table
+(``CAMERA_CLEARANCE_M``, 0.5-0.7 m, from its edge) while looking at the table; radius,
+height, look-at point, yaw, pitch and roll carry smooth wobbles that are functions of
+the arc angle, so a frame-to-frame step is a few cm and 1-3 degrees.  Short sequences
+cover a shorter arc (at most ``MAX_ARC_STEP_DEG`` per frame) rather than taking larger
+steps.  In a corridor the camera drives along the corridor at ``CORRIDOR_STEP_M`` per
+frame with smooth lateral, yaw and pitch wobble.
 
 Depth noise model (Kinect v1)
 -----------------------------
 ``z`` is the z-depth along the optical axis (not the ray length).  The measured depth
 is ``z + N(0, sigma(z))`` with ``sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2`` m (Nguyen et
-al., 2012), then quantised in inverse depth with a step of ``DISPARITY_STEP_PER_M``
-(2.85e-3 / m), i.e. a depth step of about ``2.85e-3 z^2`` m, then rounded to mm.  No
-depth (0) is returned: beyond ``max_depth_m`` or nearer than ``MIN_DEPTH_M``; on the
-screen; at grazing incidence; on a thin band on the far side of every depth
-discontinuity; in the projector shadow to the left of foreground edges (width
-``f b (1/z_near - 1/z_far)`` pixels with a 7.5 cm baseline); at a few random pixels and
-small blobs.  The object mask is exact (from the part ids) wherever depth is missing.
+al., 2012), distorted by a smooth disparity error fixed in the image (``z' = 1 / (1 / z
++ e(u, v))``, ``e`` of standard deviation ``DISTORTION_PER_M``: the sensor's residual
+depth distortion, a few mm at 1 m), then quantised in inverse depth with a step of
+``DISPARITY_STEP_PER_M`` (2.85e-3 / m), i.e. a depth step of about ``2.85e-3 z^2`` m,
+then rounded to mm.  No depth (0) is returned: beyond ``max_depth_m`` or nearer than
+``MIN_DEPTH_M``; on the screen; at grazing incidence; on a thin band on the far side of
+every depth discontinuity; in the projector shadow to the left of foreground edges
+(width ``f b (1/z_near - 1/z_far)`` pixels with a 7.5 cm baseline); at a few random
+pixels and small blobs.  The object mask is exact (from the part ids) wherever depth is
+missing.
+
+Calibration on real frames
+--------------------------
+The camera's distance and height, the room sizes, the object sizes and counts, the
+depth range (``synthetic.max_depth_m``, 5 m) and the distortion are set so that the
+median depth of a frame, the share of pixels with depth, the share the depth
+segmentation labels salient, the share of object pixels and the depth noise on the
+table are within +-30 % of those of the real frames 1-40 of ``meeting_small_1``
+(``benchmarks/bench_realism.py`` prints them side by side).
 """
 
 from __future__ import annotations
@@ -82,6 +101,11 @@ DISPARITY_STEP_PER_M = 2.85e-3
 """Inverse-depth quantisation step (1/m): the depth step is about this times z^2."""
 BASELINE_M = 0.075
 """Projector-camera baseline used for the depth shadows (m)."""
+DISTORTION_PER_M = 4e-3
+"""Standard deviation of the sensor's fixed disparity distortion (1/m): a smooth depth
+error of about this times z^2, fixed in the image."""
+DISTORTION_WAVES = 6
+"""Plane waves summed into the disparity distortion field."""
 GRAZING_COS = 0.06
 """No depth where |cos(angle between ray and surface normal)| is below this."""
 MAX_ARC_STEP_DEG = 1.7
@@ -95,9 +119,30 @@ SHADOW_FACTOR = 0.15
 LIGHT_RANGE_M = 8.0
 """Lights farther than this from the camera are not evaluated (corridor ceiling lights)."""
 
-OBJECT_COLOUR_MIX = 0.85
-"""How far (0-1) the objects of the hardest room are pulled towards the backdrop colours:
-an object colour is ``lerp(saturated, backdrop colour, OBJECT_COLOUR_MIX * d)``."""
+CAMERA_CLEARANCE_M = (0.35, 0.55)
+"""Range of the distance of the camera's path from the table's edge (m)."""
+CAMERA_ABOVE_TABLE_M = (0.45, 0.7)
+"""Range of the camera's mean height above the table top (m)."""
+LOOK_AT_ABOVE_TABLE_M = (-0.05, 0.1)
+"""Range of the height above the table top of the point the camera looks at, above the
+table's centre (m): the camera looks down 20-35 degrees, as in the real frames."""
+ROOM_SLACK_M = 0.15
+"""Largest free space added to each half size of a room beyond what its table, the camera
+path and the clutter along the walls need (m)."""
+OBJECTS_PER_ROOM = (5, 9)
+"""Fewest and most ground-truth objects of a room (on its table and side table)."""
+CHAIR_PATH_CLEARANCE_M = 0.6
+"""A chair is placed at the table only this far from the camera's path (m)."""
+
+OBJECT_HUE_MARGIN = (0.025, 0.1)
+"""Smallest hue distance (cycles) between an object colour and every colour of its room's
+palette, in the hardest and in the easiest room: hard rooms hide objects among
+background colours of nearby hues (learnable, from more frames)."""
+PALETTE_HUES = (4, 7)
+"""Number of hues of a room's background palette, in the easiest and the hardest room."""
+OBJECT_HUES = (2, 8)
+"""Number of hues the objects of a room are coloured in, in the easiest and the hardest
+room: one frame shows all the object colours of an easy room, not of a hard one."""
 
 SHADING_FLAT, SHADING_SMOOTH, SHADING_CYLINDER = 0, 1, 2
 TEX_PLAIN, TEX_CLOUD, TEX_WOOD, TEX_CHECKER, TEX_STRIPES, TEX_CELLS = range(6)
@@ -390,7 +435,7 @@ class RenderedFrame:
     z_true_m : ndarray, (H, W) float32
         Exact z-depth of the first hit (m), ``inf`` where the ray hits nothing.
     screen : ndarray, (H, W) bool
-        Pixels that see a surface without depth return (the monitor's screen).
+        Pixels that see a surface without depth return (the wall display's screen).
     """
 
     rgb: np.ndarray
@@ -493,6 +538,28 @@ class SceneModel:
         self._ray_cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         self._noise_seed = int(seed)
         self._noise_cache: dict[tuple[int, int], np.ndarray] = {}
+
+    def _distortion(self, h: int, w: int) -> np.ndarray:
+        """The sensor's disparity distortion e(u, v) (h, w) float32 (1/m), fixed per model.
+
+        A smooth field, the sum of ``DISTORTION_WAVES`` plane waves in the image of
+        wavelengths a fifth to a half of the image width with random directions and
+        phases, scaled to a standard deviation of ``DISTORTION_PER_M``: a depth error of
+        about ``DISTORTION_PER_M * z^2`` that stays where it is in the image (the Kinect's
+        residual depth distortion) while the camera moves.
+        """
+        key = (-h, -w)
+        if key not in self._noise_cache:
+            g = np.random.default_rng(np.random.SeedSequence([self._noise_seed, h, w, 1]))
+            v, u = np.mgrid[0:h, 0:w].astype(np.float64) / w
+            e = np.zeros((h, w))
+            for _ in range(DISTORTION_WAVES):
+                a = g.uniform(0, 2 * np.pi)
+                k = 2 * np.pi / g.uniform(0.2, 0.5)
+                e += np.cos(k * (u * math.cos(a) + v * math.sin(a)) + g.uniform(0, 2 * np.pi))
+            e *= DISTORTION_PER_M / e.std()
+            self._noise_cache[key] = e.astype(np.float32)
+        return self._noise_cache[key]
 
     def _noise(self, rng: np.random.Generator, h: int, w: int) -> np.ndarray:
         """Sensor noise of one frame, (h, w, 5) float32: 3 RGB and 1 depth standard
@@ -833,6 +900,8 @@ class SceneModel:
         finite = np.isfinite(z_m)
         z = np.where(finite, z_m, 1e3).astype(np.float32)
         noisy = z + depth_sigma_m(z) * normal01
+        # the sensor's fixed low-frequency disparity error: z' = 1 / (1 / z + e(u, v))
+        noisy = noisy / (1.0 + noisy * self._distortion(h, w))
         inv = np.rint(1.0 / (noisy * DISPARITY_STEP_PER_M))
         zq = 1.0 / (np.maximum(inv, 1.0) * DISPARITY_STEP_PER_M)
         valid = finite & ~screen & (z >= MIN_DEPTH_M) & (zq <= max_depth_m)
@@ -1041,8 +1110,9 @@ class _Style:
     """Colour design of one room from its difficulty."""
 
     difficulty: float
-    palette: list[np.ndarray]  # room palette, 5 colours
-    backdrop: list[np.ndarray] = field(default_factory=list)  # colours of table, walls, floor
+    palette: list[np.ndarray]  # room palette, PALETTE_HUES colours
+    hues: np.ndarray = field(default_factory=lambda: np.zeros(0))  # their hues (cycles)
+    object_hues: np.ndarray = field(default_factory=lambda: np.zeros(0))  # objects' hues
 
     def background(self, rng, neutral: np.ndarray, amount: float = 1.0) -> np.ndarray:
         """A background colour: ``neutral`` pulled towards a palette colour by difficulty."""
@@ -1050,35 +1120,64 @@ class _Style:
         return _lerp(neutral, _jitter(rng, p, 0.02, 0.05, 0.06), self.difficulty * amount)
 
     def object_colour(self, rng) -> np.ndarray:
-        """An object colour: saturated at difficulty 0, a colour of the backdrop (table,
-        walls, floor) at 1."""
-        easy = hsv(rng.uniform(), rng.uniform(0.75, 1.0), rng.uniform(0.55, 0.95))
-        pool = self.backdrop or self.palette
-        hard = _jitter(rng, pool[rng.integers(len(pool))], 0.015, 0.04, 0.05)
-        return _lerp(easy, hard, OBJECT_COLOUR_MIX * self.difficulty)
+        """An object colour: one of the room's object hues, each at least
+        :func:`object_hue_margin` away from every hue of the room palette (at most 0.45 of
+        the palette's widest hue gap), with the saturation and value of vivid colours at
+        difficulty 0 and of the palette's colours at 1."""
+        d = self.difficulty
+        if len(self.object_hues):
+            hue = float(self.object_hues[rng.integers(len(self.object_hues))])
+        else:
+            hue = _free_hue(rng, self.hues, object_hue_margin(d))
+        sat = _lerp(rng.uniform(0.75, 1.0), rng.uniform(0.45, 0.65), d)
+        val = _lerp(rng.uniform(0.55, 0.95), rng.uniform(0.5, 0.8), d)
+        return hsv(hue, float(sat), float(val))
+
+
+def _free_hue(rng, hues: np.ndarray, margin: float) -> float:
+    """A hue (cycles) drawn uniformly among those at least ``min(margin, 0.45 g)`` from
+    every one of ``hues``, ``g`` the widest gap between them."""
+    if not len(hues):
+        return float(rng.uniform())
+    h = np.sort(np.asarray(hues, float) % 1.0)
+    nxt = np.append(h[1:], h[0] + 1.0)
+    margin = min(margin, 0.45 * float((nxt - h).max()))
+    lengths = np.maximum(nxt - h - 2 * margin, 0.0)  # free arc k: h[k] + margin onwards
+    cum = np.cumsum(lengths)
+    u = rng.uniform(0.0, cum[-1])
+    k = min(int(np.searchsorted(cum, u, side="right")), len(h) - 1)
+    return float((h[k] + margin + u - (cum[k] - lengths[k])) % 1.0)
+
+
+def object_hue_margin(difficulty: float) -> float:
+    """Smallest hue distance (cycles) between an object colour and the room palette."""
+    lo, hi = OBJECT_HUE_MARGIN
+    return hi + (lo - hi) * float(difficulty)
+
+
+def _hue_distance(h: float, hues: np.ndarray) -> np.ndarray:
+    """Circular distances (cycles, in [0, 0.5]) between hue ``h`` and ``hues``."""
+    d = np.abs((np.asarray(hues) - h) % 1.0)
+    return np.minimum(d, 1.0 - d)
 
 
 def _room_style(rng: np.random.Generator, difficulty: float) -> _Style:
+    lo, hi = PALETTE_HUES
+    n = lo + int(round((hi - lo) * float(difficulty)))
     h0 = rng.uniform()
-    hues = h0 + np.sort(rng.uniform(0, 1, 5))
+    hues = h0 + np.sort(rng.uniform(0, 1, n))
     palette = [hsv(h, rng.uniform(0.45, 0.65), rng.uniform(0.5, 0.8)) for h in hues]
-    return _Style(float(difficulty), palette)
+    margin = object_hue_margin(difficulty)
+    lo, hi = OBJECT_HUES
+    n_obj = lo + int(round((hi - lo) * float(difficulty)))
+    object_hues = np.array([_free_hue(rng, hues % 1.0, margin) for _ in range(n_obj)])
+    return _Style(float(difficulty), palette, hues % 1.0, object_hues)
 
 
-def _object_material(
-    rng, style: _Style, table_mat: Material, kind: str, copy_table: bool
-) -> Material:
-    """Material of one object; ``copy_table``: wear the table cloth's busy texture."""
+def _object_material(rng, style: _Style, kind: str) -> Material:
+    """Material of one object of category ``kind``, in the room's object colours."""
     c0 = style.object_colour(rng)
     c1 = style.object_colour(rng)
-    if copy_table:
-        return Material(
-            table_mat.palette.copy(),
-            table_mat.texture,
-            table_mat.scale_m * 0.8,
-            table_mat.contrast,
-            0.15,
-        )
     gloss = 0.35 if kind in ("coffee_mug", "soda_can", "flashlight") else 0.08
     if kind == "cereal_box":
         return material(
@@ -1334,18 +1433,93 @@ def _add_poster(rng, parts, wall_geom, s, z, w, h, style: _Style, off: float = 0
     parts[-1].texture_rotation = rot_z(yaw) @ _WALL_TEXTURE
 
 
-def _add_chair(rng, parts, centre_xy, yaw, mat_seat: Material, mat_leg: Material):
-    seat_h, size = rng.uniform(0.43, 0.48), rng.uniform(0.4, 0.47)
+def _rot_y(angle: float) -> np.ndarray:
+    """Rotation about +y by ``angle`` (rad), shape (3, 3)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def _add_office_chair(rng, parts, centre_xy, yaw, upholstery: Material, metal: Material):
+    """An office chair facing ``yaw`` (its local +x): a five-star base on casters, a gas
+    column, an upholstered seat cushion, a backrest above a lumbar gap on a spine behind
+    the seat and, mostly, armrests on posts from the seat's sides to the backrest.
+
+    It stands on the floor; its backrest does not stand on the seat (the lumbar gap)
+    and the armrests join it to the posts that come down beside the cushion, as on the
+    chairs of the real RGB-D Scenes rooms.
+    """
     cx, cy = centre_xy
-    parts.append(box_part((size, size, 0.04), (cx, cy, seat_h), mat_seat, yaw))
-    for sx in (-1, 1):
-        for sy in (-1, 1):
-            lx, ly = _to_world((sx * (size / 2 - 0.03), sy * (size / 2 - 0.03)), (cx, cy), yaw)
+    seat_h = rng.uniform(0.46, 0.5)  # top of the cushion
+    sw, sd, th = rng.uniform(0.46, 0.52), rng.uniform(0.44, 0.5), rng.uniform(0.07, 0.1)
+    rot = rot_z(yaw)
+
+    def at(lx, ly, z):
+        wx, wy = _to_world((lx, ly), (cx, cy), yaw)
+        return (wx, wy, z)
+
+    # five-star base with casters, gas column, mechanism
+    for k in range(5):
+        a = yaw + k * 2 * np.pi / 5 + 0.3
+        ex, ey = cx + 0.15 * math.cos(a), cy + 0.15 * math.sin(a)
+        parts.append(box_part((0.3, 0.045, 0.035), (ex, ey, 0.075), metal, a))
+        tx, ty = cx + 0.29 * math.cos(a), cy + 0.29 * math.sin(a)
+        parts.append(
+            cylinder_part(0.025, 0.03, (tx, ty, 0.04), (math.cos(a), math.sin(a), 0), metal)
+        )
+    column_top = seat_h - th - 0.04
+    parts.append(
+        cylinder_part(0.028, column_top - 0.09, (cx, cy, (column_top + 0.09) / 2), (0, 0, 1), metal)
+    )
+    parts.append(box_part((0.22, 0.2, 0.04), (cx, cy, column_top + 0.02), metal, yaw))
+    # seat cushion, tilted back a little
+    tilt = math.radians(rng.uniform(2.0, 5.0))
+    parts.append(
+        box_part(
+            (sd, sw, th), at(0.0, 0.0, seat_h - th / 2), upholstery, rotation=rot @ _rot_y(-tilt)
+        )
+    )
+    # backrest above the lumbar gap, reclined, on a spine behind the seat
+    bw, bh, bt = rng.uniform(0.42, 0.5), rng.uniform(0.45, 0.6), rng.uniform(0.06, 0.08)
+    gap = rng.uniform(0.1, 0.16)
+    recline = math.radians(rng.uniform(6.0, 12.0))
+    bx = -sd / 2 - 0.01
+    back_c = np.array(at(bx - math.sin(recline) * bh / 2, 0.0, seat_h + gap + bh / 2))
+    parts.append(box_part((bt, bw, bh), back_c, upholstery, rotation=rot @ _rot_y(-recline)))
+    spine_z0, spine_z1 = seat_h - th - 0.03, seat_h + gap + 0.1
+    parts.append(
+        box_part(
+            (0.03, 0.07, spine_z1 - spine_z0),
+            at(bx - 0.03, 0.0, (spine_z0 + spine_z1) / 2),
+            metal,
+            yaw,
+        )
+    )
+    if rng.uniform() < 0.75:  # armrests
+        arm_z = seat_h + rng.uniform(0.19, 0.24)
+        arm_len = sd - 0.08
+        for side in (-1, 1):
+            ay = side * (sw / 2 + 0.035)
             parts.append(
-                box_part((0.03, 0.03, seat_h - 0.02), (lx, ly, (seat_h - 0.02) / 2), mat_leg, yaw)
+                box_part((arm_len, 0.06, 0.03), at(bx + arm_len / 2, ay, arm_z), upholstery, yaw)
             )
-    bx, by = _to_world((-(size / 2 - 0.02), 0.0), (cx, cy), yaw)
-    parts.append(box_part((0.03, size, 0.42), (bx, by, seat_h + 0.23), mat_seat, yaw))
+            post_z0 = seat_h - th
+            parts.append(
+                box_part(
+                    (0.05, 0.03, arm_z - post_z0), at(0.0, ay, (arm_z + post_z0) / 2), metal, yaw
+                )
+            )
+
+
+def _add_display(rng, parts, wall_geom, s, width, height):
+    """A wall-mounted display: a dark housing whose screen returns no depth."""
+    _, _, _, yaw = wall_geom
+    housing = material(rng, [hsv(0, 0, rng.uniform(0.08, 0.2))], gloss=0.2)
+    glass = material(rng, [hsv(0.6, 0.2, 0.08)], no_depth=True, reflective=True)
+    z = rng.uniform(1.05, 1.25)
+    parts.append(box_part((0.05, width, height), _on_wall(wall_geom, s, 0.03, z), housing, yaw))
+    parts.append(
+        box_part((0.004, width - 0.04, height - 0.04), _on_wall(wall_geom, s, 0.057, z), glass, yaw)
+    )
 
 
 def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
@@ -1354,22 +1528,22 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     style = _room_style(rng, d)
     parts: list[Part] = []
     # --- table and its surroundings (sizes in m)
-    table_l, table_w = rng.uniform(1.2, 1.7), rng.uniform(0.7, 0.9)
+    table_l, table_w = rng.uniform(1.1, 1.5), rng.uniform(0.7, 0.9)
     table_h = rng.uniform(0.72, 0.77)
     table_yaw = rng.uniform(-0.25, 0.25)
-    side = rng.uniform() < 0.75
-    side_l, side_w, side_h = rng.uniform(0.45, 0.6), rng.uniform(0.4, 0.55), rng.uniform(0.45, 0.65)
-    side_gap = rng.uniform(0.12, 0.25)
+    side = rng.uniform() < 0.6
+    side_l, side_w, side_h = rng.uniform(0.4, 0.55), rng.uniform(0.4, 0.55), rng.uniform(0.45, 0.65)
+    side_gap = rng.uniform(0.1, 0.2)
     side_dir = rng.choice([-1.0, 1.0])
     ext_l = table_l / 2 + (side_gap + side_l if side else 0.0)
-    clearance = rng.uniform(0.75, 1.0)
-    path_a = (table_l / 2 + ext_l) / 2 + clearance + (0.15 if side else 0.0)
+    clearance = rng.uniform(*CAMERA_CLEARANCE_M)
+    path_a = (table_l / 2 + ext_l) / 2 + clearance + (0.1 if side else 0.0)
     path_b = table_w / 2 + clearance
     shift = side_dir * (ext_l - table_l / 2) / 2  # path centre shifted towards the side table
     # room: path extent + wobble + robot + clutter zone along the walls + slack
-    margin = 0.12 + 0.3 + 0.55 + abs(math.sin(table_yaw)) * path_a
-    half_w = path_a + abs(shift) + margin + rng.uniform(0.0, 0.5)
-    half_d = path_b + margin + rng.uniform(0.0, 0.5)
+    margin = 0.12 + 0.2 + 0.4 + abs(math.sin(table_yaw)) * path_a
+    half_w = path_a + abs(shift) + margin + rng.uniform(0.0, ROOM_SLACK_M)
+    half_d = path_b + margin + rng.uniform(0.0, ROOM_SLACK_M)
     room_h = rng.uniform(2.5, 2.8)
     tcx, tcy = rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15)
     # --- materials of the room
@@ -1411,13 +1585,6 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     ceiling_mat = material(rng, [hsv(0, 0, 0.92)], TEX_CLOUD, 0.5, 0.05)
     skirting = material(rng, [style.background(rng, hsv(0.1, 0.05, 0.8), 0.6)])
     metal = material(rng, [hsv(0, 0, rng.uniform(0.25, 0.6))], gloss=0.3)
-    # objects of hard rooms take their colours from what surrounds them (table twice)
-    style.backdrop = [
-        *table_mat.palette,
-        *table_mat.palette,
-        *wall_mat.palette,
-        *floor_mat.palette[:2],
-    ]
     # --- shell
     t = 0.1
     parts.append(
@@ -1502,52 +1669,22 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
                     )
                 )
         supports.append(("side_table", (scx, scy), side_yaw, side_l, side_w, side_h))
-    # --- monitor at the back edge of the table, facing the table centre (local -y)
-    mon_w, mon_h = rng.uniform(0.42, 0.56), rng.uniform(0.28, 0.34)
-    mon_side = rng.choice([-1.0, 1.0])
-    mon_lx = rng.uniform(-table_l / 2 + 0.35, table_l / 2 - 0.35)
-    mon_ly = mon_side * (table_w / 2 - 0.12)
-    mon_yaw = table_yaw + (0.0 if mon_side > 0 else np.pi) + rng.uniform(-0.3, 0.3)
-    mx, my = _to_world((mon_lx, mon_ly), (tcx, tcy), table_yaw)
-    housing = material(rng, [hsv(0, 0, rng.uniform(0.08, 0.2))], gloss=0.2)
-    glass = material(rng, [hsv(0.6, 0.2, 0.08)], no_depth=True, reflective=True)
-    screen_z = table_h + 0.12 + mon_h / 2
-    fwd = np.array([math.sin(mon_yaw), -math.cos(mon_yaw), 0.0])  # local -y in world
-    parts.append(box_part((mon_w, 0.04, mon_h), (mx, my, screen_z), housing, mon_yaw))
-    parts.append(
-        box_part(
-            (mon_w - 0.03, 0.004, mon_h - 0.03),
-            np.array([mx, my, screen_z]) + fwd * 0.021,
-            glass,
-            mon_yaw,
-        )
-    )
-    parts.append(
-        box_part(
-            (0.05, 0.03, 0.14), np.array([mx, my, table_h + 0.07]) - fwd * 0.03, housing, mon_yaw
-        )
-    )
-    parts.append(box_part((0.22, 0.16, 0.012), (mx, my, table_h + 0.006), housing, mon_yaw))
     # --- ground-truth objects
-    n_obj = int(rng.integers(4, 9))
+    n_obj = int(rng.integers(OBJECTS_PER_ROOM[0], OBJECTS_PER_ROOM[1] + 1))
     n_side = int(rng.integers(1, 3)) if side else 0
     cats = list(rng.permutation(CATEGORIES))
-    scale = 1.0 - 0.35 * d
     objects: list[dict] = []
     placed: dict[str, list] = {s[0]: [] for s in supports}
-    placed["table"].append((mon_lx, mon_ly, max(mon_w / 2, 0.15) + 0.02))
     while len(cats) < n_obj + 6:  # spare candidates for objects that find no room
         cats += list(rng.permutation(CATEGORIES))
     for k in range(n_obj + 6):
         if len(objects) == n_obj:
             break
         cat = str(cats[k])
-        # a fraction d / 2 of the objects wears the table cloth's texture
-        copy_table = (len(objects) + 0.5) / n_obj < 0.5 * d
-        mat = _object_material(rng, style, table_mat, cat, copy_table)
+        mat = _object_material(rng, style, cat)
         instance = len(objects) + 1
         probe, radius, _ = _make_object(
-            rng, cat, instance, mat, (0.0, 0.0), 0.0, scale * rng.uniform(0.9, 1.1)
+            rng, cat, instance, mat, (0.0, 0.0), 0.0, rng.uniform(0.9, 1.1)
         )
         # the side table first for the last n_side objects, the table otherwise or if full
         order = supports[::-1] if k >= n_obj - n_side else supports[:1]
@@ -1584,6 +1721,10 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
                 "support": name,
             }
         )
+    # --- the camera's arc around the table (table frame), drawn here: the display and
+    # the chairs are placed from it
+    arc_sweep = math.radians(rng.uniform(200, 300))
+    arc_start = rng.uniform(0, 2 * np.pi)
     # --- clutter against the walls
     slots = _WallSlots(half_w, half_d)
     walls = list(rng.permutation(4))
@@ -1591,6 +1732,16 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     s = slots.take(rng, door_wall, 1.1)
     if s is not None:
         _add_door(rng, parts, _wall_frame(door_wall, half_w, half_d), s, style)
+    # a wall-mounted display (its screen returns no depth) on the wall the camera faces
+    # from the middle of its arc
+    mid = arc_start + arc_sweep / 2
+    view = -np.array([math.cos(table_yaw + mid), math.sin(table_yaw + mid)])
+    outward = np.array([[-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]])  # walls 0-3
+    display_wall = int(np.argmax(outward @ view))
+    dw, dh = rng.uniform(0.8, 1.2), rng.uniform(0.5, 0.7)
+    s = slots.take(rng, display_wall, dw + 0.1)
+    if s is not None:
+        _add_display(rng, parts, _wall_frame(display_wall, half_w, half_d), s, dw, dh)
     cab_cols = [
         style.background(
             rng, hsv(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.3), rng.uniform(0.4, 0.85)), 1.0
@@ -1606,7 +1757,7 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     )
     for wall in walls[1:3]:
         wg = _wall_frame(int(wall), half_w, half_d)
-        cw, cd, ch = rng.uniform(0.7, 1.2), rng.uniform(0.35, 0.5), rng.uniform(0.8, 1.9)
+        cw, cd, ch = rng.uniform(0.7, 1.2), rng.uniform(0.3, 0.4), rng.uniform(0.8, 1.9)
         s = slots.take(rng, int(wall), cw)
         if s is not None:
             parts.append(
@@ -1636,6 +1787,7 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
     # window and posters higher up: their own slots, the door blocks both levels
     upper = _WallSlots(half_w, half_d)
     upper.used[door_wall] = list(slots.used[door_wall])
+    upper.used[display_wall] = list(slots.used[display_wall])
     win_wall = int(walls[3])
     wg = _wall_frame(win_wall, half_w, half_d)
     win = material(rng, [hsv(0.58, 0.15, 0.97), hsv(0.58, 0.2, 0.9)], TEX_CLOUD, 0.8, 0.3)
@@ -1651,28 +1803,45 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
             s = upper.take(rng, int(wall), pw)
             if s is not None:
                 _add_poster(rng, parts, wg, s, rng.uniform(1.3, 1.8), pw, ph, style)
-    # chairs: one in the gap of the arc next to the table, one or two against walls
+    # office chairs: pushed in at the table where the camera's arc leaves a gap, and
+    # sometimes one against a wall
     seat_col = style.background(
-        rng, hsv(rng.uniform(), rng.uniform(0.1, 0.35), rng.uniform(0.2, 0.5)), 1.0
+        rng, hsv(rng.uniform(), rng.uniform(0.1, 0.3), rng.uniform(0.2, 0.5)), 1.0
     )
-    seat = material(rng, [seat_col], TEX_CLOUD, 0.1, 0.25)
-    arc_sweep = math.radians(rng.uniform(200, 300))
-    arc_start = rng.uniform(0, 2 * np.pi)
-    gap_mid = arc_start + arc_sweep + (2 * np.pi - arc_sweep) / 2
-    gx = (table_l / 2 + 0.15) * math.cos(gap_mid)
-    gy = (table_w / 2 + 0.15) * math.sin(gap_mid)
-    if abs(gx) < table_l / 2 + 0.05 and abs(gy) < table_w / 2 + 0.05:
-        gy = math.copysign(table_w / 2 + 0.2, gy if gy else 1.0)
-    cxw, cyw = _to_world((gx, gy), (tcx, tcy), table_yaw)
-    chair_yaw = math.atan2(tcy - cyw, tcx - cxw) + rng.uniform(-0.3, 0.3)  # back away
-    _add_chair(rng, parts, (cxw, cyw), chair_yaw, seat, metal)
-    for _ in range(int(rng.integers(1, 3))):
+    seat = material(rng, [seat_col, _jitter(rng, seat_col, 0.01, 0.05, 0.1)], TEX_CLOUD, 0.05, 0.3)
+    arc = arc_start + arc_sweep * np.linspace(0.0, 1.0, 60)
+    arc_xy = np.column_stack([path_a * np.cos(arc) + shift, path_b * np.sin(arc)])
+    gap = 2 * np.pi - arc_sweep
+    n_chairs = int(np.clip(round(math.degrees(gap) / 45.0), 1, 3))
+    chairs: list[tuple[float, float]] = []
+    for phi in arc_start + arc_sweep + gap * (np.arange(n_chairs) + 0.5) / n_chairs:
+        ux, uy = math.cos(phi), math.sin(phi)
+        push = rng.uniform(0.2, 0.3)  # seat centre from the table edge
+        if abs(uy) * table_l >= abs(ux) * table_w:  # a long side of the table
+            local = (
+                float(np.clip(ux * table_l / 2, -table_l / 2 + 0.3, table_l / 2 - 0.3)),
+                math.copysign(table_w / 2 + push, uy),
+            )
+            facing = math.atan2(-math.copysign(1.0, uy), 0.0)
+        elif side and ux * side_dir > 0:
+            continue  # the side table stands at that end
+        else:
+            local = (math.copysign(table_l / 2 + push, ux), 0.0)
+            facing = math.atan2(0.0, -math.copysign(1.0, ux))
+        near_path = np.hypot(*(arc_xy - local).T).min() < CHAIR_PATH_CLEARANCE_M
+        if near_path or any(math.hypot(local[0] - a, local[1] - b) < 0.65 for a, b in chairs):
+            continue
+        chairs.append(local)
+        cxw, cyw = _to_world(local, (tcx, tcy), table_yaw)
+        yaw = table_yaw + facing + rng.uniform(-0.25, 0.25)
+        _add_office_chair(rng, parts, (cxw, cyw), yaw, seat, metal)
+    if rng.uniform() < 0.5:
         wall = int(rng.integers(4))
         wg = _wall_frame(wall, half_w, half_d)
-        s = slots.take(rng, wall, 0.5)
+        s = slots.take(rng, wall, 0.65)
         if s is not None:
-            c = _on_wall(wg, s, 0.35, 0.0)
-            _add_chair(rng, parts, (c[0], c[1]), wg[3] + rng.uniform(-0.3, 0.3), seat, metal)
+            c = _on_wall(wg, s, 0.4, 0.0)
+            _add_office_chair(rng, parts, (c[0], c[1]), wg[3] + rng.uniform(-0.3, 0.3), seat, metal)
     # --- lights and camera path
     lights = [
         Light(
@@ -1688,7 +1857,7 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
         ),
     ]
     pcx, pcy = _to_world((shift, 0.0), (tcx, tcy), table_yaw)
-    cam_h = rng.uniform(0.95, 1.15)
+    cam_h = table_h + rng.uniform(*CAMERA_ABOVE_TABLE_M)
     meta = {
         "kind": "room",
         "difficulty": d,
@@ -1712,7 +1881,7 @@ def build_room(rng: np.random.Generator, difficulty: float) -> SceneModel:
         "path_yaw": table_yaw,
         "arc_start": arc_start,
         "arc_sweep": arc_sweep,
-        "look_at": (tcx, tcy, table_h - rng.uniform(0.1, 0.2)),
+        "look_at": (tcx, tcy, table_h + rng.uniform(*LOOK_AT_ABOVE_TABLE_M)),
         "camera_height_m": cam_h,
     }
     return SceneModel(parts, lights, objects, meta, seed=int(rng.integers(2**32)))
@@ -1811,7 +1980,8 @@ def build_corridor(rng: np.random.Generator) -> SceneModel:
         "length_m": length,
         "width_m": width,
         "room_size_m": [round(length, 4), round(width, 4), round(height, 4)],
-        "camera_height_m": rng.uniform(0.95, 1.15),
+        # the camera heights of the rooms: a table's height plus the height above it
+        "camera_height_m": rng.uniform(0.72, 0.77) + rng.uniform(*CAMERA_ABOVE_TABLE_M),
         "camera_pitch_deg": rng.uniform(12.0, 20.0),
     }
     return SceneModel(parts, lights, [], meta, ambient=0.45, seed=int(rng.integers(2**32)))

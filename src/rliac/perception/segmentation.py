@@ -77,12 +77,16 @@ Method
    processing pixel, a plane pixel more than 1.5 plane distances off its plane or a
    salient pixel within the plane distance of its support make it UNKNOWN.
 
-Differences from the authors' settings: their object diagonal range is about
-0.05-0.85 m; the default ``max_diagonal_m`` here is 0.6 m and ``max_height_m`` 0.38 m,
-because at 0.85 m a computer monitor or a chair back standing on a seat passes for an
-object (set ``max_diagonal_m: 0.85`` and ``max_height_m: 10`` for the authors'
-criterion).  Clusters standing on the floor are not objects by default
-(``floor_supports_objects``): chair and table legs stand there.
+Object size: the authors' rule, a bounding-box diagonal of 0.05-0.85 m and no limit
+on the height above the support (``max_height_m`` None), is the default.  On the real
+RGB-D Scenes frames 1-40 of ``meeting_small_1`` it labels 6.1 % of the pixels salient,
+against 5.7 % with ``max_diagonal_m: 0.6, max_height_m: 0.38``; of what it adds, a
+little less than half is objects (a standing cereal box and a torch seen from close by,
+a bowl) and the rest a tripod leg behind a side table in frames 22-25.  On a frame of
+the real ``desk_1`` the stricter rule misses a monitor, a laptop and a keyboard.
+Chairs are not objects: they stand on the floor (``floor_supports_objects``) and a
+backrest does not stand on its seat (the synthetic building's office chairs are built
+so, as real ones are).
 
 Randomness (RANSAC samples) only comes from ``numpy.random.default_rng(seed)``: the
 same depth image, parameters and seed give a byte-identical mask.
@@ -195,14 +199,14 @@ class SegmentationParams:
     min_cluster_pixels : int
         Smallest object cluster.  Default 6.
     min_diagonal_m, max_diagonal_m : float
-        Range of the 3-D bounding-box diagonal of an object.  Defaults 0.05, 0.6 (the
-        authors used about 0.85; see the module docstring).
+        Range of the 3-D bounding-box diagonal of an object.  Defaults 0.05, 0.85 (the
+        authors' range; see the module docstring).
     min_height_m : float
         Smallest height of an object's top above its support.  Default 0.025.
-    max_height_m : float
-        Largest height of an object's top above its support.  Default 0.38 (the
-        tallest objects of the dataset's categories, a standing cereal box, are about
-        0.33 m; a computer monitor on its stand is taller).
+    max_height_m : float or None
+        Largest height of an object's top above its support; None (the default, the
+        authors' rule) sets no limit.  0.38 keeps only objects up to the size of the
+        dataset's tallest category (a standing cereal box, about 0.33 m).
     support_gap_m : float
         Largest gap between an object's lowest point and its support, beyond the plane
         distance.  Default 0.03.
@@ -252,9 +256,9 @@ class SegmentationParams:
     cluster_distance_pixels: float = 2.0
     min_cluster_pixels: int = 6
     min_diagonal_m: float = 0.05
-    max_diagonal_m: float = 0.6
+    max_diagonal_m: float = 0.85
     min_height_m: float = 0.025
-    max_height_m: float = 0.38
+    max_height_m: float | None = None
     support_gap_m: float = 0.03
     max_below_fraction: float = 0.05
     support_adjacency: int = 2
@@ -267,6 +271,8 @@ class SegmentationParams:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
+            if value is None and f.type.endswith("| None"):
+                continue
             if f.type == "bool":
                 if not isinstance(value, bool | np.bool_):
                     raise ConfigError(
@@ -291,9 +297,10 @@ class SegmentationParams:
             "normal_angle_deg",
             "cluster_distance_m",
             "max_diagonal_m",
+            "max_height_m",
         )
         for name in positive:
-            if getattr(self, name) <= 0:
+            if getattr(self, name) is not None and getattr(self, name) <= 0:
                 raise ConfigError(f"segmentation.{name}: must be > 0, got {getattr(self, name)}")
         if self.min_depth_m >= self.max_depth_m:
             raise ConfigError(
@@ -1239,7 +1246,7 @@ def _objects(
             & touch
             & (low <= params.support_gap_m)
             & (top >= params.min_height_m)
-            & (top <= params.max_height_m)
+            & (params.max_height_m is None or top <= params.max_height_m)
             & (below <= params.max_below_fraction * npix)
         )
         better = ok & (np.abs(low) < best_gap)
