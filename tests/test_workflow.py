@@ -76,6 +76,9 @@ def test_real_dataset_with_root_skips_the_download(tmp_path):
     cfg = yaml.safe_load((REPO / "config" / "rgbd-scenes.yaml").read_text())
     cfg["dataset"]["root"] = str(tmp_path / "extracted")
     (tmp_path / "extracted").mkdir()  # a root that does not exist is refused
+    # an empty copy has no labels, which stop a run before any job unless the evaluation
+    # masks come from the segmentation
+    cfg["groundtruth"] = {"source": "segmentation"}
     path = tmp_path / "real.yaml"
     path.write_text(yaml.safe_dump(cfg))
     proc = run_snakemake(tmp_path, "-n", "--cores", "1", "--configfile", str(path))
