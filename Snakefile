@@ -23,6 +23,7 @@ include: "workflow/rules/perception.smk"
 include: "workflow/rules/explore.smk"
 include: "workflow/rules/results.smk"
 include: "workflow/rules/scenarios.smk"
+include: "workflow/rules/qc.smk"
 
 
 rule all:
@@ -31,6 +32,7 @@ rule all:
         MANIFEST,
         perception_targets(),
         f"{QC}/learnability.tsv",
+        f"{QC}/warnings.tsv",
         run_targets(),
         results_targets(),
         scenario_targets(),

@@ -3,21 +3,26 @@
 Uses the outputs of an experiment (run `snakemake --cores 2` first, or at least
 `snakemake results/default/graphs/short.json results/default/samples/...`): the graph,
 the region tables and the learning samples.  For every strategy it times one run
-(motivation `progress`, the config's horizon) with this checkout's code and, in the
-same invocation, with the code of a baseline git revision (``--baseline``, default
-``HEAD``: the last commit), each in its own single-threaded Python process, and prints
-the wall times, the frames learnt and the ratio (the two are measured strategy by
-strategy, one after the other, so that both see the same load).  With ``--baseline none`` it times
-this checkout only, with the `exact` planner as the baseline (what the paper's
-planner costs).
+(motivation ``--motivation``, default `progress`; the config's horizon) with this
+checkout's code and, in the same invocation, with the code of a baseline git revision
+(``--baseline``, default ``HEAD``: the last commit), each in its own single-threaded
+Python process.  It prints the wall and CPU (process) times, the frames learnt, the
+ratios, and whether the two versions' run tables are byte-identical (a pure speed-up
+must say ``identical``).  The two are measured strategy by strategy, one after the
+other, so that both see the same load; the CPU ratio is the one to read on a shared
+machine.  The baseline runs with its own ``config/config.yaml`` (unless ``--config``
+names another file).  With ``--baseline none`` it times this checkout only, with the
+`exact` planner as the baseline (what the paper's planner costs).
 
     python benchmarks/bench_simulation.py [--experiment default] [--graph short]
         [--baseline REV|none] [--seeds 3] [--strategies rnd iac ...]
+        [--motivation progress|error|novelty|uncertainty] [--results DIR]
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import subprocess
@@ -28,6 +33,7 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
+DEFAULT_CONFIG = "config/config.yaml"
 
 
 def _worker(args: argparse.Namespace) -> None:
@@ -54,21 +60,23 @@ def _worker(args: argparse.Namespace) -> None:
         sim["time_budget_s"] = args.budget
     params = SimulationParams.from_config(sim)
 
-    def run(strategy: str, planner: dict, seed: int, p=params) -> tuple[float, int]:
-        t0 = time.perf_counter()
+    def run(strategy: str, planner: dict, seed: int, p=params) -> tuple[float, float, int, str]:
+        t0, c0 = time.perf_counter(), time.process_time()
         table, _ = simulate(
             graph,
             regions,
             evaluation,
             strategy,
-            "progress",
+            args.motivation,
             seed,
             p,
             learner_config=cfg["learner"],
             progress_config=cfg["progress"],
             planner_config=planner,
         )
-        return time.perf_counter() - t0, int(table.frames.iloc[-1])
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        digest = hashlib.sha256(table.to_csv(float_format="%.17g").encode()).hexdigest()
+        return wall, cpu, int(table.frames.iloc[-1]), digest
 
     # warm up (imports, numba's compiled kernels) on a short run
     short = SimulationParams.from_config({**sim, "time_budget_s": 200.0})
@@ -81,19 +89,36 @@ def _worker(args: argparse.Namespace) -> None:
             key = "rliac_backward (exact planner)"
         else:
             key = strategy
-        times, frames = [], []
+        times, cpus, frames, digests = [], [], [], []
         for seed in range(args.seeds):
-            s, f = run(strategy, planner, seed)
+            s, c, f, h = run(strategy, planner, seed)
             times.append(s)
+            cpus.append(c)
             frames.append(f)
-        out[key] = {"median_s": float(np.median(times)), "frames": float(np.mean(frames))}
+            digests.append(h)
+        out[key] = {
+            "median_s": float(np.median(times)),
+            "median_cpu_s": float(np.median(cpus)),
+            "frames": float(np.mean(frames)),
+            "tables": digests,
+        }
     print(json.dumps(out))
 
 
 def _export(rev: str, dest: Path) -> Path:
     """The package and schema of git revision ``rev`` under ``dest``; returns its ``src``."""
     data = subprocess.run(
-        ["git", "-C", str(REPO), "archive", "--format=tar", rev, "src", "workflow/schemas"],
+        [
+            "git",
+            "-C",
+            str(REPO),
+            "archive",
+            "--format=tar",
+            rev,
+            "src",
+            "workflow/schemas",
+            "config",
+        ],
         check=True,
         capture_output=True,
     ).stdout
@@ -109,8 +134,10 @@ def _measure(src: Path | None, args: argparse.Namespace, strategies: list[str]) 
     if src is not None:
         env["PYTHONPATH"] = str(src)
     cmd = [sys.executable, __file__, "--worker", "--strategies", *strategies]
-    for key in ("experiment", "graph", "config", "results", "seeds", "budget"):
+    for key in ("experiment", "graph", "config", "results", "seeds", "budget", "motivation"):
         value = getattr(args, key)
+        if key == "config" and src is not None and value == DEFAULT_CONFIG:
+            value = src.parent / DEFAULT_CONFIG  # the revision's own defaults
         if value is not None:
             cmd += [f"--{key}", str(value)]
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=REPO)
@@ -123,10 +150,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--experiment", default="default")
     ap.add_argument("--graph", default="short")
-    ap.add_argument("--config", default="config/config.yaml")
+    ap.add_argument("--config", default=DEFAULT_CONFIG)
     ap.add_argument("--results", default="results", help="folder holding <experiment>/")
     ap.add_argument("--budget", type=float, help="simulated seconds (default: the config's)")
     ap.add_argument("--seeds", type=int, default=3, help="runs per strategy (the median)")
+    ap.add_argument("--motivation", default="progress", help="intrinsic motivation of every run")
     ap.add_argument("--baseline", default="HEAD", help="git revision, or 'none'")
     ap.add_argument(
         "--strategies",
@@ -158,16 +186,23 @@ def main() -> None:
             base.update(_measure(src, args, [strategy]))
             now.update(_measure(None, args, [strategy]))
     print(
-        f"{'strategy':<20} {'baseline s':>10} {'frames':>7} {'now s':>8} {'frames':>7} "
-        f"{'now / baseline':>14}"
+        f"{'strategy':<20} {'baseline s':>10} {'cpu s':>7} {'frames':>7} {'now s':>8} "
+        f"{'cpu s':>7} {'frames':>7} {'now / baseline':>14} {'cpu ratio':>9} {'tables':>9}"
     )
     for key in args.strategies:
         b, n = base[key], now[key]
+        same = "identical" if b["tables"] == n["tables"] else "differ"
         print(
-            f"{key:<20} {b['median_s']:10.2f} {b['frames']:7.0f} {n['median_s']:8.2f} "
-            f"{n['frames']:7.0f} {n['median_s'] / b['median_s']:14.2f}"
+            f"{key:<20} {b['median_s']:10.2f} {b['median_cpu_s']:7.2f} {b['frames']:7.0f} "
+            f"{n['median_s']:8.2f} {n['median_cpu_s']:7.2f} {n['frames']:7.0f} "
+            f"{n['median_s'] / b['median_s']:14.2f} "
+            f"{n['median_cpu_s'] / b['median_cpu_s']:9.2f} {same:>9}"
         )
-    print(f"baseline: {args.baseline}; medians of {args.seeds} run(s), one core each")
+    print(
+        f"baseline: {args.baseline}; motivation {args.motivation}; medians of {args.seeds} "
+        "run(s), one core each; cpu = process time (less sensitive to a shared machine); "
+        "tables: whether the run tables are byte-identical"
+    )
 
 
 if __name__ == "__main__":

@@ -14,6 +14,10 @@
 # its experiment name wins):
 #
 #   snakemake --cores 2 --configfile config/ablation.yaml config/ci.yaml
+#
+# The time-aware planner (an extension) is not a scenario: it is the strategy
+# rliac_time_aware of the base sweep, compared with RL-IAC backward by the claim
+# ext-time-aware-fastest, so that a strategy's name always says which method ran.
 experiment: default
 
 scenarios:
@@ -45,9 +49,9 @@ scenarios:
     gamma_03:
       description: the authors' discount, gamma 0.3
       planner: {gamma: 0.3}
-    time_aware:
-      description: RL-IAC's planner discounts per simulated second (an extension)
-      planner: {mode: time_aware}
+    planner_exact:
+      description: RL-IAC's planner solved exactly (value iteration), not by 1000 simulated episodes
+      planner: {mode: exact}
     iac_epsilon_03:
       description: IAC picks a random region 30 % of the time (authors' code)
       simulation: {iac_epsilon: 0.3}

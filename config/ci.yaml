@@ -1,6 +1,7 @@
 # Small subset that runs the whole DAG in minutes: the CI regression test.
 experiment: ci
-seed: 0
+seed: 0             # perception (segmentation, ground truth), learnability, claims
+simulation_seed: 0  # the exploration runs: run k has seed simulation_seed * 100003 + k
 
 dataset:
   source: synthetic

@@ -2,7 +2,8 @@
 # Every key is documented in config/README.md; defaults live in
 # workflow/schemas/config.schema.yaml.
 experiment: default
-seed: 0
+seed: 0             # perception (segmentation, ground truth), learnability, claims
+simulation_seed: 0  # the exploration runs: run k has seed simulation_seed * 100003 + k
 
 dataset:
   source: synthetic

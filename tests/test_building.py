@@ -298,3 +298,62 @@ def test_plot_with_thumbnails(paper_tables, tmp_path):
     (p,) = plot_graph(g, tmp_path / "fig.png", "thumbnails", thumbnails=thumbs)
     assert p.exists() and p.stat().st_size > 1000
     assert not (tmp_path / "fig.pdf").exists()
+
+
+def test_the_defaults_are_the_schema_s():
+    """Every key of a building description but the two the configuration does not set
+    (doors, null there: the default layout's; corridor.sequences, the experiment's) is a
+    schema key with the schema's default, both ways."""
+    import rliac.config as rc
+    from rliac.building import DEFAULTS
+
+    props = rc.load_schema()["properties"]["building"]["properties"]
+    corridor = props["corridor"]["properties"]
+    assert set(DEFAULTS) == set(props) - {"rooms"}
+    assert set(DEFAULTS["corridor"]) == set(corridor) | {"sequences"}
+    for key, value in DEFAULTS.items():
+        if key not in ("doors", "corridor"):
+            assert value == props[key]["default"], key
+    for key, value in DEFAULTS["corridor"].items():
+        if key != "sequences":
+            assert value == corridor[key]["default"], key
+    assert (DEFAULTS["doors"], DEFAULTS["corridor"]["sequences"]) == ([], [])
+
+
+def test_the_configuration_s_building_section_builds_the_same_graph(ci_tables):
+    """The building section of a validated configuration (every default filled in from
+    the schema) gives the graph of the default description."""
+    import rliac.config as rc
+    from rliac.formats.graph import graph_to_dict
+
+    cfg = rc.validate_config({"experiment": "x"})["building"]
+    spec = default_building(_rooms(ci_tables), _corridors(ci_tables))
+    merged = dict(spec)
+    for key, value in cfg.items():
+        if value is not None and key != "corridor":
+            merged[key] = value
+    merged["corridor"] = {**spec["corridor"], **cfg["corridor"]}
+    a = graph_to_dict(build_graph(ci_tables, spec, "long"))
+    assert graph_to_dict(build_graph(ci_tables, merged, "long")) == a
+
+
+def test_every_function_of_the_building_fits_on_a_screen():
+    """The building package holds one idea per module and no function over 120 lines."""
+    import ast
+    from pathlib import Path
+
+    import rliac.building
+
+    root = Path(rliac.building.__file__).parent
+    assert sorted(p.name for p in root.glob("*.py")) == [
+        "__init__.py",
+        "figure.py",
+        "graph.py",
+        "spec.py",
+    ]
+    long = []
+    for path in root.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef) and node.end_lineno - node.lineno >= 120:
+                long.append(f"{path.name}: {node.name}")
+    assert long == []

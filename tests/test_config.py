@@ -139,18 +139,138 @@ def test_schema_file_in_package_is_the_workflow_schema():
     assert rc.schema_path().resolve() == (REPO / "workflow/schemas/config.schema.yaml").resolve()
 
 
-def test_every_schema_key_is_documented():
-    doc = (REPO / "config" / "README.md").read_text()
-    schema = rc.load_schema()
+def _documented_rows(text: str | None = None) -> dict[str, dict[str, str]]:
+    """config/README.md's key tables (or ``text``'s): full dotted key -> {type, default}
+    cells (a row of several keys, "`width`, `height`", is one entry per key, its cells
+    split alike)."""
+    import re
 
-    def keys(props, prefix=""):
-        for name, sub in props.items():
-            yield name
-            if isinstance(sub, dict) and "properties" in sub:
-                yield from keys(sub["properties"], prefix + name + ".")
+    if text is None:
+        text = (REPO / "config" / "README.md").read_text()
+    rows: dict[str, dict[str, str]] = {}
+    prefix, header = None, None
+    for line in text.splitlines():
+        if line.startswith("## "):
+            title = line[3:].strip()
+            prefix = "" if title == "Top level" else title.strip("`") + "."
+            header = None
+            continue
+        if not line.startswith("|") or prefix is None:
+            header = None if not line.startswith("|") else header
+            continue
+        cells = [c.strip() for c in re.split(r"(?<!\\)\|", line.strip().strip("|"))]
+        if header is None:
+            header = cells
+            continue
+        if set(cells[0]) <= set("-: ") or header[:2] != ["key", "type"]:
+            continue
+        names = [k.strip().strip("`") for k in cells[0].split(", ")]
+        cell = dict(zip(header, cells, strict=True))
+        for i, name in enumerate(names):
+            entry = {}
+            for col in ("type", "default"):
+                if col in cell:
+                    parts = cell[col].split(", ") if len(names) > 1 else [cell[col]]
+                    entry[col] = parts[i] if len(parts) == len(names) else cell[col]
+            key = prefix + name
+            assert key not in rows, f"config/README.md documents {key} twice"
+            rows[key] = entry
+    return rows
 
-    missing = [k for k in keys(schema["properties"]) if f"`{k}`" not in doc]
-    assert not missing, f"keys missing from config/README.md: {missing}"
+
+def _schema_keys(props: dict, prefix: str = "") -> dict[str, dict]:
+    """Every key a row must document: the leaves, and mappings that may be null."""
+    out = {}
+    for name, sub in props.items():
+        types = sub.get("type")
+        types = types if isinstance(types, list) else [types]
+        if "properties" in sub and "null" not in types:
+            out.update(_schema_keys(sub["properties"], prefix + name + "."))
+        else:
+            out[prefix + name] = sub
+            if "properties" in sub:
+                out.update(_schema_keys(sub["properties"], prefix + name + "."))
+    return out
+
+
+def _type_words(sub: dict) -> list[str]:
+    """Words a type cell must hold for the schema entry ``sub``."""
+    if "oneOf" in sub:
+        return [w for alt in sub["oneOf"] for w in _type_words(alt)]
+    types = sub.get("type")
+    types = types if isinstance(types, list) else [types]
+    words = [f"`{v}`" for v in sub.get("enum", [])]
+    if not words:
+        names = {"integer": "integer", "number": "number", "boolean": "boolean"}
+        names |= {"array": "list", "object": "mapping"}
+        words += [names[t] for t in types if t in names]
+        if "string" in types:
+            words.append(("string", "path", "name"))
+    elif "null" in types:
+        words.append("null")
+    if "null" in types and "null" not in words:
+        words.append("null")
+    items = sub.get("items") or {}
+    words += [f"`{v}`" for v in items.get("enum", [])]
+    return words
+
+
+def _range(sub: dict) -> tuple[float | None, float | None]:
+    low = sub.get("minimum", sub.get("exclusiveMinimum"))
+    return low, sub.get("maximum", sub.get("exclusiveMaximum"))
+
+
+def test_every_schema_key_is_documented_cell_by_cell():
+    """config/README.md has one row per schema key (full dotted key, both ways), whose
+    default is the schema's, whose type names the schema's type (each allowed value of
+    an enumeration), and whose range, where it states one, is the schema's."""
+    import re
+
+    rows = _documented_rows()
+    keys = _schema_keys(rc.load_schema()["properties"])
+    assert sorted(set(keys) - set(rows)) == [], "schema keys without a row in config/README.md"
+    assert sorted(set(rows) - set(keys)) == [], "rows of config/README.md the schema lacks"
+    wrong = []
+    for key, sub in keys.items():
+        row = rows[key]
+        cell = row.get("type", "")
+        for word in _type_words(sub):
+            options = word if isinstance(word, tuple) else (word,)
+            if not any(w in cell for w in options):
+                wrong.append(f"{key}: type cell {cell!r} does not say {word!r}")
+        bare = re.sub(r"`[^`]*`", "", cell)
+        stated = re.search(r"(?<![\w.])(-?\d+(?:\.\d+)?)-(\d+(?:\.\d+)?)", bare)
+        low, high = _range(sub)
+        if stated and (float(stated[1]), float(stated[2])) != (low, high):
+            wrong.append(f"{key}: range {stated[0]} in the table, {low}-{high} in the schema")
+        bound = re.search(r">=? ?(-?\d+(?:\.\d+)?)", bare)
+        if bound and float(bound[1]) != low:
+            wrong.append(f"{key}: bound {bound[0]} in the table, {low} in the schema")
+        if "default" not in row:
+            assert "default" not in sub, key
+            continue
+        text = row["default"].strip()
+        if text == "required":
+            ok = "default" not in sub and key in rc.load_schema().get("required", [])
+        else:
+            ok = "default" in sub and yaml.safe_load(text.strip("`")) == sub["default"]
+        if not ok:
+            wrong.append(
+                f"{key}: default {text!r} in the table, {sub.get('default')!r} in the schema"
+            )
+    assert wrong == [], "\n".join(wrong)
+
+
+def test_the_documentation_check_sees_a_missing_row():
+    """Without the row of regions.seed (a name documented in two other sections too)
+    the rows lack exactly that key: the check compares full dotted keys."""
+    text = (REPO / "config" / "README.md").read_text()
+    lines = text.splitlines()
+    at = next(
+        i for i, line in enumerate(lines) if line.startswith("| `seed` | integer | `0` | k-means")
+    )
+    without = "\n".join(lines[:at] + lines[at + 1 :])
+    assert set(_documented_rows(text)) - set(_documented_rows(without)) == {"regions.seed"}
 
 
 def test_schema_defaults_equal_the_parameter_classes_defaults():

@@ -354,7 +354,45 @@ def test_all_features_kernel_grows_the_reference_tree(rng, max_depth):
     idx = np.sort(rng.choice(3000, 2400, replace=False)).astype(np.int64)
     for seed in range(8):
         a = _build_hist_tree(X, y, idx.copy(), max_depth, X.shape[1], 10, seed)
-        b = _build_hist_tree_all(X, y, idx.copy(), max_depth, 10, seed)
+        b = _build_hist_tree_all(X, y, np.ones(len(X), np.int32), idx.copy(), max_depth, 10, seed)
         assert a[4] == b[4] and len(a[0]) > 5
         for u, v in zip(a[:4], b[:4], strict=True):
             np.testing.assert_array_equal(u, v)
+
+
+@pytest.mark.parametrize("max_depth", [10, -1])
+def test_weighted_kernel_on_distinct_rows_grows_the_tree_of_the_repeated_rows(rng, max_depth):
+    """A buffer that holds the same rows many times (a frame learnt again and again):
+    the tree grown on its distinct rows, each weighted by how often it was drawn, is
+    the tree the general kernel grows on the drawn rows themselves."""
+    from rliac.explore.learner import _build_hist_tree, _build_hist_tree_all
+
+    base = rng.integers(0, 256, (300, 9), dtype=np.uint8)
+    base[:, 2] //= 32
+    y_base = (base[:, 0].astype(int) + 30 * base[:, 2] + rng.integers(0, 80, 300)) > 260
+    y_base = y_base.astype(np.int8)
+    rows = rng.integers(0, 300, 4000)  # the buffer: rows drawn with repetitions
+    X, y = base[rows], y_base[rows]
+    for seed in range(6):
+        idx = np.sort(rng.choice(len(X), 3200, replace=False)).astype(np.int64)
+        w = np.bincount(rows[idx], minlength=300).astype(np.int32)
+        assert w.max() > 5  # really repeated
+        a = _build_hist_tree(X, y, idx.copy(), max_depth, X.shape[1], 10, seed)
+        b = _build_hist_tree_all(base, y_base, w, np.flatnonzero(w), max_depth, 10, seed)
+        assert a[4] == b[4] and len(a[0]) > 5
+        for u, v in zip(a[:4], b[:4], strict=True):
+            np.testing.assert_array_equal(u, v)
+
+
+def test_forest_fed_a_frame_twice_keeps_the_distinct_rows_once(rng):
+    """The forest's distinct-row table: a batch given twice adds no row, and every
+    buffered row maps to its own features and label."""
+    X, y = make_batch(rng, 400)
+    f = OnlineRandomForest(n_estimators=6, trees_per_update=2, random_state=0)
+    f.partial_fit(X, y)
+    n1 = f._distinct_.n
+    f.partial_fit(X, y)
+    assert f._distinct_.n == n1 and f.n_buffer_ == 800
+    u = f._buf_u_[: f.n_buffer_]
+    np.testing.assert_array_equal(f._distinct_.X[u], f.buffer_X_)
+    np.testing.assert_array_equal(f._distinct_.y[u], f.buffer_y_)

@@ -14,6 +14,7 @@ from rliac.errors import DataError
 from rliac.formats.cache import SALIENT, UNKNOWN, read_cache
 from rliac.formats.frame_arrays import read_frame_arrays, write_frame_arrays
 from rliac.formats.frames import Intrinsics, frame_paths, labels_path, read_boxes, write_boxes
+from rliac.formats.grid import FeatureGrid
 from rliac.formats.ground_poses import read_ground_poses
 from rliac.formats.npz import savez_compressed
 from rliac.formats.regions import read_regions
@@ -130,6 +131,24 @@ def test_deterministic_outputs(building, outputs, tmp_path):
     k = Intrinsics.rgbd_scenes().scaled(160, 120)
     jobs.segmentation_job(building / "ds", "room1_1", k, SegmentationParams(), FEAT, tmp_path / "s")
     assert (tmp_path / "s").read_bytes() == (outputs / "seg.npz").read_bytes()
+
+
+def test_masks_depend_on_the_feature_grid_only(building, outputs, tmp_path):
+    """Segmentation and evaluation masks read the feature settings' grid (its width) and
+    nothing else: other superpixels, colour space or method give the same bytes, and so
+    does the grid alone; another width gives masks on another grid."""
+    k = Intrinsics.rgbd_scenes().scaled(160, 120)
+    ds, gt = building / "ds", building / "gt"
+    other = FeatureParams(width=160, superpixels=40, colour_space="rgb", method="grid")
+    for n, grid in enumerate([other, FeatureGrid(160)]):
+        jobs.segmentation_job(ds, "room1_1", k, SegmentationParams(), grid, tmp_path / f"s{n}")
+        assert (tmp_path / f"s{n}").read_bytes() == (outputs / "seg.npz").read_bytes()
+        jobs.groundtruth_job(ds, gt, "room1_1", k, SegmentationParams(), grid, tmp_path / f"g{n}")
+        assert (tmp_path / f"g{n}").read_bytes() == (outputs / "gt.npz").read_bytes()
+    jobs.segmentation_job(ds, "room1_1", k, SegmentationParams(), FeatureGrid(80), tmp_path / "s")
+    assert read_frame_arrays(tmp_path / "s").arrays["segmentation"].shape == (12, 60, 80)
+    with pytest.raises(TypeError, match="FeatureGrid or FeatureParams"):
+        jobs.segmentation_job(ds, "room1_1", k, SegmentationParams(), 160, tmp_path / "x")
 
 
 def _copy(building, tmp_path):

@@ -415,5 +415,5 @@ def test_params_from_config():
         PlannerParams.from_config({"max_steps_per_episode": 0})
     with pytest.raises(ConfigError, match="planner.gamma_per_s"):
         PlannerParams.from_config({"gamma_per_s": 1.0})
-    with pytest.raises(ConfigError, match="planner: expected a mapping"):
+    with pytest.raises(ConfigError, match="'planner': expected a mapping"):
         PlannerParams.from_config([("mode", "paper")])

@@ -1,5 +1,6 @@
 """The CI regression subset: the summary of config/ci.yaml's whole DAG against the
-expected values committed in tests/regression/ci_summary.tsv.
+expected values committed in tests/regression/ci_summary.tsv (exact on the platform of
+tests/regression/ci_summary.platform.json, within tolerances elsewhere).
 
 After an intended change of behaviour, refresh them (README, "Tests"):
 
@@ -9,60 +10,164 @@ After an intended change of behaviour, refresh them (README, "Tests"):
 
 from __future__ import annotations
 
+import itertools
+import json
+import shutil
+
+import pandas as pd
 import pytest
 
 from rliac.analysis import regression
 from rliac.cli import main
-from rliac.formats.result_tables import read_summary
 
 from .conftest import REPO
 
 EXPECTED = REPO / "tests" / "regression" / "ci_summary.tsv"
+CHECKED = ["auc", "final_error", "corridor_share", "frames"]
+
+
+def _as_summary(values: pd.DataFrame) -> pd.DataFrame:
+    """A summary table (``<q>_mean`` columns) holding ``values``."""
+    out = values[["graph", "strategy", "motivation", "seeds"]].copy()
+    for q in CHECKED:
+        out[f"{q}_mean"] = values[q].to_numpy(float)
+    return out
 
 
 @pytest.fixture(scope="module")
-def summary(ci_data):
-    return read_summary(ci_data / "results/ci/tables/summary.tsv")
+def stored() -> pd.DataFrame:
+    return regression.read_expected(EXPECTED)
 
 
-def test_ci_summary_matches_the_expected_values(summary):
-    problems = regression.compare(summary, regression.read_expected(EXPECTED))
-    assert problems == [], (
-        "the CI summary departs from tests/regression/ci_summary.tsv:\n"
-        + "\n".join(problems)
+def smallest_gap(values: pd.DataFrame, q: str) -> float:
+    """The smallest non-zero difference of ``q`` between two runs of the same graph."""
+    return min(
+        abs(a - b)
+        for _, rows in values.groupby("graph")
+        for a, b in itertools.combinations(rows[q], 2)
+        if a != b
+    )
+
+
+def test_the_stored_values_pass_in_both_modes(stored):
+    assert regression.compare(_as_summary(stored), stored, exact=True) == []
+    assert regression.compare(_as_summary(stored), stored, exact=False) == []
+
+
+def test_the_stored_table_tells_every_strategy_apart(stored):
+    # the check is only worth something if two runs of one graph never share all values
+    assert len(stored) == 18
+    for _, rows in stored.groupby("graph"):
+        assert not rows[CHECKED].duplicated().any()
+    assert smallest_gap(stored, "auc") > 0
+
+
+def test_swapping_two_strategies_runs_is_a_difference(stored):
+    for _, rows in stored.groupby("graph"):
+        for i, j in itertools.combinations(rows.index, 2):
+            swapped = stored.copy()
+            swapped.loc[[i, j], CHECKED] = stored.loc[[j, i], CHECKED].to_numpy()
+            for exact in (True, False):
+                problems = regression.compare(_as_summary(swapped), stored, exact=exact)
+                assert problems, (stored.loc[i, "strategy"], stored.loc[j, "strategy"], exact)
+
+
+@pytest.mark.parametrize("q", CHECKED)
+def test_a_move_by_the_smallest_gap_between_strategies_is_a_difference(stored, q):
+    gap = smallest_gap(stored, q)
+    for i in stored.index:
+        for sign in (1, -1):
+            moved = stored.copy()
+            moved.loc[i, q] += sign * gap
+            problems = regression.compare(_as_summary(moved), stored, exact=False)
+            name = "/".join(stored.loc[i, ["graph", "strategy", "motivation"]])
+            assert len(problems) == 1 and problems[0].startswith(f"{name}: {q} ="), problems
+
+
+def test_rounding_noise_passes_off_the_platform_only(stored):
+    # a change in the 9th digit: what another CPU's rounding could make of the same run
+    noisy = stored.copy()
+    noisy["auc"] *= 1 + 1e-9
+    assert regression.compare(_as_summary(noisy), stored, exact=False) == []
+    assert len(regression.compare(_as_summary(noisy), stored, exact=True)) == len(stored)
+
+
+def test_missing_and_extra_rows_are_differences(stored):
+    summary = _as_summary(stored)
+    assert "missing" in " ".join(regression.compare(summary.iloc[1:], stored, exact=False))
+    extra = regression.compare(summary, stored.iloc[1:], exact=False)
+    assert len(extra) == 1 and "not in the expected values" in extra[0]
+    fewer = summary.copy()
+    fewer.loc[0, "seeds"] = 1
+    assert "1 seeds, expected 2" in regression.compare(fewer, stored, exact=False)[0]
+
+
+def test_fingerprint_differences_name_the_key():
+    here = regression.fingerprint()
+    assert here["machine"] and here["llvm_cpu"] and "numpy" in here["packages"]
+    assert regression.fingerprint_differences(here, regression.fingerprint()) == []
+    other = json.loads(json.dumps(here))
+    other["packages"]["numpy"] = "0.0"
+    other["llvm_cpu_features"] = other["llvm_cpu_features"][1:]
+    diff = regression.fingerprint_differences(other, here)
+    assert len(diff) == 2
+    assert any(d.startswith("packages.numpy: 0.0 ->") for d in diff)
+    assert any(d.startswith("llvm_cpu_features: without none, with [") for d in diff)
+
+
+@pytest.fixture(scope="module")
+def ci_summary(ci_data):
+    return ci_data / "results/ci/tables/summary.tsv"
+
+
+def test_ci_summary_matches_the_expected_values(ci_summary):
+    check = regression.check_files(ci_summary, EXPECTED)
+    assert check.problems == [], (
+        f"the CI summary departs from tests/regression/ci_summary.tsv ({check.mode} check, "
+        f"{check.why}):\n"
+        + "\n".join(check.problems)
         + "\nIf the change is intended, refresh the values (see this module's docstring)."
     )
 
 
-def test_a_departure_is_reported(summary):
-    expected = regression.read_expected(EXPECTED)
-    moved = expected.copy()
-    moved.loc[0, "auc"] += 2 * moved.loc[0, "auc_tol"]
-    problems = regression.compare(summary, moved)
-    assert len(problems) == 1 and "auc" in problems[0]
-    assert regression.compare(summary, expected.iloc[1:]) != []  # a row too many
-
-
-def test_tolerances_follow_the_seed_spread(summary):
-    exp = regression.expected_from_summary(summary)
-    for q, floor in regression.CHECKED.items():
-        for graph, rows in summary.groupby("graph"):
-            pooled_sd = ((rows[f"{q}_std"] ** 2).mean()) ** 0.5
-            want = max(regression.TOL_SE * pooled_sd / rows["seeds"].iloc[0] ** 0.5, floor)
-            got = exp.loc[exp["graph"] == graph, f"{q}_tol"]
-            assert (got - want).abs().max() < 1e-9, (q, graph)
-
-
-def test_refresh_and_check_commands(ci_data, tmp_path, capsys):
-    src = ci_data / "results/ci/tables/summary.tsv"
+def test_refresh_and_check_commands(ci_summary, tmp_path, capsys):
     out = tmp_path / "expected.tsv"
-    assert main(["regression", "refresh", str(src), "--expected", str(out)]) == 0
-    assert main(["regression", "check", str(src), "--expected", str(out)]) == 0
-    lines = out.read_text().splitlines()
-    header = lines[0].split("\t")
-    i = header.index("frames")
-    row = lines[1].split("\t")
-    row[i] = str(float(row[i]) + 100)
-    out.write_text("\n".join([lines[0], "\t".join(row), *lines[2:]]) + "\n")
-    assert main(["regression", "check", str(src), "--expected", str(out)]) == 1
+    assert main(["regression", "refresh", str(ci_summary), "--expected", str(out)]) == 0
+    platform_file = tmp_path / "expected.platform.json"
+    assert json.loads(platform_file.read_text())["fingerprint"] == regression.fingerprint()
+    capsys.readouterr()
+    assert main(["regression", "check", str(ci_summary), "--expected", str(out)]) == 0
+    assert capsys.readouterr().out.startswith("exact check (the platform the values were")
+
+    # the same values in a summary with other bytes (a column that is not checked)
+    summary = pd.read_csv(ci_summary, sep="\t", dtype=str, keep_default_na=False)
+    summary.loc[0, "auc_std"] = "0.123"
+    other = tmp_path / "summary.tsv"
+    summary.to_csv(other, sep="\t", index=False, lineterminator="\n")
+    assert main(["regression", "check", str(other), "--expected", str(out)]) == 1
+    assert "sha256" in capsys.readouterr().out
+    args = ["regression", "check", str(other), "--expected", str(out), "--mode", "tolerance"]
+    assert main(args) == 0
+
+    # a moved value: found exactly on this platform; off it, within the tolerance
+    expected = regression.read_expected(out)
+    tol = regression.tolerances(expected)["frames"]
+    assert tol > 0
+    expected.loc[0, "frames"] += tol / 2
+    expected.to_csv(out, sep="\t", index=False, lineterminator="\n", float_format="%.10g")
+    capsys.readouterr()
+    assert main(["regression", "check", str(ci_summary), "--expected", str(out)]) == 1
     assert "frames" in capsys.readouterr().out
+    record = json.loads(platform_file.read_text())
+    record["fingerprint"]["llvm_cpu"] = "another-cpu"
+    platform_file.write_text(json.dumps(record))
+    assert main(["regression", "check", str(ci_summary), "--expected", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("tolerance check (another platform than the values'")
+    assert "llvm_cpu: " in text and "-> another-cpu" not in text  # stored -> here
+
+
+def test_check_without_platform_file_is_a_tolerance_check(ci_summary, tmp_path):
+    shutil.copy(EXPECTED, tmp_path / "ci_summary.tsv")
+    check = regression.check_files(ci_summary, tmp_path / "ci_summary.tsv")
+    assert check.mode == "tolerance" and "no platform file" in check.why

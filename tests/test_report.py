@@ -1,5 +1,9 @@
 """The Snakemake HTML report of the CI experiment, opened in a real headless Chromium:
-the claims table comes first, and every figure and table renders."""
+the claims table comes first, and every figure and table renders.
+
+Skipped where Chromium or Playwright is missing (and Chromium cannot be installed: not
+root or no apt-get), unless ``RLIAC_REQUIRE_BROWSER=1`` (set by ``.ci/run`` as root with
+apt-get), where that is a failure."""
 
 from __future__ import annotations
 
@@ -33,6 +37,13 @@ FIGURES = {
 }
 
 
+def _unavailable(reason: str) -> None:
+    """Skip, or fail where the browser is required to run (``RLIAC_REQUIRE_BROWSER=1``)."""
+    if os.environ.get("RLIAC_REQUIRE_BROWSER") == "1":
+        pytest.fail(f"RLIAC_REQUIRE_BROWSER=1 but {reason}")
+    pytest.skip(reason)
+
+
 def _chromium() -> str:
     """Debian's Chromium; installed with apt-get when running as root without it."""
     path = shutil.which("chromium")
@@ -44,7 +55,7 @@ def _chromium() -> str:
             subprocess.run(cmd, capture_output=True, env=env)
         path = shutil.which("chromium")
     if path is None:
-        pytest.skip("Debian's chromium is not installed (and cannot be: not root or no apt-get)")
+        _unavailable("Debian's chromium is not installed (and cannot be: not root or no apt-get)")
     return path
 
 
@@ -64,7 +75,10 @@ def report(ci_data, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def page(report, tmp_path_factory):
-    sync_api = pytest.importorskip("playwright.sync_api")
+    try:
+        from playwright import sync_api
+    except ImportError as exc:
+        _unavailable(f"Playwright cannot be imported: {exc}")
     executable = _chromium()
     with sync_api.sync_playwright() as pw:
         context = pw.chromium.launch_persistent_context(
@@ -130,3 +144,28 @@ def test_claims_table_renders_every_claim(page, ci_data):
         frame.locator("td.holds, td.inconclusive, td.contradicted, td.not-tested").all_inner_texts()
     )
     assert verdicts == set(claims["verdict"])
+
+
+def test_qc_warnings_table_renders_every_row(page, ci_data):
+    from rliac.qc import read_warnings
+
+    _open_category(page, "5. Quality control")
+    _view(page, "warnings")
+    frame = page.frame_locator("iframe")
+    rows = frame.locator("tbody tr")
+    rows.first.wait_for(timeout=10_000)
+    table = read_warnings(ci_data / "results/ci/qc/warnings.tsv")
+    assert rows.count() == len(table)
+    assert frame.locator("tbody tr td:nth-child(2)").all_inner_texts() == list(table["kind"])
+    total = int(table["count"].sum())
+    intro = frame.locator("p.intro").first.inner_text()
+    assert intro == "No warnings." if total == 0 else intro.startswith(f"{total} warning(s)")
+
+
+def test_a_missing_browser_fails_where_it_is_required(monkeypatch):
+    monkeypatch.delenv("RLIAC_REQUIRE_BROWSER", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="no browser here"):
+        _unavailable("no browser here")
+    monkeypatch.setenv("RLIAC_REQUIRE_BROWSER", "1")
+    with pytest.raises(pytest.fail.Exception, match="RLIAC_REQUIRE_BROWSER=1 but no browser"):
+        _unavailable("no browser here")

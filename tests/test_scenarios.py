@@ -131,7 +131,7 @@ def test_the_shipped_ablation_is_valid_and_switches_one_choice_each():
         "error_all_frames",
         "undefined_f1_repeat",
         "gamma_03",
-        "time_aware",
+        "planner_exact",
         "iac_epsilon_03",
     ]
     assert cfg["experiment"] == "default"  # its base runs are the default experiment's
@@ -221,7 +221,7 @@ OVERRIDES = [
     ("simulation", "iac_epsilon", 0.6),
     ("progress", "uncertainty", "paper"),
     ("planner", "gamma", 0.9),
-    ("planner", "mode", "time_aware"),
+    ("planner", "episodes", 2),
     ("learner", "max_features", 3),
 ]
 
@@ -682,3 +682,49 @@ def test_a_typo_in_a_scenario_stops_the_workflow_before_any_job(tmp_path):
     assert proc.returncode != 0
     assert "unknown key 'scenarios.define.g.planner.gama'" in proc.stdout + proc.stderr
     assert not (tmp_path / "results").exists()
+
+
+def test_a_seed_offset_scenario_repeats_every_run_with_other_seeds(ci_data, tmp_path):
+    """config/stability.yaml's mechanism on the CI subset: a scenario that changes only
+    simulation_seed reruns every run, with the seeds 100003 + k, and the ablation grades
+    the claims on both sets of seeds side by side (how many paper verdicts change)."""
+    work = tmp_path / "w"
+    shutil.copytree(ci_data / "results", work / "results")
+    shutil.copytree(
+        ci_data / ".snakemake",
+        work / ".snakemake",
+        ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
+    )
+    shipped = yaml.safe_load((REPO / "config" / "stability.yaml").read_text())
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    cfg["scenarios"] = shipped["scenarios"]
+    path = tmp_path / "ci_stability.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    res = work / "results/ci"
+    base_before = tree_digest(res / "runs")
+    targets = ["results/ci/tables/ablation.tsv"]
+    proc = run_snakemake(work, *targets, "--cores", "2", "--configfile", str(path), check=True)
+    assert "simulate_scenario" in proc.stdout + proc.stderr
+    assert tree_digest(res / "runs") == base_before
+
+    full = rc.load_config([REPO / "config" / "ci.yaml", path])
+    (scenario,) = sc.scenarios_to_run(full)
+    assert scenario.name == "seeds_1" and scenario.keys == ["simulation_seed"]
+    base = sorted(p.relative_to(res / "runs") for p in (res / "runs").rglob("*.tsv"))
+    mine = res / "scenarios/seeds_1/runs"
+    assert sorted(p.relative_to(mine) for p in mine.rglob("*.tsv")) == base  # every run
+    for run in base:
+        assert (mine / run).read_bytes() != (res / "runs" / run).read_bytes(), run
+        k = int(run.stem.removeprefix("seed"))
+        log = res / "logs/scenarios/seeds_1/simulate" / run.parent / f"{run.stem}.log"
+        assert f"seed {rc.RUN_SEED_STRIDE + k}:" in log.read_text(), log
+    table = read_ablation(res / "tables/ablation.tsv")
+    assert list(dict.fromkeys(table.scenario)) == ["default", "seeds_1"]
+    base_claims = read_claims(res / "tables/claims.tsv")
+    own_claims = read_claims(res / "scenarios/seeds_1/tables/claims.tsv")
+    assert list(table[table.scenario == "seeds_1"].verdict) == list(own_claims.verdict)
+    assert list(table[table.scenario == "default"].verdict) == list(base_claims.verdict)
+    paper = base_claims.scope == "paper"
+    changed = int((base_claims.verdict[paper] != own_claims.verdict[paper]).sum())
+    sentence = summary_sentences(table)[0]
+    assert f"{int(paper.sum()) - changed} keep their default verdict" in sentence

@@ -16,6 +16,7 @@ from rliac.data.synthetic import (
 from rliac.errors import ConfigError
 from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN
 from rliac.formats.frames import Box, Intrinsics, index_dataset, read_frame
+from rliac.formats.grid import nearest_indices
 from rliac.formats.groundtruth import mask_path, read_mask
 from rliac.perception.evaluation_masks import (
     QC_COLUMNS,
@@ -29,7 +30,6 @@ from rliac.perception.segmentation import (
     KIND_FLOOR,
     KIND_SUPPORT,
     SegmentationParams,
-    nearest_indices,
     output_shape,
     segment,
     segment_with_planes,

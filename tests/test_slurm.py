@@ -4,7 +4,8 @@ perception jobs grouped as the profile says, the results are byte-identical to t
 the local run, and a job that fails inside SLURM fails the workflow with its log shown.
 
 Needs root and apt-get (Debian's slurmctld, slurmd, slurm-client and munge); skipped
-otherwise, or when the packages cannot be installed."""
+otherwise, or when the packages cannot be installed, unless ``RLIAC_REQUIRE_SLURM=1``
+(set by ``.ci/run`` as root with apt-get), where each of these is a failure."""
 
 from __future__ import annotations
 
@@ -36,6 +37,13 @@ SUBMITTED = re.compile(r"has been submitted with SLURM jobid (\d+) \(log: (\S+)\
 TOP_RULE = re.compile(r"^(local)?rule (\w+):$", re.M)
 GROUP_HEADER = re.compile(r"^\[[^\]]+\] Group job (\S+) \(jobs in lexicogr\. order\):$")
 GROUP_MEMBER = re.compile(r"^    (?:local)?rule (\w+):$")
+
+
+def _unavailable(reason: str) -> None:
+    """Skip, or fail where the cluster is required to run (``RLIAC_REQUIRE_SLURM=1``)."""
+    if os.environ.get("RLIAC_REQUIRE_SLURM") == "1":
+        pytest.fail(f"RLIAC_REQUIRE_SLURM=1 but {reason}")
+    pytest.skip(reason)
 
 
 def _tail(text: str, n: int = 6000) -> str:
@@ -112,14 +120,14 @@ def slurm_cluster():
     """A SLURM cluster (slurmctld, slurmd, munged) on localhost for this module; the
     daemons are always stopped at the end."""
     if os.geteuid() != 0:
-        pytest.skip("a local SLURM cluster needs root (it installs packages, runs daemons)")
+        _unavailable("a local SLURM cluster needs root (it installs packages, runs daemons)")
     if shutil.which("apt-get") is None:
-        pytest.skip("no apt-get: cannot install Debian's SLURM packages")
+        _unavailable("no apt-get: cannot install Debian's SLURM packages")
     if shutil.which("timeout") is None:
-        pytest.skip("no `timeout` command (coreutils)")
+        _unavailable("no `timeout` command (coreutils)")
     inst = _script("install", timeout=900)
     if inst.returncode != 0:
-        pytest.skip(f"could not install SLURM (tools/local-slurm.sh install):\n{_out(inst)}")
+        _unavailable(f"could not install SLURM (tools/local-slurm.sh install):\n{_out(inst)}")
     # not a pytest tmp dir: those are private to root, and munged and slurmctld run as
     # the users munge and slurm
     base = Path(tempfile.mkdtemp(prefix="rliac-slurm-", dir="/tmp"))
@@ -242,3 +250,12 @@ def test_a_job_failing_on_slurm_fails_the_workflow(slurm_run, tmp_path):
     slurm_logs = list((work / ".snakemake" / "slurm_logs").rglob("*.log"))
     assert len(slurm_logs) == 1
     assert f"Logfile {slurm_logs[0]}" in out, _tail(out)
+
+
+def test_a_missing_cluster_fails_where_it_is_required(monkeypatch):
+    monkeypatch.delenv("RLIAC_REQUIRE_SLURM", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="no cluster here"):
+        _unavailable("no cluster here")
+    monkeypatch.setenv("RLIAC_REQUIRE_SLURM", "1")
+    with pytest.raises(pytest.fail.Exception, match="RLIAC_REQUIRE_SLURM=1 but no cluster"):
+        _unavailable("no cluster here")

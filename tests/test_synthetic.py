@@ -10,13 +10,12 @@ import pytest
 
 from rliac.data import synthetic as syn
 from rliac.data.synthetic import SyntheticSpec
-from rliac.data.synthetic_scene import (
-    CAMERA_ABOVE_TABLE_M,
-    CATEGORIES,
+from rliac.data.synthetic.camera_path import CAMERA_ABOVE_TABLE_M
+from rliac.data.synthetic.objects import CATEGORIES, OBJECTS_PER_ROOM
+from rliac.data.synthetic.sensor import (
     DISPARITY_STEP_PER_M,
     DISTORTION_PER_M,
     MIN_DEPTH_M,
-    OBJECTS_PER_ROOM,
     depth_sigma_m,
 )
 from rliac.errors import ConfigError
@@ -262,30 +261,30 @@ def test_object_hues_keep_their_margin_from_the_room_palette():
     hue gap (evenly spread palettes)."""
     import colorsys
 
-    from rliac.data.synthetic_scene import (
+    from rliac.data.synthetic.materials import (
         OBJECT_HUES,
         PALETTE_HUES,
-        _free_hue,
-        _hue_distance,
-        _room_style,
+        free_hue,
+        hue_distance,
+        room_style,
     )
-    from rliac.data.synthetic_scene import object_hue_margin as margin
+    from rliac.data.synthetic.materials import object_hue_margin as margin
 
     assert margin(0.0) > margin(1.0) > 0
     for d, k in ((0.0, 0), (1.0, 1)):
         n_palette, n_objects = PALETTE_HUES[k], OBJECT_HUES[k]
         rng = np.random.default_rng(7)
-        style = _room_style(rng, d)
+        style = room_style(rng, d)
         assert (len(style.hues), len(style.object_hues)) == (n_palette, n_objects)
         hues = [colorsys.rgb_to_hsv(*style.object_colour(rng))[0] for _ in range(200)]
         assert len(np.unique(np.round(hues, 6))) == n_objects
-        gaps = [_hue_distance(h, style.hues).min() for h in hues]
+        gaps = [hue_distance(h, style.hues).min() for h in hues]
         widest = np.diff(np.sort(np.append(style.hues, style.hues.min() + 1))).max()
         assert min(gaps) >= min(margin(d), 0.45 * widest) - 1e-6
     rng = np.random.default_rng(0)
     even = np.arange(5) / 5  # gaps of 0.2: a margin of 0.12 cannot be kept
-    free = np.array([_free_hue(rng, even, 0.12) for _ in range(500)])
-    assert min(_hue_distance(h, even).min() for h in free) >= 0.09 - 1e-9
+    free = np.array([free_hue(rng, even, 0.12) for _ in range(500)])
+    assert min(hue_distance(h, even).min() for h in free) >= 0.09 - 1e-9
     assert np.histogram(free, bins=5, range=(0, 1))[0].min() > 50  # every gap is used
 
 
@@ -293,7 +292,7 @@ def test_failure_leaves_no_partial_sequence(tmp_path, monkeypatch):
     def boom(*args, **kwargs):
         raise RuntimeError("disk full")
 
-    monkeypatch.setattr(syn, "write_boxes", boom)
+    monkeypatch.setattr(syn.building, "write_boxes", boom)
     with pytest.raises(RuntimeError, match="disk full"):
         syn.render_sequence(TINY, "room1", "room1_1", tmp_path / "ds", tmp_path / "gt")
     assert [p for p in tmp_path.rglob("*") if p.is_file()] == []

@@ -39,7 +39,7 @@ log = logging.getLogger("rliac.cli")
 def _cmd_config_experiment(args: argparse.Namespace) -> int:
     """The experiment a Snakemake command line runs: config/config.yaml, then every
     ``--configfile`` on top, then ``--config experiment=...``, as Snakemake merges them."""
-    import yaml
+    from rliac.config import merge_files
 
     p = argparse.ArgumentParser(add_help=False)
     p.add_argument("--configfile", "--configfiles", nargs="+", action="extend", default=[])
@@ -48,13 +48,7 @@ def _cmd_config_experiment(args: argparse.Namespace) -> int:
     if rest[:1] == ["--"]:
         rest = rest[1:]
     known, _ = p.parse_known_args(rest)
-    name = None
-    for path in [Path("config/config.yaml"), *map(Path, known.configfile)]:
-        try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-        except FileNotFoundError:
-            raise ConfigError(f"configuration file not found: {path}") from None
-        name = data.get("experiment", name) if isinstance(data, dict) else name
+    name = merge_files(known.configfile).get("experiment")
     for item in known.config:
         key, _, value = item.partition("=")
         if key == "experiment":
@@ -66,14 +60,16 @@ def _cmd_config_experiment(args: argparse.Namespace) -> int:
 
 
 def _cmd_config_check(args: argparse.Namespace) -> int:
+    """Validate FILE... merged onto config/config.yaml as Snakemake merges its
+    ``--configfile`` (:func:`rliac.config.load_config`), and show the result."""
     import yaml
 
-    from rliac.config import load_config
+    from rliac.config import load_config, plain
 
     config = load_config(args.file)
-    print(f"{args.file}: valid")
+    print(f"{', '.join(map(str, args.file))}: valid")
     if args.show:
-        print(yaml.safe_dump(config, sort_keys=False), end="")
+        print(yaml.safe_dump(plain(config), sort_keys=False), end="")
     return 0
 
 
@@ -141,7 +137,7 @@ def _cmd_dataset_index(args: argparse.Namespace) -> int:
 
 def _cmd_dataset_check(args: argparse.Namespace) -> int:
     from rliac.formats.frames import index_dataset, read_frame
-    from rliac.progress import Progress
+    from rliac.progressbar import Progress
 
     index = index_dataset(args.root)
     names = args.sequence or list(index)
@@ -194,9 +190,7 @@ def _section(args: argparse.Namespace, name: str) -> dict:
     """The ``name`` section of ``--config`` (validated, with defaults), or {}."""
     if getattr(args, "config", None) is None:
         return {}
-    from rliac.config import load_config
-
-    return load_config(args.config)[name]
+    return _load(args.config)[name]
 
 
 def _intrinsics(args: argparse.Namespace, dataset_root: Path, sequence: str):
@@ -403,6 +397,7 @@ def _cmd_graph_export(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
+    from rliac.config import run_seed
     from rliac.explore.jobs import simulate_job
 
     config = _load(args.config)
@@ -416,7 +411,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         samples,
         args.strategy,
         args.motivation,
-        args.seed,
+        run_seed(config, args.seed),
         config["simulation"],
         out,
         out.with_suffix(".mcap"),
@@ -575,22 +570,29 @@ def _cmd_regression(args) -> int:
     if args.action == "refresh":
         expected = regression.expected_from_summary(read_summary(args.summary))
         regression.write_expected(args.expected, expected)
-        print(f"{args.expected}: {len(expected)} rows from {args.summary}")
+        regression.write_platform(regression.platform_path(args.expected), args.summary)
+        print(
+            f"{args.expected}: {len(expected)} rows from {args.summary}; this platform in "
+            f"{regression.platform_path(args.expected)}"
+        )
         return 0
-    problems = regression.check_files(args.summary, args.expected)
-    for line in problems:
+    check = regression.check_files(args.summary, args.expected, args.mode)
+    print(f"{check.mode} check ({check.why})")
+    for line in check.problems:
         print(line)
-    if problems:
-        print(f"{len(problems)} difference(s) from {args.expected}", file=sys.stderr)
+    if check.problems:
+        print(f"{len(check.problems)} difference(s) from {args.expected}", file=sys.stderr)
         return 1
     print(f"{args.summary} matches {args.expected}")
     return 0
 
 
 def _load(path: Path | None) -> dict:
-    from rliac.config import load_config, validate_config
+    """The configuration of ``--config FILE`` merged onto config/config.yaml, as
+    ``snakemake --configfile FILE`` runs it; without FILE, config/config.yaml's."""
+    from rliac.config import load_config
 
-    return load_config(path) if path else validate_config({"experiment": "cli"})
+    return load_config([path] if path else [])
 
 
 def _sequences(config: dict) -> list:
@@ -626,7 +628,13 @@ def build_parser() -> argparse.ArgumentParser:
     cfg = sub.add_parser("config", help="check a configuration file")
     cfg_sub = cfg.add_subparsers(dest="config_command", required=True, metavar="ACTION")
     chk = cfg_sub.add_parser("check", help="validate against the schema, fill defaults")
-    chk.add_argument("file", type=Path)
+    chk.add_argument(
+        "file",
+        type=Path,
+        nargs="+",
+        help="configuration file(s), merged onto config/config.yaml in order, as "
+        "snakemake --configfile FILE... does",
+    )
     chk.add_argument("--show", action="store_true", help="print the config with defaults")
     chk.set_defaults(func=_cmd_config_check)
     exp = cfg_sub.add_parser(
@@ -761,7 +769,13 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--samples-dir", required=True, type=Path)
     sm.add_argument("--strategy", required=True)
     sm.add_argument("--motivation", default="progress")
-    sm.add_argument("--seed", type=int, default=0)
+    sm.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="the run's number k (seed<k>.tsv); its seed is derived from simulation_seed "
+        "as the workflow derives it",
+    )
     sm.add_argument("--config", type=Path, help="simulation, learner, progress, planner keys")
     sm.add_argument("--out", required=True, type=Path, help="run table (.tsv); log beside it")
     sm.set_defaults(func=_cmd_simulate)
@@ -809,7 +823,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--expected",
         type=Path,
         default=Path("tests/regression/ci_summary.tsv"),
-        help="the expected values (default: %(default)s)",
+        help="the expected values (default: %(default)s); their platform is in "
+        "<stem>.platform.json beside them",
+    )
+    rg.add_argument(
+        "--mode",
+        choices=["auto", "exact", "tolerance"],
+        default="auto",
+        help="check: exact values, within the tolerances, or (auto, the default) exact on "
+        "the platform the values were made on and within the tolerances elsewhere",
     )
     rg.set_defaults(func=_cmd_regression)
     return p

@@ -1,11 +1,22 @@
 """Configuration: loading, validation against the JSON schema, and derived values.
 
-The schema (``workflow/schemas/config.schema.yaml``, also shipped in this package) holds
-every default.  :func:`load_config` and :func:`validate_config` fill the defaults and
-refuse unknown keys, wrong types and out-of-range values with a :class:`ConfigError`
-naming the key (``synthetic.rooms``).  The Snakefile validates with
-``snakemake.utils.validate`` against the same file and turns its error into the same
-message with :func:`describe_validation_error`.
+The schema (``workflow/schemas/config.schema.yaml``, also shipped in this package) is the
+one place where a key, its type, range, default and description live.
+:func:`load_config` reads configuration files as Snakemake does (``config/config.yaml``
+first, the files merged onto it in order, :func:`merge_files`); :func:`validate_config`
+fills the defaults and refuses unknown keys, wrong types, numbers that are not finite and
+out-of-range values with a :class:`ConfigError` naming the key (``synthetic.rooms``).
+The workflow validates with the same function (``workflow/rules/common.smk``), and the
+parameter classes of the exploration (``SimulationParams``, ``PlannerParams``, the
+learner, the progress tracker) take their values and defaults from their schema section
+with :func:`section_values`, so that every refusal has the same form::
+
+    config: unknown key 'planner.gama' (allowed here: behaviour, episodes, ...)
+    config: invalid value for 'planner.gamma': 1.0 is greater than or equal to ...
+
+Seeds: ``seed`` drives the perception stage's random choices (and the learnability
+check and the claims' bootstrap), ``simulation_seed`` the exploration runs, whose
+seeds :func:`run_seed` derives for the rules and the ``rliac`` command alike.
 """
 
 from __future__ import annotations
@@ -14,6 +25,7 @@ import copy
 import functools
 import math
 import re
+from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -112,14 +124,81 @@ def validate_config(
     ``scenarios.define.<name>`` for a scenario's merged configuration). With
     ``consistency`` (the default), :func:`check_consistency` follows.
     """
-    schema = load_schema()
-    validator = _with_defaults(Draft202012Validator)(schema)
-    errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
-    if errors:
-        raise ConfigError(describe_validation_error(errors[0], source, key_prefix))
+    check_replaced(config, source, key_prefix)
+    _validate(config, load_schema(), source, key_prefix)
     if consistency:
         check_consistency(config, source)
     return config
+
+
+def _validate(instance: Any, schema: dict[str, Any], source: str, key_prefix: str) -> None:
+    """Fill ``schema``'s defaults into ``instance`` and raise the first error, if any."""
+    validator = _with_defaults(Draft202012Validator)(schema)
+    errors = sorted(validator.iter_errors(instance), key=lambda e: list(e.absolute_path))
+    if errors:
+        raise ConfigError(describe_validation_error(errors[0], source, key_prefix))
+
+
+REPLACED: dict[tuple[str, ...], tuple[Any, str]] = {
+    ("planner", "mode"): (
+        "time_aware",
+        "the time-aware planner is a method of its own, the strategy rliac_time_aware "
+        "(add it to simulation.strategies); planner.mode only chooses how the paper's "
+        "planner is computed (paper or exact), so that a strategy's name always says "
+        "which method ran",
+    ),
+}
+"""Values that a configuration may no longer hold, ``key path -> (value, what replaced
+it)``; :func:`check_replaced` refuses them with that sentence (``None`` as the value:
+the key itself was replaced)."""
+
+
+def check_replaced(config: Mapping[str, Any], source: str = "config", key_prefix: str = "") -> None:
+    """Refuse the keys and values of :data:`REPLACED`, saying what replaced them."""
+    for path, (value, instead) in REPLACED.items():
+        node: Any = config
+        for part in path[:-1]:
+            node = node.get(part) if isinstance(node, Mapping) else None
+        if not isinstance(node, Mapping) or path[-1] not in node:
+            continue
+        key = ".".join(filter(None, [key_prefix, *path]))
+        if value is None:
+            raise ConfigError(f"{source}: '{key}' is no longer a key: {instead}")
+        if node[path[-1]] == value:
+            raise ConfigError(
+                f"{source}: invalid value for '{key}': {value!r} is refused: {instead}"
+            )
+
+
+def section_values(
+    section: str, values: Mapping[str, Any] | None, *, source: str = "config"
+) -> dict[str, Any]:
+    """The keys of the configuration section ``section`` (``planner``) checked against
+    its schema, every default filled in: what a parameter class is built from.
+
+    ``values`` may be partial or ``None`` (every default). Raises :class:`ConfigError`
+    naming ``section.key`` for an unknown key, a wrong type, a number that is not finite
+    or a value out of range, in the form of :func:`validate_config`.
+    """
+    path = schema_path()
+    schema = _parsed_schema(str(path), path.stat().st_mtime_ns)["properties"][section]
+    if values is None:
+        values = {}
+    if not isinstance(values, Mapping):
+        raise ConfigError(
+            f"{source}: invalid value for '{section}': expected a mapping, "
+            f"got {type(values).__name__}"
+        )
+    out = plain(values)
+    for key, value in out.items():  # 3.0 from YAML or JSON is the integer 3
+        sub = schema.get("properties", {}).get(key, {})
+        types = sub.get("type") if isinstance(sub.get("type"), list) else [sub.get("type")]
+        if "integer" in types and isinstance(value, float) and value.is_integer():
+            out[key] = int(value)
+    check_replaced({section: out}, source)
+    _check_values(out, [section], source)
+    _validate(out, schema, source, section)
+    return out
 
 
 def _key(parts: list[str | int]) -> str:
@@ -250,6 +329,30 @@ def _check_building(config: dict[str, Any], source: str) -> None:
                 )
 
 
+AGREE: tuple[tuple[str, str], ...] = (("simulation.learn_time_s", "planner.learn_time_s"),)
+"""Keys that say the same thing in two places and must agree: the time a learn takes in
+the world, and in the planner's simulated episodes."""
+
+
+def _get(config: Mapping[str, Any], dotted: str) -> Any:
+    node: Any = config
+    for part in dotted.split("."):
+        node = node[part]
+    return node
+
+
+def _check_agreement(config: dict[str, Any], source: str) -> None:
+    """Refuse a configuration whose keys of :data:`AGREE` differ."""
+    for a, b in AGREE:
+        va, vb = _get(config, a), _get(config, b)
+        if va != vb:
+            raise ConfigError(
+                f"{source}: '{a}' is {va!r} and '{b}' is {vb!r}: both are the time of a "
+                "learn action (in the world, and in the planner's simulated episodes) and "
+                "must be equal; set both"
+            )
+
+
 def check_consistency(config: dict[str, Any], source: str = "config") -> None:
     """Checks that the schema cannot express: finite numbers, names matched in full,
     strategies and motivations that exist, a building that can be made, keys that
@@ -291,6 +394,7 @@ def check_consistency(config: dict[str, Any], source: str = "config") -> None:
             )
     _check_building(config, source)
     _check_registered(config, source)
+    _check_agreement(config, source)
     fig6 = config.get("results", {}).get("fig6")
     if fig6:
         sim = config["simulation"]
@@ -323,19 +427,86 @@ def sweep_combos(config: dict[str, Any]) -> list[tuple[str, str]]:
     ]
 
 
-def load_config(path: str | Path) -> dict[str, Any]:
-    """Read a YAML configuration file, validate it and fill its defaults."""
-    path = Path(path)
+RUN_SEED_STRIDE = 100003
+"""Run seeds of two values of ``simulation_seed`` are this far apart (a prime, larger
+than any number of runs), so they never share a run."""
+
+
+def run_seed(config: Mapping[str, Any], run: int) -> int:
+    """The seed of run number ``run`` of the sweep (the ``k`` of ``seed<k>.tsv``):
+    ``simulation_seed * 100003 + run``, what the workflow's ``simulate`` rule and
+    ``rliac simulate --seed K`` both pass to the run (for the default
+    ``simulation_seed`` 0, the run's number itself)."""
+    if isinstance(run, bool) or not isinstance(run, int) or run < 0:
+        raise ConfigError(f"a run's number must be an integer >= 0, got {run!r}")
+    return int(config["simulation_seed"]) * RUN_SEED_STRIDE + run
+
+
+def default_config_path() -> Path | None:
+    """``config/config.yaml`` of the workflow: the file the Snakefile's ``configfile:``
+    names, in the checkout this package lives in (an editable install), else in the
+    working directory; ``None`` if neither has one."""
+    checkout = Path(__file__).resolve().parents[2]
+    for root in (checkout, Path.cwd()):
+        path = root / "config" / "config.yaml"
+        if (root / "Snakefile").is_file() and path.is_file():
+            return path
+    return None
+
+
+def _read_file(path: Path) -> dict[str, Any]:
+    """One configuration file, read by Snakemake's own reader (JSON, or YAML)."""
+    from snakemake.common.configfile import load_configfile
+    from snakemake_interface_common.exceptions import WorkflowError
+
+    if not path.is_file():
+        raise ConfigError(f"configuration file not found: {path}")
     try:
-        with open(path, encoding="utf-8") as fh:
-            config = yaml.safe_load(fh)
-    except FileNotFoundError:
-        raise ConfigError(f"configuration file not found: {path}") from None
-    except yaml.YAMLError as exc:
+        data = load_configfile(path)
+    except WorkflowError as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if "keys at top level" in msg:
+            msg = "expected a mapping of keys at the top level"
+        raise ConfigError(f"{path}: {msg}") from None
+    except Exception as exc:  # yaml errors that Snakemake's reader lets through
         raise ConfigError(f"{path}: not valid YAML: {exc}") from None
-    if not isinstance(config, dict):
-        raise ConfigError(f"{path}: expected a mapping of keys at the top level")
-    return validate_config(config, source=str(path))
+    return plain(data)
+
+
+def merge_files(
+    paths: Sequence[str | Path], *, base: str | Path | None | bool = True
+) -> dict[str, Any]:
+    """The configuration Snakemake runs for ``snakemake --configfile PATHS...``: the
+    Snakefile's ``configfile:`` (``base``; ``True``: :func:`default_config_path`,
+    ``None`` or ``False``: none), then the files in order, merged by Snakemake's own
+    ``update_config`` (mappings key by key, any other value replaced). Not validated."""
+    from snakemake.utils import update_config
+
+    if base is True:
+        base = default_config_path()
+    overwrite: dict[str, Any] = {}
+    for path in paths:
+        update_config(overwrite, _read_file(Path(path)))
+    config: dict[str, Any] = {}
+    if base:
+        update_config(config, _read_file(Path(base)))
+    update_config(config, overwrite)
+    return config
+
+
+def load_config(
+    paths: str | Path | Sequence[str | Path] = (), *, base: str | Path | None | bool = True
+) -> dict[str, Any]:
+    """The validated configuration, every default filled in, that Snakemake runs for
+    ``snakemake --configfile PATHS...`` (:func:`merge_files`): ``rliac config check``
+    and every ``--config`` of the ``rliac`` command see exactly what the workflow runs.
+    Errors name the last file given (or the base)."""
+    if isinstance(paths, str | Path):
+        paths = [paths]
+    paths = [Path(p) for p in paths]
+    config = merge_files(paths, base=base)
+    source = str(paths[-1]) if paths else str(base if base is not True else "config")
+    return validate_config(config, source=source)
 
 
 def intrinsics(config: dict[str, Any]) -> Intrinsics:
@@ -397,14 +568,14 @@ def write_config(path: str | Path, config: dict[str, Any]) -> None:
         "# The configuration this experiment ran with, every default filled in.\n"
         "# Rerun it with: snakemake --cores 2 --configfile <this file>\n"
     )
-    text += yaml.safe_dump(_plain(config), sort_keys=False, allow_unicode=True)
+    text += yaml.safe_dump(plain(config), sort_keys=False, allow_unicode=True)
     write_text(path, text)
 
 
-def _plain(value: Any) -> Any:
+def plain(value: Any) -> Any:
     """Snakemake's config objects as plain dicts and lists."""
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): plain(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
+        return [plain(v) for v in value]
     return value

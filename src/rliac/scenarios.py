@@ -17,8 +17,10 @@ key by key, anything else replaced), validated against the schema before any job
 perception: the run-level keys of ``simulation`` (not the sweep's own ``graphs``,
 ``strategies``, ``motivations``, ``motivation_strategy``, nor ``grid``, which the
 learning samples depend on; ``seeds`` may be overridden), ``learner``, ``progress``,
-``planner`` and ``results``. The data, the perception and the samples are the base
-experiment's.
+``planner`` and ``results``, and the top-level ``simulation_seed`` (the seeds of the runs:
+a scenario that changes only it repeats the experiment with other runs, which says
+whether a verdict depends on the seeds, ``config/stability.yaml``). The data, the
+perception and the samples are the base experiment's.
 
 Only what differs is rerun. :data:`AFFECTS` says which runs each configuration key can
 change; a scenario reruns, under its own folder, the runs that one of its overridden
@@ -52,6 +54,11 @@ BASE = "default"
 
 SECTIONS = ("simulation", "learner", "progress", "planner", "results")
 """The configuration sections a scenario may override."""
+
+TOP_KEYS = ("simulation_seed",)
+"""The top-level (scalar) configuration keys a scenario may override."""
+
+OVERRIDABLE = SECTIONS + TOP_KEYS
 
 SWEEP_KEYS = ("graphs", "strategies", "motivations", "motivation_strategy", "grid")
 """Keys of ``simulation`` a scenario may not override: the sweep stays the base one (and
@@ -103,6 +110,7 @@ UNCERTAINTY_RUNS = Runs(
 )
 
 AFFECTS: tuple[tuple[str, Runs], ...] = (
+    ("simulation_seed", EVERY_RUN),
     ("simulation.seeds", NO_RUN),
     ("simulation.epsilon", RLIAC_RUNS),
     ("simulation.epsilon_move", RLIAC_RUNS),
@@ -116,9 +124,10 @@ AFFECTS: tuple[tuple[str, Runs], ...] = (
 changes every run (conservative). Each entry is what the code reads: only RL-IAC's
 ``plan`` reads ``epsilon`` and ``epsilon_move``, only IAC's ``iac_epsilon``, only RL-IAC
 builds a planner, only the uncertainty motivation reads the uncertainty's form, the
-results stage reads ``results`` after the runs, and ``seeds`` says how many runs there
-are, not what one run does. ``tests/test_scenarios.py`` checks each entry on a small
-world: a run that a key does not affect is byte-identical with and without it.
+results stage reads ``results`` after the runs, ``seeds`` says how many runs there
+are, not what one run does, and ``simulation_seed`` gives every run another seed.
+``tests/test_scenarios.py`` checks each entry on a small world: a run that a key does
+not affect is byte-identical with and without it.
 
 A strategy or motivation that is not one of rliac's own (a plugin) is conservatively
 taken to be affected by every key whose runs are not :data:`NO_RUN`."""
@@ -132,8 +141,18 @@ def runs_affected_by(key: str) -> Runs:
     return EVERY_RUN
 
 
-def _own(cls: type, module: str) -> bool:
-    return cls.__module__ == module
+OWN_MODULES = (
+    "rliac.explore.strategies",
+    "rliac.explore.motivations",
+    "rliac.explore.progress",
+)
+"""The modules of rliac's own strategies and motivations, which :data:`AFFECTS` describes
+(plugins are ``strategy_<name>`` / ``motivation_<name>`` modules, or named in
+``RLIAC_PLUGINS``)."""
+
+
+def _own(cls: type) -> bool:
+    return cls.__module__ in OWN_MODULES
 
 
 def affects(key: str, strategy: str, motivation: str) -> bool:
@@ -152,7 +171,7 @@ def affects(key: str, strategy: str, motivation: str) -> bool:
         mot = MOTIVATIONS[motivation]
     except KeyError as exc:
         raise ConfigError(f"scenarios: unknown strategy or motivation {exc.args[0]!r}") from None
-    if not (_own(cls, "rliac.explore.strategies") and _own(mot, "rliac.explore.progress")):
+    if not (_own(cls) and _own(mot)):
         return True  # a plugin: it may read any key
     return runs(cls, motivation)
 
@@ -287,7 +306,7 @@ def _check_overrides(name: str, spec: Mapping[str, Any], source: str) -> None:
         )
     if not isinstance(spec, Mapping):
         raise ConfigError(f"{source}: invalid value for '{where}': expected a mapping of overrides")
-    allowed = set(SECTIONS) | {"reruns", "description"}
+    allowed = set(OVERRIDABLE) | {"reruns", "description"}
     for key, value in spec.items():
         if key not in allowed:
             raise ConfigError(
@@ -299,6 +318,8 @@ def _check_overrides(name: str, spec: Mapping[str, Any], source: str) -> None:
             raise ConfigError(
                 f"{source}: invalid value for '{where}.{key}': expected a mapping of keys"
             )
+        if key in TOP_KEYS and isinstance(value, Mapping | list):
+            raise ConfigError(f"{source}: invalid value for '{where}.{key}': expected a number")
     reruns = spec.get("reruns", "auto")
     if reruns not in RERUNS:
         raise ConfigError(
@@ -312,7 +333,7 @@ def _check_overrides(name: str, spec: Mapping[str, Any], source: str) -> None:
                 "the runs, and the grid the learning samples are made on); seeds may be "
                 "overridden"
             )
-    overrides = {k: spec[k] for k in SECTIONS if k in spec}
+    overrides = {k: spec[k] for k in OVERRIDABLE if k in spec}
     if not leaf_keys(overrides):
         raise ConfigError(f"{source}: '{where}' overrides nothing")
 
@@ -326,7 +347,7 @@ def build_scenario(
     from rliac.config import check_consistency, validate_config
 
     _check_overrides(name, spec, source)
-    overrides = _plain({k: spec[k] for k in SECTIONS if k in spec})
+    overrides = _plain({k: spec[k] for k in OVERRIDABLE if k in spec})
     base = {k: v for k, v in _plain(config).items() if k != "scenarios"}
     merged = merge(base, overrides)
     prefix = f"scenarios.define.{name}"
@@ -429,7 +450,9 @@ __all__ = [
     "NO_RUN",
     "RERUNS",
     "RLIAC_RUNS",
+    "OVERRIDABLE",
     "SECTIONS",
+    "TOP_KEYS",
     "SWEEP_KEYS",
     "UNCERTAINTY_RUNS",
     "Runs",

@@ -2,11 +2,9 @@
 
 from pathlib import Path
 
-import jsonschema
-
 from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
 
+import rliac.analysis.runs
 import rliac.config
 import rliac.data.fingerprint
 import rliac.data.prepare
@@ -14,36 +12,30 @@ import rliac.errors
 import rliac.layout as layout
 import rliac.scenarios
 
+# the same validation as `rliac config check` (schema, defaults, consistency), in place
 try:
-    validate(config, "../schemas/config.schema.yaml", set_default=True)
-except WorkflowError as exc:
-    cause = exc.__cause__ or exc.__context__
-    if not isinstance(cause, jsonschema.ValidationError):
-        raise
-    raise WorkflowError(rliac.config.describe_validation_error(cause)) from None
-
-try:
-    rliac.config.check_consistency(config)
+    rliac.config.validate_config(config)
 except rliac.errors.ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 
 
 EXP = config["experiment"]
-RESULTS = f"results/{EXP}"
-LOGS = f"{RESULTS}/logs"
-BENCH = f"{RESULTS}/benchmarks"
+# the results' folders (rliac.layout, where every path of the workflow is made)
+RESULTS = str(layout.experiment_dir(config))
+LOGS = str(layout.logs_dir(config))
+BENCH = str(layout.benchmarks_dir(config))
 MANIFEST = str(layout.manifest_path(config))
 SOURCE = config["dataset"]["source"]
 SEQUENCES = rliac.config.sequences(config)  # [(scene, sequence, role)]
 SCENE_OF = {seq: scene for scene, seq, _ in SEQUENCES}
 SEQUENCE_NAMES = [seq for _, seq, _ in SEQUENCES]
 ROLE_OF = {seq: role for _, seq, role in SEQUENCES}
-PERC = f"{RESULTS}/perception"
-CACHE = f"{RESULTS}/cache"
-QC = f"{RESULTS}/qc"
+PERC = str(layout.perception_dir(config))
+CACHE = str(layout.cache_dir(config))
+QC = str(layout.qc_dir(config))
 CACHE_FORMAT = config["cache"]["format"]
-RUNS = f"{RESULTS}/runs"
-FIGURES = f"{RESULTS}/figures"
+RUNS = str(layout.runs_dir(config))
+FIGURES = str(layout.figures_dir(config))
 ROOM_SEQUENCES = [seq for _, seq, role in SEQUENCES if role == "room"]
 CORRIDOR_SEQUENCES = [seq for _, seq, role in SEQUENCES if role == "corridor"]
 SIM = config["simulation"]
@@ -69,15 +61,8 @@ wildcard_constraints:
 def synthetic_sequence_outputs(scene, sequence):
     """Files and folders that make up one rendered synthetic sequence (corridor
     sequences have no .mat labels, like the dataset's `background` scene)."""
-    out = {
-        "frames": f"{SYN_ROOT}/{scene}/{sequence}",
-        "masks": f"{SYN_GT}/{scene}/{sequence}",
-        "poses": f"{SYN_GT}/{scene}/{sequence}_poses.txt",
-        "info": f"{SYN_GT}/{scene}/{sequence}_info.json",
-    }
-    if scene != "background":
-        out["labels"] = f"{SYN_ROOT}/{scene}/{sequence}.mat"
-    return out
+    files = layout.synthetic_sequence_files(config, scene, sequence)
+    return {name: str(path) for name, path in files.items()}
 
 
 # The real dataset: an extracted copy given by the user (dataset.root), or the
@@ -85,7 +70,7 @@ def synthetic_sequence_outputs(scene, sequence):
 # rule's output, so that Snakemake never deletes a folder the download did not make).
 DATASET_ROOT = config["dataset"]["root"]
 DOWNLOAD_DIR = config["dataset"]["download_dir"]
-DOWNLOAD_RECEIPT = f"{Path(DOWNLOAD_DIR)}.download.json"
+DOWNLOAD_RECEIPT = str(layout.download_receipt(config))
 if SOURCE != "synthetic" and DATASET_ROOT and not Path(DATASET_ROOT).is_dir():
     raise WorkflowError(
         f"config: 'dataset.root' is {DATASET_ROOT!r}, which is not a folder (a relative "
@@ -156,64 +141,55 @@ def sequence_inputs(wildcards):
 
 def perception_targets():
     """Everything the perception stage makes for every sequence of the experiment."""
-    targets = [f"{QC}/odometry.tsv", f"{QC}/trajectories.png", f"{QC}/segmentation.tsv"]
+    names = ["odometry.tsv", "trajectories.png", "segmentation.tsv"]
+    targets = [layout.qc_path(config, name) for name in names]
     for seq in SEQUENCE_NAMES:
         targets += [
-            f"{CACHE}/{seq}.{CACHE_FORMAT}",
-            f"{PERC}/regions/{seq}_regions.tsv",
-            f"{PERC}/regions/{seq}_centroids.tsv",
-            f"{QC}/masks/{seq}.png",
+            layout.cache_path(config, seq),
+            layout.sequence_path(config, "region_frames", seq),
+            layout.sequence_path(config, "region_centroids", seq),
+            layout.sequence_path(config, "masks_figure", seq),
         ]
-    return targets
+    return [str(path) for path in targets]
 
 
 def run_seed(wildcards):
-    """The seed of one run: the experiment's seed and the run's number together."""
-    return int(config["seed"]) * 100003 + int(wildcards.seed)
+    """The seed of one run (rliac.config.run_seed, as `rliac simulate --seed K`)."""
+    return rliac.config.run_seed(config, int(wildcards.seed))
 
 
 def run_targets():
-    """Every run table of the sweep."""
+    """Every run table of the sweep (rliac.analysis.runs.sweep_runs)."""
     return [
-        f"{RUNS}/{g}/{s}/{m}/seed{k}.tsv"
-        for g in SIM["graphs"]
-        for s, m in RUN_COMBOS
-        for k in range(SIM["seeds"])
+        rliac.analysis.runs.run_path(RUNS, key)
+        for key in rliac.analysis.runs.sweep_runs(SIM)
     ]
 
 
-def runs_of(strategies=None, motivations=None):
-    """Run tables of the sweep, optionally only some strategies / motivations."""
-    return [
-        f"{RUNS}/{g}/{s}/{m}/seed{k}.tsv"
-        for g in SIM["graphs"]
-        for s, m in RUN_COMBOS
-        if (strategies is None or s in strategies)
-        and (motivations is None or m in motivations)
-        for k in range(SIM["seeds"])
-    ]
-
-
-FIG6 = config["results"]["fig6"]
+# the runs each figure reads, chosen by the package (rliac.analysis.runs.figure_runs)
 FIGURE_RUNS = {
-    "fig6": [
-        f"{RUNS}/{FIG6['graph']}/{FIG6['strategy']}/{FIG6['motivation']}/seed{k}.tsv"
-        for k in range(SIM["seeds"])
-    ],
-    "fig7": runs_of(motivations=["progress"]),
-    "fig8": runs_of(motivations=["progress"]),
-    "fig9": runs_of(strategies=[SIM["motivation_strategy"]]),
+    fig: [
+        rliac.analysis.runs.run_path(RUNS, key)
+        for key in rliac.analysis.runs.figure_runs(fig, SIM, config["results"])
+    ]
+    for fig in layout.FIGURE_STEMS
 }
 FIGURE_NAMES = layout.FIGURE_STEMS
-TABLES = f"{RESULTS}/tables"
+TABLES = str(layout.tables_dir(config))
 
 
 def results_targets():
     """Every figure and table of the results stage."""
-    out = [f"{TABLES}/claims.tsv", f"{TABLES}/summary.tsv", f"{RESULTS}/config.yaml"]
+    out = [
+        layout.table_path(config, "claims.tsv"),
+        layout.table_path(config, "summary.tsv"),
+        layout.config_path(config),
+    ]
     for name in FIGURE_NAMES.values():
-        out += [f"{FIGURES}/{name}.png", f"{FIGURES}/{name}.pdf"]
-    return out
+        out += [
+            layout.figure_path(config, name + suffix) for suffix in (".png", ".pdf")
+        ]
+    return [str(path) for path in out]
 
 
 # Scenarios (rliac.scenarios; rules in scenarios.smk): a scenario reruns under
@@ -261,8 +237,8 @@ def scenario_targets():
         return []
     out = ablation_inputs()[1:]
     out += [
-        f"{TABLES}/ablation.tsv",
-        f"{FIGURES}/ablation.png",
-        f"{FIGURES}/ablation.pdf",
+        str(layout.table_path(config, "ablation.tsv")),
+        str(layout.figure_path(config, "ablation.png")),
+        str(layout.figure_path(config, "ablation.pdf")),
     ]
     return out

@@ -1,21 +1,24 @@
 # Data stage: the synthetic building (offline default) or UW RGB-D Scenes v1, and the
 # dataset manifest that later stages read.
 
+# the files of one rendered sequence, with its scene and name as wildcards
+SYNTHETIC = synthetic_sequence_outputs("{scene}", "{sequence}")
+
 
 rule synthesize_sequence:
     """Render one room sequence of the synthetic building in the RGB-D Scenes v1
     layout (frames and .mat boxes), with its exact object masks, camera poses and
     scene description."""
     output:
-        frames=directory(f"{SYN_ROOT}/{{scene}}/{{sequence}}"),
-        labels=f"{SYN_ROOT}/{{scene}}/{{sequence}}.mat",
-        masks=directory(f"{SYN_GT}/{{scene}}/{{sequence}}"),
-        poses=f"{SYN_GT}/{{scene}}/{{sequence}}_poses.txt",
-        info=f"{SYN_GT}/{{scene}}/{{sequence}}_info.json",
+        frames=directory(SYNTHETIC["frames"]),
+        labels=SYNTHETIC["labels"],
+        masks=directory(SYNTHETIC["masks"]),
+        poses=SYNTHETIC["poses"],
+        info=SYNTHETIC["info"],
     log:
-        f"{LOGS}/synthesize/{{scene}}/{{sequence}}.log",
+        layout.log_path(config, "synthesize/{scene}/{sequence}"),
     benchmark:
-        f"{BENCH}/synthesize/{{scene}}/{{sequence}}.tsv"
+        layout.benchmark_path(config, "synthesize/{scene}/{sequence}")
     wildcard_constraints:
         scene=r"room[0-9]+",
     conda:
@@ -35,14 +38,14 @@ rule synthesize_sequence:
 
 use rule synthesize_sequence as synthesize_corridor_sequence with:
     output:
-        frames=directory(f"{SYN_ROOT}/{{scene}}/{{sequence}}"),
-        masks=directory(f"{SYN_GT}/{{scene}}/{{sequence}}"),
-        poses=f"{SYN_GT}/{{scene}}/{{sequence}}_poses.txt",
-        info=f"{SYN_GT}/{{scene}}/{{sequence}}_info.json",
+        frames=directory(SYNTHETIC["frames"]),
+        masks=directory(SYNTHETIC["masks"]),
+        poses=SYNTHETIC["poses"],
+        info=SYNTHETIC["info"],
     log:
-        f"{LOGS}/synthesize/{{scene}}/{{sequence}}.log",
+        layout.log_path(config, "synthesize/{scene}/{sequence}"),
     benchmark:
-        f"{BENCH}/synthesize/{{scene}}/{{sequence}}.tsv"
+        layout.benchmark_path(config, "synthesize/{scene}/{sequence}")
     # Corridor sequences have nothing salient and, like the dataset's own
     # `background` scene, no .mat labels file.
     wildcard_constraints:
@@ -62,9 +65,9 @@ rule download_rgbd_scenes:
     output:
         DOWNLOAD_RECEIPT,
     log:
-        f"{LOGS}/download_rgbd_scenes.log",
+        layout.log_path(config, "download_rgbd_scenes"),
     benchmark:
-        f"{BENCH}/download_rgbd_scenes.tsv"
+        layout.benchmark_path(config, "download_rgbd_scenes")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -88,9 +91,9 @@ rule dataset_manifest:
     output:
         MANIFEST,
     log:
-        f"{LOGS}/dataset_manifest.log",
+        layout.log_path(config, "dataset_manifest"),
     benchmark:
-        f"{BENCH}/dataset_manifest.tsv"
+        layout.benchmark_path(config, "dataset_manifest")
     conda:
         "../envs/rliac.yaml"
     threads: 1

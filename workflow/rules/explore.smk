@@ -2,17 +2,21 @@
 # graphs (short and long corridor), and one simulation job per
 # graph x strategy x motivation x seed.
 
+# one run's wildcards, and its name in runs/, logs/ and benchmarks/ (rliac.layout)
+RUN = ("{graph}", "{strategy}", "{motivation}", "{seed}")
+RUN_NAME = layout.run_name(*RUN)
+
 
 rule samples:
     """Features and labels of every frame of a sequence on the R x R learning grid."""
     input:
-        cache=f"{CACHE}/{{sequence}}.{CACHE_FORMAT}",
+        cache=layout.cache_path(config, "{sequence}"),
     output:
-        f"{RESULTS}/samples/{{sequence}}.npz",
+        layout.sequence_path(config, "samples", "{sequence}"),
     log:
-        f"{LOGS}/samples/{{sequence}}.log",
+        layout.log_path(config, "samples/{sequence}"),
     benchmark:
-        f"{BENCH}/samples/{{sequence}}.tsv"
+        layout.benchmark_path(config, "samples/{sequence}")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -28,24 +32,20 @@ rule samples:
 rule navigation_graph:
     """The building as a navigation graph (paper Fig. 4), from the region tables."""
     input:
-        frames=expand(
-            f"{PERC}/regions/{{sequence}}_regions.tsv", sequence=SEQUENCE_NAMES
-        ),
-        centroids=expand(
-            f"{PERC}/regions/{{sequence}}_centroids.tsv", sequence=SEQUENCE_NAMES
-        ),
+        frames=layout.sequence_paths(config, "region_frames", SEQUENCE_NAMES),
+        centroids=layout.sequence_paths(config, "region_centroids", SEQUENCE_NAMES),
     output:
-        graph=f"{RESULTS}/graphs/{{graph}}.json",
-        region_map=f"{RESULTS}/graphs/{{graph}}_region_map.dat",
+        graph=layout.graph_path(config, "{graph}"),
+        region_map=layout.region_map_path(config, "{graph}"),
         png=report(
-            f"{FIGURES}/fig4_navigation_graph_{{graph}}.png",
+            layout.navigation_graph_figure(config, "{graph}", ".png"),
             caption="../report/fig4.rst",
             category="3. Figures",
             labels={"figure": "fig4 ({graph} corridor)"},
         ),
-        pdf=f"{FIGURES}/fig4_navigation_graph_{{graph}}.pdf",
+        pdf=layout.navigation_graph_figure(config, "{graph}", ".pdf"),
     log:
-        f"{LOGS}/navigation_graph/{{graph}}.log",
+        layout.log_path(config, "navigation_graph/{graph}"),
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -63,21 +63,17 @@ rule navigation_graph:
 rule simulate:
     """One exploration run: a strategy driven by a motivation, from one seed."""
     input:
-        graph=f"{RESULTS}/graphs/{{graph}}.json",
-        frames=expand(
-            f"{PERC}/regions/{{sequence}}_regions.tsv", sequence=SEQUENCE_NAMES
-        ),
-        centroids=expand(
-            f"{PERC}/regions/{{sequence}}_centroids.tsv", sequence=SEQUENCE_NAMES
-        ),
-        samples=expand(f"{RESULTS}/samples/{{sequence}}.npz", sequence=SEQUENCE_NAMES),
+        graph=layout.graph_path(config, "{graph}"),
+        frames=layout.sequence_paths(config, "region_frames", SEQUENCE_NAMES),
+        centroids=layout.sequence_paths(config, "region_centroids", SEQUENCE_NAMES),
+        samples=layout.sequence_paths(config, "samples", SEQUENCE_NAMES),
     output:
-        table=f"{RUNS}/{{graph}}/{{strategy}}/{{motivation}}/seed{{seed}}.tsv",
-        log=f"{RUNS}/{{graph}}/{{strategy}}/{{motivation}}/seed{{seed}}.mcap",
+        table=layout.run_path(layout.runs_dir(config), *RUN),
+        log=layout.run_path(layout.runs_dir(config), *RUN, ".mcap"),
     log:
-        f"{LOGS}/simulate/{{graph}}/{{strategy}}/{{motivation}}/seed{{seed}}.log",
+        layout.log_path(config, "simulate", RUN_NAME),
     benchmark:
-        f"{BENCH}/simulate/{{graph}}/{{strategy}}/{{motivation}}/seed{{seed}}.tsv"
+        layout.benchmark_path(config, "simulate", RUN_NAME)
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -98,26 +94,22 @@ rule learnability:
     """Per room: the segmentation as a teacher, the ceiling of a forest trained on all
     training frames, and the learning curve in random frame orders (quality control)."""
     input:
-        samples=expand(f"{RESULTS}/samples/{{sequence}}.npz", sequence=ROOM_SEQUENCES),
-        frames=expand(
-            f"{PERC}/regions/{{sequence}}_regions.tsv", sequence=ROOM_SEQUENCES
-        ),
-        centroids=expand(
-            f"{PERC}/regions/{{sequence}}_centroids.tsv", sequence=ROOM_SEQUENCES
-        ),
+        samples=layout.sequence_paths(config, "samples", ROOM_SEQUENCES),
+        frames=layout.sequence_paths(config, "region_frames", ROOM_SEQUENCES),
+        centroids=layout.sequence_paths(config, "region_centroids", ROOM_SEQUENCES),
     output:
-        table=f"{QC}/learnability.tsv",
-        curves=f"{QC}/learnability_curves.tsv",
+        table=layout.qc_path(config, "learnability.tsv"),
+        curves=layout.qc_path(config, "learnability_curves.tsv"),
         figure=report(
-            f"{QC}/learnability.png",
+            layout.qc_path(config, "learnability.png"),
             caption="../report/qc_learnability.rst",
             category="5. Quality control",
             labels={"figure": "learnability"},
         ),
     log:
-        f"{LOGS}/learnability.log",
+        layout.log_path(config, "learnability"),
     benchmark:
-        f"{BENCH}/learnability.tsv"
+        layout.benchmark_path(config, "learnability")
     conda:
         "../envs/rliac.yaml"
     threads: 1

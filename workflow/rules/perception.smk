@@ -9,13 +9,13 @@ rule odometry:
     input:
         unpack(sequence_inputs),
     output:
-        tum=f"{PERC}/poses/{{sequence}}.tum",
-        ground=f"{PERC}/poses/{{sequence}}_ground.tsv",
-        steps=f"{PERC}/poses/{{sequence}}_steps.json",
+        tum=layout.sequence_path(config, "trajectory", "{sequence}"),
+        ground=layout.sequence_path(config, "ground_poses", "{sequence}"),
+        steps=layout.sequence_path(config, "odometry_steps", "{sequence}"),
     log:
-        f"{LOGS}/odometry/{{sequence}}.log",
+        layout.log_path(config, "odometry/{sequence}"),
     benchmark:
-        f"{BENCH}/odometry/{{sequence}}.tsv"
+        layout.benchmark_path(config, "odometry/{sequence}")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -24,6 +24,8 @@ rule odometry:
         runtime=20,
     params:
         odometry=config["odometry"],
+        # the frame rate of the synthetic camera (its velocity prior); None on real data
+        fps=config["synthetic"]["fps"] if SOURCE == "synthetic" else None,
     script:
         "../scripts/odometry.py"
 
@@ -34,11 +36,11 @@ rule segmentation:
     input:
         unpack(sequence_inputs),
     output:
-        f"{PERC}/segmentation/{{sequence}}.npz",
+        layout.sequence_path(config, "segmentation", "{sequence}"),
     log:
-        f"{LOGS}/segmentation/{{sequence}}.log",
+        layout.log_path(config, "segmentation/{sequence}"),
     benchmark:
-        f"{BENCH}/segmentation/{{sequence}}.tsv"
+        layout.benchmark_path(config, "segmentation/{sequence}")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -47,7 +49,8 @@ rule segmentation:
         runtime=20,
     params:
         segmentation=config["segmentation"],
-        features=config["features"],
+        # the feature grid only: the masks are sampled on it
+        grid_width=config["features"]["width"],
         seed=config["seed"],
     script:
         "../scripts/segmentation.py"
@@ -58,11 +61,11 @@ rule features:
     input:
         unpack(sequence_inputs),
     output:
-        f"{PERC}/features/{{sequence}}.npz",
+        layout.sequence_path(config, "features", "{sequence}"),
     log:
-        f"{LOGS}/features/{{sequence}}.log",
+        layout.log_path(config, "features/{sequence}"),
     benchmark:
-        f"{BENCH}/features/{{sequence}}.tsv"
+        layout.benchmark_path(config, "features/{sequence}")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -83,16 +86,16 @@ rule groundtruth:
         unpack(sequence_inputs),
         # the segmentation, when the evaluation masks are taken from it
         segmentation=lambda w: (
-            f"{PERC}/segmentation/{w.sequence}.npz"
+            str(layout.sequence_path(config, "segmentation", w.sequence))
             if config["groundtruth"]["source"] == "segmentation"
             else []
         ),
     output:
-        f"{PERC}/groundtruth/{{sequence}}.npz",
+        layout.sequence_path(config, "groundtruth", "{sequence}"),
     log:
-        f"{LOGS}/groundtruth/{{sequence}}.log",
+        layout.log_path(config, "groundtruth/{sequence}"),
     benchmark:
-        f"{BENCH}/groundtruth/{{sequence}}.tsv"
+        layout.benchmark_path(config, "groundtruth/{sequence}")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -101,7 +104,8 @@ rule groundtruth:
         runtime=20,
     params:
         segmentation=config["segmentation"],
-        features=config["features"],
+        # the feature grid only: the masks are sampled on it
+        grid_width=config["features"]["width"],
         seed=config["seed"],
         source=config["groundtruth"]["source"],
         role=lambda w: ROLE_OF[w.sequence],
@@ -113,14 +117,14 @@ rule regions:
     """Split a sequence into regions from its ground-plane poses; hold out the
     evaluation frames."""
     input:
-        ground=f"{PERC}/poses/{{sequence}}_ground.tsv",
+        ground=layout.sequence_path(config, "ground_poses", "{sequence}"),
     output:
-        frames=f"{PERC}/regions/{{sequence}}_regions.tsv",
-        centroids=f"{PERC}/regions/{{sequence}}_centroids.tsv",
+        frames=layout.sequence_path(config, "region_frames", "{sequence}"),
+        centroids=layout.sequence_path(config, "region_centroids", "{sequence}"),
     log:
-        f"{LOGS}/regions/{{sequence}}.log",
+        layout.log_path(config, "regions/{sequence}"),
     benchmark:
-        f"{BENCH}/regions/{{sequence}}.tsv"
+        layout.benchmark_path(config, "regions/{sequence}")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -139,16 +143,16 @@ rule cache:
     simulation reads instead of recomputing anything."""
     input:
         unpack(sequence_inputs),
-        tum=f"{PERC}/poses/{{sequence}}.tum",
-        segmentation=f"{PERC}/segmentation/{{sequence}}.npz",
-        groundtruth=f"{PERC}/groundtruth/{{sequence}}.npz",
-        features=f"{PERC}/features/{{sequence}}.npz",
+        tum=layout.sequence_path(config, "trajectory", "{sequence}"),
+        segmentation=layout.sequence_path(config, "segmentation", "{sequence}"),
+        groundtruth=layout.sequence_path(config, "groundtruth", "{sequence}"),
+        features=layout.sequence_path(config, "features", "{sequence}"),
     output:
-        f"{CACHE}/{{sequence}}.{CACHE_FORMAT}",
+        layout.cache_path(config, "{sequence}"),
     log:
-        f"{LOGS}/cache/{{sequence}}.log",
+        layout.log_path(config, "cache/{sequence}"),
     benchmark:
-        f"{BENCH}/cache/{{sequence}}.tsv"
+        layout.benchmark_path(config, "cache/{sequence}")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -166,19 +170,19 @@ rule qc_odometry:
     """Trajectory errors against the true poses (synthetic data) and a top view."""
     input:
         manifest=MANIFEST,
-        tum=expand(f"{PERC}/poses/{{sequence}}.tum", sequence=SEQUENCE_NAMES),
-        ground=expand(f"{PERC}/poses/{{sequence}}_ground.tsv", sequence=SEQUENCE_NAMES),
-        steps=expand(f"{PERC}/poses/{{sequence}}_steps.json", sequence=SEQUENCE_NAMES),
+        tum=layout.sequence_paths(config, "trajectory", SEQUENCE_NAMES),
+        ground=layout.sequence_paths(config, "ground_poses", SEQUENCE_NAMES),
+        steps=layout.sequence_paths(config, "odometry_steps", SEQUENCE_NAMES),
     output:
-        table=f"{QC}/odometry.tsv",
+        table=layout.qc_path(config, "odometry.tsv"),
         figure=report(
-            f"{QC}/trajectories.png",
+            layout.qc_path(config, "trajectories.png"),
             caption="../report/qc_trajectories.rst",
             category="5. Quality control",
             labels={"figure": "trajectories"},
         ),
     log:
-        f"{LOGS}/qc_odometry.log",
+        layout.log_path(config, "qc_odometry"),
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -192,16 +196,12 @@ rule qc_odometry:
 rule qc_segmentation:
     """Precision and recall of the segmentation labels against the evaluation masks."""
     input:
-        segmentation=expand(
-            f"{PERC}/segmentation/{{sequence}}.npz", sequence=SEQUENCE_NAMES
-        ),
-        groundtruth=expand(
-            f"{PERC}/groundtruth/{{sequence}}.npz", sequence=SEQUENCE_NAMES
-        ),
+        segmentation=layout.sequence_paths(config, "segmentation", SEQUENCE_NAMES),
+        groundtruth=layout.sequence_paths(config, "groundtruth", SEQUENCE_NAMES),
     output:
-        table=f"{QC}/segmentation.tsv",
+        table=layout.qc_path(config, "segmentation.tsv"),
     log:
-        f"{LOGS}/qc_segmentation.log",
+        layout.log_path(config, "qc_segmentation"),
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -218,17 +218,17 @@ rule masks_figure:
     """A few frames of a sequence with their segmentation and evaluation masks."""
     input:
         unpack(sequence_inputs),
-        segmentation=f"{PERC}/segmentation/{{sequence}}.npz",
-        groundtruth=f"{PERC}/groundtruth/{{sequence}}.npz",
+        segmentation=layout.sequence_path(config, "segmentation", "{sequence}"),
+        groundtruth=layout.sequence_path(config, "groundtruth", "{sequence}"),
     output:
         report(
-            f"{QC}/masks/{{sequence}}.png",
+            layout.sequence_path(config, "masks_figure", "{sequence}"),
             caption="../report/qc_masks.rst",
             category="5. Quality control",
             labels={"figure": "masks", "sequence": "{sequence}"},
         ),
     log:
-        f"{LOGS}/masks_figure/{{sequence}}.log",
+        layout.log_path(config, "masks_figure/{sequence}"),
     conda:
         "../envs/rliac.yaml"
     threads: 1

@@ -7,26 +7,26 @@ rule claims:
     input:
         runs=run_targets(),
         # the corridor's share of the regions, for the novelty claim
-        graphs=expand(f"{RESULTS}/graphs/{{graph}}.json", graph=SIM["graphs"]),
+        graphs=[layout.graph_path(config, g) for g in SIM["graphs"]],
     output:
         tsv=report(
-            f"{TABLES}/claims.tsv",
+            layout.table_path(config, "claims.tsv"),
             caption="../report/claims_tsv.rst",
             category="1. Claims",
             labels={"table": "claims (TSV)"},
         ),
         html=report(
-            f"{TABLES}/claims.html",
+            layout.table_path(config, "claims.html"),
             caption="../report/claims.rst",
             category="1. Claims",
             labels={"table": "claims"},
         ),
         # the verdict counts, read by the report's captions (next to claims.tsv)
-        verdicts=f"{TABLES}/claims_verdicts.rst",
+        verdicts=layout.table_path(config, "claims_verdicts.rst"),
     log:
-        f"{LOGS}/results/claims.log",
+        layout.log_path(config, "results/claims"),
     benchmark:
-        f"{BENCH}/results/claims.tsv"
+        layout.benchmark_path(config, "results/claims")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -47,21 +47,21 @@ rule summary:
         runs=run_targets(),
     output:
         tsv=report(
-            f"{TABLES}/summary.tsv",
+            layout.table_path(config, "summary.tsv"),
             caption="../report/summary_tsv.rst",
             category="2. Summary",
             labels={"table": "summary (TSV)"},
         ),
         html=report(
-            f"{TABLES}/summary.html",
+            layout.table_path(config, "summary.html"),
             caption="../report/summary.rst",
             category="2. Summary",
             labels={"table": "summary"},
         ),
     log:
-        f"{LOGS}/results/summary.log",
+        layout.log_path(config, "results/summary"),
     benchmark:
-        f"{BENCH}/results/summary.tsv"
+        layout.benchmark_path(config, "results/summary")
     conda:
         "../envs/rliac.yaml"
     threads: 1
@@ -82,16 +82,16 @@ rule results_figure:
         runs=lambda w: FIGURE_RUNS[w.fig],
     output:
         png=report(
-            f"{FIGURES}/{{fig}}_{{name}}.png",
+            layout.figure_path(config, "{fig}_{name}.png"),
             caption="../report/results_figure.rst",
             category="3. Figures",
             labels={"figure": "{fig}"},
         ),
-        pdf=f"{FIGURES}/{{fig}}_{{name}}.pdf",
+        pdf=layout.figure_path(config, "{fig}_{name}.pdf"),
     log:
-        f"{LOGS}/results/{{fig}}_{{name}}.log",
+        layout.log_path(config, "results/{fig}_{name}"),
     benchmark:
-        f"{BENCH}/results/{{fig}}_{{name}}.tsv"
+        layout.benchmark_path(config, "results/{fig}_{name}")
     wildcard_constraints:
         fig="fig[6-9]",
         name="|".join(FIGURE_NAMES[f].split("_", 1)[1] for f in FIGURE_NAMES),
@@ -113,13 +113,13 @@ rule experiment_config:
     """The configuration of the experiment, every default filled in."""
     output:
         report(
-            f"{RESULTS}/config.yaml",
+            layout.config_path(config),
             caption="../report/config.rst",
             category="4. Configuration",
             labels={"file": "config.yaml"},
         ),
     log:
-        f"{LOGS}/results/config.log",
+        layout.log_path(config, "results/config"),
     conda:
         "../envs/rliac.yaml"
     threads: 1

@@ -7,32 +7,33 @@
 
 use rule simulate as simulate_scenario with:
     output:
-        table=f"{RESULTS}/scenarios/{{scenario}}/runs/{{graph}}/{{strategy}}/{{motivation}}/seed{{seed}}.tsv",
-        log=f"{RESULTS}/scenarios/{{scenario}}/runs/{{graph}}/{{strategy}}/{{motivation}}/seed{{seed}}.mcap",
+        table=layout.run_path(layout.runs_dir(config, "{scenario}"), *RUN),
+        log=layout.run_path(layout.runs_dir(config, "{scenario}"), *RUN, ".mcap"),
     log:
-        f"{LOGS}/scenarios/{{scenario}}/simulate/{{graph}}/{{strategy}}/{{motivation}}/seed{{seed}}.log",
+        layout.log_path(config, "scenarios/{scenario}/simulate", RUN_NAME),
     benchmark:
-        f"{BENCH}/scenarios/{{scenario}}/simulate/{{graph}}/{{strategy}}/{{motivation}}/seed{{seed}}.tsv"
+        layout.benchmark_path(config, "scenarios/{scenario}/simulate", RUN_NAME)
     params:
         simulation=lambda w: scenario_section(w, "simulation"),
         learner=lambda w: scenario_section(w, "learner"),
         progress=lambda w: scenario_section(w, "progress"),
         planner=lambda w: scenario_section(w, "planner"),
-        seed=lambda w: run_seed(w),
+        # the scenario's own simulation_seed (config/stability.yaml changes only it)
+        seed=lambda w: rliac.config.run_seed(SCENARIOS[w.scenario].config, int(w.seed)),
 
 
 use rule claims as scenario_claims with:
     input:
         runs=scenario_run_inputs,
-        graphs=expand(f"{RESULTS}/graphs/{{graph}}.json", graph=SIM["graphs"]),
+        graphs=[layout.graph_path(config, g) for g in SIM["graphs"]],
     output:
-        tsv=f"{RESULTS}/scenarios/{{scenario}}/tables/claims.tsv",
-        html=f"{RESULTS}/scenarios/{{scenario}}/tables/claims.html",
-        verdicts=f"{RESULTS}/scenarios/{{scenario}}/tables/claims_verdicts.rst",
+        tsv=layout.table_path(config, "claims.tsv", "{scenario}"),
+        html=layout.table_path(config, "claims.html", "{scenario}"),
+        verdicts=layout.table_path(config, "claims_verdicts.rst", "{scenario}"),
     log:
-        f"{LOGS}/scenarios/{{scenario}}/claims.log",
+        layout.log_path(config, "scenarios/{scenario}/claims"),
     benchmark:
-        f"{BENCH}/scenarios/{{scenario}}/claims.tsv"
+        layout.benchmark_path(config, "scenarios/{scenario}/claims")
     params:
         simulation=lambda w: scenario_section(w, "simulation"),
         results=lambda w: scenario_section(w, "results"),
@@ -46,30 +47,30 @@ rule ablation:
         claims=ablation_inputs(),
     output:
         tsv=report(
-            f"{TABLES}/ablation.tsv",
+            layout.table_path(config, "ablation.tsv"),
             caption="../report/ablation_tsv.rst",
             category="6. Which choices decide which claims",
             labels={"result": "ablation (TSV)"},
         ),
         html=report(
-            f"{TABLES}/ablation.html",
+            layout.table_path(config, "ablation.html"),
             caption="../report/ablation.rst",
             category="6. Which choices decide which claims",
             labels={"result": "ablation (table)"},
         ),
         # the sentences, read by the report's captions (next to ablation.tsv)
-        sentences=f"{TABLES}/ablation_sentences.rst",
+        sentences=layout.table_path(config, "ablation_sentences.rst"),
         png=report(
-            f"{FIGURES}/ablation.png",
+            layout.figure_path(config, "ablation.png"),
             caption="../report/ablation_figure.rst",
             category="6. Which choices decide which claims",
             labels={"result": "ablation (figure)"},
         ),
-        pdf=f"{FIGURES}/ablation.pdf",
+        pdf=layout.figure_path(config, "ablation.pdf"),
     log:
-        f"{LOGS}/results/ablation.log",
+        layout.log_path(config, "results/ablation"),
     benchmark:
-        f"{BENCH}/results/ablation.tsv"
+        layout.benchmark_path(config, "results/ablation")
     conda:
         "../envs/rliac.yaml"
     threads: 1

@@ -14,7 +14,19 @@ properties:
     type: integer
     minimum: 0
     default: 0
-    description: Master seed. Every random choice of every job derives from it.
+    description: >-
+      Seed of the perception stage's random choices (segmentation and ground-truth
+      planes), of the learnability check's frame orders and of the claims' bootstrap.
+      The synthetic building, the regions and the exploration runs have their own
+      (synthetic.seed, regions.seed, simulation_seed).
+  simulation_seed:
+    type: integer
+    minimum: 0
+    default: 0
+    description: >-
+      Seed of the exploration runs: run k of the sweep (seed<k>.tsv) has the seed
+      simulation_seed * 100003 + k (rliac.config.run_seed). Changing it reruns the runs
+      and what reads them, not the perception stage.
   dataset:
     type: object
     additionalProperties: false
@@ -333,12 +345,23 @@ properties:
     default: {}
     description: The Q-learning planner of RL-IAC (rliac.explore.planner).
     properties:
-      mode: {type: string, enum: [paper, exact, time_aware], default: paper}
+      mode:
+        type: string
+        enum: [paper, exact]
+        default: paper
+        description: >-
+          How the paper's planner is computed: simulated episodes (paper) or the fixed
+          point of the same equations (exact). The time-aware planner is the strategy
+          rliac_time_aware, not a mode.
       episodes: {type: integer, minimum: 1, default: 1000}
       horizon_s: {type: number, exclusiveMinimum: 0, default: 3600.0}
       gamma: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.1}
       gamma_per_s: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.9}
-      learn_time_s: {type: number, exclusiveMinimum: 0, default: 1.0}
+      learn_time_s:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: The learn action's cost in the episodes; must equal simulation.learn_time_s.
       behaviour: {type: string, enum: [uniform, epsilon_greedy], default: uniform}
       epsilon_behaviour: {type: number, minimum: 0, maximum: 1, default: 1.0}
       max_steps_per_episode: {type: [integer, "null"], minimum: 1, default: null}
@@ -430,6 +453,7 @@ properties:
           properties:
             description: {type: string}
             reruns: {type: string, enum: [auto, all]}
+            simulation_seed: {type: integer, minimum: 0}
             simulation: {type: object}
             learner: {type: object}
             progress: {type: object}

@@ -14,7 +14,7 @@ from rliac.perception.odometry import OdometryParams
 
 def main(snakemake, logger):
     manifest = read_manifest(snakemake.input.manifest)
-    fps = snakemake.config["synthetic"]["fps"] if manifest.source == "synthetic" else None
+    fps = snakemake.params.fps if manifest.source == "synthetic" else None
     odometry_job(
         manifest.dataset_root,
         snakemake.wildcards.sequence,

@@ -6,9 +6,9 @@ from pathlib import Path
 # Use the rliac package of this checkout (also when run in a conda environment).
 sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))
 
+from rliac.formats.grid import FeatureGrid
 from rliac.formats.manifest import read_manifest
 from rliac.logs import run_script
-from rliac.perception.features import FeatureParams
 from rliac.perception.jobs import segmentation_job
 from rliac.perception.segmentation import SegmentationParams
 
@@ -20,7 +20,7 @@ def main(snakemake, logger):
         snakemake.wildcards.sequence,
         manifest.intrinsics,
         SegmentationParams.from_config(snakemake.params.segmentation),
-        FeatureParams.from_config(snakemake.params.features),
+        FeatureGrid(snakemake.params.grid_width),
         snakemake.output[0],
         seed=snakemake.params.seed,
         logger=logger,

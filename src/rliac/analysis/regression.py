@@ -1,15 +1,23 @@
-"""Regression values: a summary table's key numbers, with tolerances, kept under version
-control and compared with a fresh run of the same configuration.
+"""Regression values: a summary table's key numbers, kept under version control with the
+platform they were made on, and compared with a fresh run of the same configuration.
 
 The expected file (``tests/regression/ci_summary.tsv`` for ``config/ci.yaml``) has one row
-per graph x strategy x motivation with, for each checked quantity ``q`` of the summary
-(:data:`CHECKED`), the expected ``q`` and its tolerance ``q_tol``. The tolerance comes from
-the run-to-run spread over seeds: ``TOL_SE`` standard errors of the mean, the standard
-deviation pooled over every strategy and motivation of the same graph (with 2 seeds per
-row, one row's own standard deviation is too noisy to use alone), and never less than
-the quantity's floor in :data:`CHECKED`. A change of a mean by more than that is a change
-of behaviour, not the luck of the seeds; runs are deterministic, so an unchanged program
-gives exactly the expected values.
+per graph x strategy x motivation with the number of seeds and each checked quantity of
+the summary (:data:`CHECKED`), as the summary writes them. Beside it,
+``ci_summary.platform.json`` holds the :func:`fingerprint` of the platform that made them
+(machine, the CPU as numba's LLVM and numpy's SIMD dispatch see it, BLAS, Python and the
+versions of the numerical packages) and the sha256 of the summary file itself.
+
+Runs are deterministic on one platform, so the check has two modes:
+
+``exact``
+    on the platform of the values: every value is identical and the summary file has
+    the same bytes.
+``tolerance``
+    elsewhere (another CPU or library build may round differently): each quantity may
+    move by less than half the smallest difference between two rows of the same graph in
+    the expected table (:func:`tolerances`). Swapping two strategies' runs, or moving one
+    row by the smallest gap between two strategies, is still a difference.
 
 Refresh the expected values after an intended change of behaviour::
 
@@ -19,79 +27,227 @@ Refresh the expected values after an intended change of behaviour::
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+import platform
+from dataclasses import dataclass, field
+from importlib import metadata
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from rliac.atomic import atomic_path
 from rliac.errors import DataError
 from rliac.formats.tsv import read_tsv, write_tsv
 
 KEYS = ["graph", "strategy", "motivation"]
-# checked quantity -> the smallest tolerance (same unit as the quantity)
-CHECKED: dict[str, float] = {
-    "auc": 0.02,  # mean error over the run
-    "final_error": 0.03,
-    "corridor_share": 0.05,
-    "frames": 5.0,
-}
-TOL_SE = 2.0
+# the checked quantities of the summary (``<q>_mean`` there)
+CHECKED = ("auc", "final_error", "corridor_share", "frames")
+# the summary's own number format (rliac.formats.result_tables), so that the values read
+# back are the summary's values exactly
+FLOAT_FORMAT = "%.6g"
+# distributions whose build can change a computed number
+PACKAGES = (
+    "numpy",
+    "numba",
+    "llvmlite",
+    "scipy",
+    "scikit-learn",
+    "pandas",
+    "open3d-cpu",
+    "open3d",
+    "opencv-contrib-python-headless",
+)
+MODES = ("auto", "exact", "tolerance")
 
 DEFAULT_EXPECTED = Path("tests/regression/ci_summary.tsv")
 
 
-def expected_from_summary(summary: pd.DataFrame) -> pd.DataFrame:
-    """Expected values and tolerances from a summary table (:mod:`rliac.analysis.summary`)."""
-    out = summary[KEYS + ["seeds"]].copy()
-    n = summary["seeds"].to_numpy(float)
-    for q, floor in CHECKED.items():
-        var = summary[f"{q}_std"].astype(float) ** 2
-        pooled = var.groupby(summary["graph"]).transform("mean").to_numpy(float)
-        se = np.sqrt(pooled / n)
-        out[q] = summary[f"{q}_mean"]
-        out[f"{q}_tol"] = np.fmax(np.nan_to_num(TOL_SE * se, nan=floor), floor)
+def platform_path(expected_path: str | Path) -> Path:
+    """The platform file beside an expected table: ``<stem>.platform.json``."""
+    expected_path = Path(expected_path)
+    return expected_path.with_name(f"{expected_path.stem}.platform.json")
+
+
+def fingerprint() -> dict:
+    """What decides the bits of a run on this machine: a JSON-ready dict (no host name).
+
+    ``llvm_cpu`` and ``llvm_cpu_features`` are the CPU numba compiles for; ``numpy_simd``
+    the instruction sets numpy dispatches to; ``blas`` the BLAS numpy links."""
+    import llvmlite.binding as llvm
+
+    config = np.show_config(mode="dicts")
+    simd = config.get("SIMD Extensions", {})
+    blas = config.get("Build Dependencies", {}).get("blas", {})
+    packages = {}
+    for name in PACKAGES:
+        try:
+            packages[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            continue
+    features = llvm.get_host_cpu_features().flatten().split(",")
+    return {
+        "machine": platform.machine(),
+        "system": platform.system(),
+        "python": f"{platform.python_implementation()} {platform.python_version()}",
+        "packages": packages,
+        "llvm_cpu": llvm.get_host_cpu_name(),
+        "llvm_cpu_features": sorted(f[1:] for f in features if f.startswith("+")),
+        "numpy_simd": {
+            "baseline": list(simd.get("baseline", [])),
+            "found": list(simd.get("found", [])),
+        },
+        "blas": f"{blas.get('name', '?')} {blas.get('version', '?')}",
+    }
+
+
+def fingerprint_differences(stored: dict, here: dict, prefix: str = "") -> list[str]:
+    """Where two fingerprints differ, one ``key: stored -> here`` line each."""
+    out = []
+    for key in sorted(set(stored) | set(here)):
+        a, b = stored.get(key), here.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out += fingerprint_differences(a, b, f"{prefix}{key}.")
+        elif a != b:
+            if isinstance(a, list) and isinstance(b, list):
+                gone, new = sorted(set(a) - set(b)), sorted(set(b) - set(a))
+                out.append(f"{prefix}{key}: without {gone or 'none'}, with {new or 'none'}")
+            else:
+                out.append(f"{prefix}{key}: {a} -> {b}")
     return out
 
 
+def expected_from_summary(summary: pd.DataFrame) -> pd.DataFrame:
+    """The expected values of a summary table (:mod:`rliac.analysis.summary`)."""
+    out = summary[KEYS + ["seeds"]].copy()
+    for q in CHECKED:
+        out[q] = summary[f"{q}_mean"].astype(float)
+    return out.sort_values(KEYS).reset_index(drop=True)
+
+
 def write_expected(path: str | Path, expected: pd.DataFrame) -> None:
-    write_tsv(expected, path, float_format="%.6g")
+    write_tsv(expected, path, float_format=FLOAT_FORMAT)
 
 
 def read_expected(path: str | Path) -> pd.DataFrame:
-    cols = KEYS + ["seeds"] + [c for q in CHECKED for c in (q, f"{q}_tol")]
-    return read_tsv(path, cols, "regression table")
+    return read_tsv(path, KEYS + ["seeds", *CHECKED], "regression table")
 
 
-def compare(summary: pd.DataFrame, expected: pd.DataFrame) -> list[str]:
+def _sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def write_platform(path: str | Path, summary_path: str | Path) -> None:
+    """The platform file: this machine's :func:`fingerprint` and the summary's sha256."""
+    record = {"fingerprint": fingerprint(), "summary_sha256": _sha256(summary_path)}
+    with atomic_path(path) as tmp:
+        Path(tmp).write_text(json.dumps(record, indent=1, sort_keys=True) + "\n")
+
+
+def read_platform(path: str | Path) -> dict | None:
+    """The platform file's record, or None if there is none."""
+    path = Path(path)
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise DataError(f"{path}: not a regression platform file: {exc}") from None
+    if not isinstance(record, dict) or not isinstance(record.get("fingerprint"), dict):
+        raise DataError(f"{path}: not a regression platform file (no 'fingerprint' object)")
+    return record
+
+
+def tolerances(expected: pd.DataFrame) -> dict[str, float]:
+    """Per checked quantity, the largest change accepted off the values' platform: half
+    the smallest non-zero difference between two rows of the same graph of ``expected``
+    (0 when no two rows differ), so that no two runs can be taken for each other."""
+    out = {}
+    for q in CHECKED:
+        gaps = []
+        for _, rows in expected.groupby("graph"):
+            values = np.unique(rows[q].to_numpy(float))
+            values = values[np.isfinite(values)]
+            steps = np.diff(values)
+            gaps += list(steps[steps > 0])
+        out[q] = float(min(gaps)) / 2 if gaps else 0.0
+    return out
+
+
+def compare(summary: pd.DataFrame, expected: pd.DataFrame, *, exact: bool) -> list[str]:
     """Every difference between a summary and the expected values, one line each (empty
-    when everything is within tolerance)."""
+    when they agree): identical values when ``exact``, else within :func:`tolerances`."""
     problems = []
     got = summary.set_index(KEYS)
     want = expected.set_index(KEYS)
+    tol = {q: 0.0 for q in CHECKED} if exact else tolerances(expected)
     for key in want.index.difference(got.index):
         problems.append(f"{'/'.join(key)}: expected in the summary, missing")
     for key in got.index.difference(want.index):
         problems.append(f"{'/'.join(key)}: in the summary, not in the expected values")
-    for key in want.index.intersection(got.index):
+    for key in want.index.intersection(got.index).sort_values():
         w, g = want.loc[key], got.loc[key]
         name = "/".join(key)
         if int(g["seeds"]) != int(w["seeds"]):
             problems.append(f"{name}: {int(g['seeds'])} seeds, expected {int(w['seeds'])}")
         for q in CHECKED:
-            value, ref, tol = float(g[f"{q}_mean"]), float(w[q]), float(w[f"{q}_tol"])
-            if math.isnan(value) != math.isnan(ref) or abs(value - ref) > tol:
-                problems.append(f"{name}: {q} = {value:.4g}, expected {ref:.4g} +- {tol:.2g}")
+            value, ref = float(g[f"{q}_mean"]), float(w[q])
+            if math.isnan(value) and math.isnan(ref):
+                continue
+            if math.isnan(value) != math.isnan(ref) or abs(value - ref) > tol[q]:
+                bound = "exactly" if exact else f"+- {tol[q]:.3g}"
+                problems.append(f"{name}: {q} = {value:.6g}, expected {ref:.6g} {bound}")
     return problems
 
 
-def check_files(summary_path: str | Path, expected_path: str | Path) -> list[str]:
-    """:func:`compare` of two files (the summary written by the workflow)."""
+@dataclass
+class Check:
+    """The outcome of :func:`check_files`: the mode used, why, and the differences."""
+
+    mode: str
+    why: str
+    problems: list[str] = field(default_factory=list)
+
+
+def check_files(summary_path: str | Path, expected_path: str | Path, mode: str = "auto") -> Check:
+    """:func:`compare` of two files (the summary written by the workflow). ``mode``
+    ``auto`` is ``exact`` on the platform of the expected values (the fingerprint in
+    their platform file) and ``tolerance`` elsewhere; in ``exact`` mode the summary's
+    bytes must also be those the values were made from."""
     from rliac.formats.result_tables import read_summary
 
+    if mode not in MODES:
+        raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     summary = read_summary(summary_path)
     try:
         expected = read_expected(expected_path)
     except DataError as exc:
         raise DataError(f"{exc} (make it with: rliac regression refresh {summary_path})") from None
-    return compare(summary, expected)
+    record = read_platform(platform_path(expected_path))
+    if mode == "auto":
+        if record is None:
+            mode, why = "tolerance", f"no platform file {platform_path(expected_path)}"
+        else:
+            diff = fingerprint_differences(record["fingerprint"], fingerprint())
+            mode = "tolerance" if diff else "exact"
+            why = (
+                "another platform than the values' (" + "; ".join(diff) + ")"
+                if diff
+                else "the platform the values were made on"
+            )
+    else:
+        why = "asked for"
+    problems = compare(summary, expected, exact=mode == "exact")
+    if mode == "exact" and record is not None:
+        want = record.get("summary_sha256")
+        got = _sha256(summary_path)
+        if want and got != want:
+            problems.append(
+                f"{summary_path}: sha256 {got}, the expected values were made from {want}"
+            )
+    if mode == "tolerance":
+        tol = tolerances(expected)
+        why += "; tolerances " + ", ".join(f"{q} +- {tol[q]:.3g}" for q in CHECKED)
+    return Check(mode, why, problems)

@@ -14,6 +14,10 @@ and the same of frames learnt. Curves are sampled on a common grid with
 Runs are found by their path, which carries the sweep's coordinates::
 
     .../runs/<graph>/<strategy>/<motivation>/seed<k>.tsv
+
+Which runs the sweep makes, and which of them each of the paper's figures reads, is
+decided here once (:func:`sweep_runs`, :func:`figure_runs`), for the workflow's rules
+and the ``rliac`` command alike.
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ from __future__ import annotations
 import math
 import os
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -61,6 +65,60 @@ def parse_run_path(path: PathLike) -> RunKey:
             "seed<k>.tsv)"
         )
     return RunKey(p.parts[-4], p.parts[-3], p.parts[-2], int(m.group(1)))
+
+
+FIGURES = ("fig6", "fig7", "fig8", "fig9")
+"""The paper's result figures (:data:`rliac.layout.FIGURE_STEMS`)."""
+
+
+def _sweep_combos(simulation: Mapping) -> list[tuple[str, str]]:
+    from rliac.config import sweep_combos
+
+    return sweep_combos({"simulation": simulation})
+
+
+def figure_combos(figure: str, simulation: Mapping, results: Mapping) -> list[tuple[str, str, str]]:
+    """The (graph, strategy, motivation) combinations that ``figure`` draws, from the
+    ``simulation`` and ``results`` sections: Fig. 6 the combination of
+    ``results.fig6``; Figs. 7 and 8 every strategy with learning progress; Fig. 9 the
+    motivation strategy with every motivation; on every graph of the sweep (Fig. 6: its
+    own graph)."""
+    if figure == "fig6":
+        f6 = results["fig6"]
+        return [(f6["graph"], f6["strategy"], f6["motivation"])]
+    if figure in ("fig7", "fig8"):
+        keep = [(s, m) for s, m in _sweep_combos(simulation) if m == "progress"]
+    elif figure == "fig9":
+        chosen = simulation["motivation_strategy"]
+        keep = [(s, m) for s, m in _sweep_combos(simulation) if s == chosen]
+    else:
+        raise ValueError(f"unknown figure {figure!r} (one of {', '.join(FIGURES)})")
+    return [(g, s, m) for g in simulation["graphs"] for s, m in keep]
+
+
+def figure_runs(figure: str, simulation: Mapping, results: Mapping) -> list[RunKey]:
+    """Every run ``figure`` reads (:func:`figure_combos`, every seed), in sweep order."""
+    return [
+        RunKey(g, s, m, k)
+        for g, s, m in figure_combos(figure, simulation, results)
+        for k in range(int(simulation["seeds"]))
+    ]
+
+
+def sweep_runs(simulation: Mapping) -> list[RunKey]:
+    """Every run of the sweep: graphs x (strategy, motivation) pairs x seeds, in order."""
+    return [
+        RunKey(g, s, m, k)
+        for g in simulation["graphs"]
+        for s, m in _sweep_combos(simulation)
+        for k in range(int(simulation["seeds"]))
+    ]
+
+
+def run_path(root: PathLike, key: RunKey) -> str:
+    """``<root>/<graph>/<strategy>/<motivation>/seed<k>.tsv`` (:func:`parse_run_path`'s
+    inverse; ``root`` is a ``runs`` folder)."""
+    return f"{root}/{key.graph}/{key.strategy}/{key.motivation}/seed{key.seed}.tsv"
 
 
 def load_runs(paths: Iterable[PathLike]) -> dict[RunKey, pd.DataFrame]:

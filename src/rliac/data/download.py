@@ -49,7 +49,7 @@ from pathlib import Path
 from rliac.atomic import atomic_dir, atomic_path
 from rliac.errors import ConfigError, DataError, DownloadError, RliacError
 from rliac.formats.frames import index_dataset
-from rliac.progress import Progress
+from rliac.progressbar import Progress
 
 __all__ = [
     "MARKER",

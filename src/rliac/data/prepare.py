@@ -11,7 +11,7 @@ sequence has frames, stops :func:`build_manifest` (``rliac prepare``, the workfl
 ``dataset_manifest`` rule) and :func:`check_labels` (the workflow, before any job),
 naming the file.  Corridor sequences (the dataset's ``background`` scene) have no
 labels and need none.  A box that reaches outside the image is logged as a warning
-(the masks clip it to the image).
+(the masks clip it to the image) and counted in the QC warnings table (:mod:`rliac.qc`).
 """
 
 from __future__ import annotations
@@ -82,25 +82,28 @@ def check_sequence_labels(
             )
         return 0
     boxes = seq.boxes()  # a malformed file, or one cell per frame not met, fails here
-    outside = _boxes_outside(boxes, width, height)
-    if outside:
-        cell, box = outside[0]
-        log.warning(
-            "%s: %d box(es) reach outside the %dx%d image, e.g. frame cell %d: %s %d "
-            "(top %d, bottom %d, left %d, right %d); the masks clip them to the image",
-            seq.labels_path,
-            len(outside),
-            width,
-            height,
-            cell,
-            box.category,
-            box.instance,
-            box.top,
-            box.bottom,
-            box.left,
-            box.right,
-        )
+    warning = boxes_outside_warning(seq, boxes, width, height)
+    if warning:
+        # counted in results/<experiment>/qc/warnings.tsv (rliac.qc)
+        log.warning("%s", warning[1])
     return sum(len(b) for b in boxes)
+
+
+def boxes_outside_warning(
+    seq: Sequence, boxes: list[list[Box]], width: int, height: int
+) -> tuple[int, str] | None:
+    """``(count, message)`` of the boxes of ``seq`` (``boxes``: :meth:`Sequence.boxes`)
+    that reach outside a ``width`` x ``height`` image, or None if there is none."""
+    outside = _boxes_outside(boxes, width, height)
+    if not outside:
+        return None
+    cell, box = outside[0]
+    return len(outside), (
+        f"{seq.labels_path}: {len(outside)} box(es) reach outside the {width}x{height} "
+        f"image, e.g. frame cell {cell}: {box.category} {box.instance} (top {box.top}, "
+        f"bottom {box.bottom}, left {box.left}, right {box.right}); the masks clip them "
+        "to the image"
+    )
 
 
 def build_manifest(

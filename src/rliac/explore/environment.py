@@ -68,7 +68,7 @@ import numpy as np
 from rliac.errors import ConfigError, DataError
 from rliac.explore import progress as progress_mod
 from rliac.explore.learner import OnlineRandomForest
-from rliac.explore.planner import ACTIONS, LEARN, STAY
+from rliac.formats.actions import ACTIONS, LEARN, STAY
 from rliac.formats.cache import SALIENT, UNKNOWN
 from rliac.formats.graph import NavigationGraph
 from rliac.formats.regions import RegionTable
@@ -145,9 +145,13 @@ class SimulationParams:
 
     @classmethod
     def from_config(cls, d: Mapping[str, Any] | None) -> SimulationParams:
-        """The run-level keys of the ``simulation`` section (the sweep's keys are ignored)."""
+        """The run-level keys of the ``simulation`` section (the sweep's keys are checked,
+        then ignored); missing keys take the schema's defaults
+        (:func:`rliac.config.section_values`), errors name ``simulation.<key>``."""
+        from rliac.config import section_values
+
         names = {f.name for f in fields(cls)}
-        return cls(**{k: v for k, v in (d or {}).items() if k in names})
+        return cls(**{k: v for k, v in section_values("simulation", d).items() if k in names})
 
 
 @dataclass

@@ -5,20 +5,19 @@ Called by the workflow scripts and by the ``rliac`` command alike.
 
 from __future__ import annotations
 
-import json
 import logging
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from rliac.atomic import atomic_path
 from rliac.building import build_graph, default_building, plot_graph
 from rliac.errors import ConfigError, DataError
 from rliac.explore.simulate import SimulationParams, prepare, simulate
-from rliac.formats.cache import read_cache
+from rliac.formats.cache import SALIENT, UNKNOWN, read_cache
 from rliac.formats.graph import export_region_map, read_graph, write_graph
 from rliac.formats.regions import read_regions
+from rliac.formats.runlog import write_run_log
 from rliac.formats.runs import write_run_table
 from rliac.formats.samples import Samples, read_samples, to_grid, write_samples
 
@@ -47,14 +46,14 @@ def samples_job(cache_path: str | Path, grid: int, out_path: str | Path, *, logg
         },
     )
     write_samples(out_path, s)
-    lab = s.segmentation != 128
+    lab = s.segmentation != UNKNOWN
     logger.info(
         "%s: %d frames, %d cells each, %.0f%% labelled by the segmentation, %.1f%% salient",
         s.meta["sequence"],
         len(s.frames),
         grid * grid,
         100 * lab.mean(),
-        100 * (s.segmentation == 255).mean(),
+        100 * (s.segmentation == SALIENT).mean(),
     )
 
 
@@ -107,78 +106,6 @@ def graph_job(
     )
 
 
-def _write_log(path: str | Path, table, records, graph) -> None:
-    """The run as an MCAP file with JSON messages (opens in Foxglove)."""
-    from mcap.writer import CompressionType, Writer
-
-    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
-        w = Writer(fh, compression=CompressionType.ZSTD)
-        w.start(profile="", library="rliac")
-        state_schema = w.register_schema(
-            name="rliac.RobotState",
-            encoding="jsonschema",
-            data=json.dumps(
-                {
-                    "type": "object",
-                    "properties": {
-                        "step": {"type": "integer"},
-                        "time_s": {"type": "number"},
-                        "frames": {"type": "integer"},
-                        "action": {"type": "string"},
-                        "region": {"type": "integer"},
-                        "learner": {"type": "integer"},
-                        "corridor": {"type": "integer"},
-                        "x": {"type": "number"},
-                        "y": {"type": "number"},
-                        "error": {"type": "number"},
-                    },
-                }
-            ).encode(),
-        )
-        lp_schema = w.register_schema(
-            name="rliac.RegionValues",
-            encoding="jsonschema",
-            data=json.dumps(
-                {
-                    "type": "object",
-                    "properties": {
-                        "time_s": {"type": "number"},
-                        "region": {"type": "integer"},
-                        "lp": {"type": "array", "items": {"type": "number"}},
-                        "motivation": {"type": "array", "items": {"type": "number"}},
-                    },
-                }
-            ).encode(),
-        )
-        ch_state = w.register_channel("/robot/state", "json", state_schema)
-        ch_lp = w.register_channel("/progress/regions", "json", lp_schema)
-        centroids = [r.centroid for r in graph.regions]
-        for seq, row in enumerate(table.itertuples(index=False)):
-            c = centroids[int(row.region)] or (0.0, 0.0)
-            msg = {
-                "step": int(row.step),
-                "time_s": float(row.time_s),
-                "frames": int(row.frames),
-                "action": str(row.action),
-                "region": int(row.region),
-                "learner": int(row.learner),
-                "corridor": int(row.corridor),
-                "x": float(c[0]),
-                "y": float(c[1]),
-                "error": float(row.error),
-            }
-            t = int(round(float(row.time_s) * 1e9))
-            w.add_message(
-                ch_state, log_time=t, publish_time=t, sequence=seq, data=json.dumps(msg).encode()
-            )
-        for seq, rec in enumerate(records):
-            t = int(round(rec["time_s"] * 1e9))
-            w.add_message(
-                ch_lp, log_time=t, publish_time=t, sequence=seq, data=json.dumps(rec).encode()
-            )
-        w.finish()
-
-
 def simulate_job(
     graph_path: str | Path,
     frames_paths: list[str | Path],
@@ -220,4 +147,4 @@ def simulate_job(
         logger=logger,
     )
     write_run_table(out_table, table)
-    _write_log(out_log, table, records, graph)
+    write_run_log(out_log, table, records, [r.centroid for r in graph.regions])

@@ -53,13 +53,12 @@ import pandas as pd
 
 from rliac.errors import DataError
 from rliac.explore.learner import OnlineRandomForest
+from rliac.formats.cache import SALIENT, UNKNOWN
 from rliac.formats.regions import RegionTable, read_regions
 from rliac.formats.samples import Samples, read_samples
 from rliac.formats.tsv import write_tsv
 
 log = logging.getLogger(__name__)
-
-SALIENT, NOT_SALIENT, UNKNOWN = 255, 0, 128
 
 TABLE_COLUMNS = [
     "sequence",

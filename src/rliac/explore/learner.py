@@ -7,7 +7,12 @@ paper's setup, and its label), and the forest maps a feature vector to a salienc
 score in [0, 1].  :class:`OnlineRandomForest` follows the authors' implementation:
 
 * every sample ever given to :meth:`OnlineRandomForest.partial_fit` is kept in a
-  sample buffer (optionally capped with reservoir sampling, see ``buffer_size``);
+  sample buffer (optionally capped with reservoir sampling, see ``buffer_size``); a
+  frame learnt again adds its samples again (the buffer weighs it twice).  A ``"hist"``
+  tree is grown on the distinct rows of its draw, each weighted by how often it was
+  drawn, which gives the tree of the rows themselves (every split depends only on
+  class counts) at the cost of the distinct rows: a robot that learns the same frames
+  over and over grows its trees on a tenth of its buffer;
 * the **first** update trains all ``n_estimators`` trees, each on its own random
   ``subsample`` fraction of the buffer drawn without replacement (as the authors'
   code does; not a bootstrap).  As in the authors' code, the first update waits
@@ -94,6 +99,7 @@ except ImportError:  # scikit-learn < 1.6
 
 
 from rliac.errors import ConfigError
+from rliac.explore._random import splitmix64 as _splitmix64
 
 TREE_KINDS = ("hist", "random", "extra")
 ONE_CLASS_STARTS = ("wait", "train")
@@ -109,21 +115,6 @@ _CACHE_MAX_BYTES = 2**28
 
 
 # --------------------------------------------------------------------- kernels
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
-_MIX2 = np.uint64(0x94D049BB133111EB)
-
-
-@numba.njit(cache=True, nogil=True)
-def _splitmix64(state):
-    """One step of the SplitMix64 generator: ``(new_state, value)``, both uint64."""
-    state = state + _GOLDEN
-    z = state
-    z = (z ^ (z >> np.uint64(30))) * _MIX1
-    z = (z ^ (z >> np.uint64(27))) * _MIX2
-    return state, z ^ (z >> np.uint64(31))
-
-
 @numba.njit(cache=True, nogil=True)
 def _reciprocals(n):
     """``inv[k] = 1 / k`` for ``k = 1..n`` (``inv[0] = 0``): the Gini scan multiplies."""
@@ -269,37 +260,47 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
 
 
 @numba.njit(cache=True, nogil=True)
-def _fill_hist(Xb, y, idx, start, end, hn, hp):
-    """Histograms of every feature over rows ``idx[start:end]``: counts ``hn`` and
-    salient counts ``hp``, both (d, 256) int32 (overwritten)."""
+def _fill_hist(Xb, y, w, idx, start, end, hn, hp):
+    """Histograms of every feature over rows ``idx[start:end]``, row ``s`` counted
+    ``w[s]`` times: counts ``hn`` and salient counts ``hp``, both (d, 256) int32
+    (overwritten)."""
     d = Xb.shape[1]
     hn[:, :] = 0
     hp[:, :] = 0
     for i in range(start, end):
         s = idx[i]
+        c = w[s]
         if y[s]:
             for f in range(d):
                 b = Xb[s, f]
-                hn[f, b] += 1
-                hp[f, b] += 1
+                hn[f, b] += c
+                hp[f, b] += c
         else:
             for f in range(d):
-                hn[f, Xb[s, f]] += 1
+                hn[f, Xb[s, f]] += c
 
 
 @numba.njit(cache=True, nogil=True)
-def _build_hist_tree_all(Xb, y, idx, max_depth, min_samples_split, seed):
-    """:func:`_build_hist_tree` with every feature a candidate at every node, faster.
+def _build_hist_tree_all(Xb, y, w, idx, max_depth, min_samples_split, seed):
+    """:func:`_build_hist_tree` with every feature a candidate at every node, faster,
+    on weighted rows.
 
-    The same tree as ``_build_hist_tree(..., max_features=d, ...)`` (the same splits,
-    the same random feature order for ties), from histograms of all features at once:
-    one pass over a node's rows reads each row's features contiguously, and of two
-    children that will both be split, only the smaller one's histograms are counted,
-    the larger one's being its parent's minus its sibling's.
+    Row ``s`` of ``Xb`` stands for ``w[s]`` (int32, >= 1 for every row of ``idx``)
+    identical samples: the tree is the one ``_build_hist_tree(..., max_features=d,
+    ...)`` grows on ``idx`` with each row repeated ``w[s]`` times (the same splits,
+    the same random feature order for ties), since every choice depends only on the
+    class counts of the histogram bins; a buffer full of repeated frames is grown on
+    its distinct rows.  Histograms of all features are filled at once: one pass over
+    a node's rows reads each row's features contiguously, and of two children that
+    will both be split, only the one with fewer rows has its histograms counted, the
+    other one's being its parent's minus its sibling's.
     """
     state = np.uint64(seed)
     n = idx.shape[0]
     d = Xb.shape[1]
+    total = 0
+    for i in range(n):
+        total += w[idx[i]]
     cap = 2 * n - 1
     if max_depth >= 0 and max_depth < 30:
         cap = min(cap, 2 ** (max_depth + 1) - 1)
@@ -322,7 +323,7 @@ def _build_hist_tree_all(Xb, y, idx, max_depth, min_samples_split, seed):
         free[k] = n_slots - 1 - k
     n_free = n_slots
     feats = np.arange(d)
-    inv = _reciprocals(n)
+    inv = _reciprocals(total)
     sp = 1
     st_node[0] = 0
     st_start[0] = 0
@@ -342,10 +343,12 @@ def _build_hist_tree_all(Xb, y, idx, max_depth, min_samples_split, seed):
         children[node, 1] = node
         if depth > tree_depth:
             tree_depth = depth
-        m = end - start
+        m = 0
         p = 0
         for i in range(start, end):
-            p += y[idx[i]]
+            c = w[idx[i]]
+            m += c
+            p += y[idx[i]] * c
         salient[node] = 1 if 2 * p > m else 0
         if (max_depth >= 0 and depth >= max_depth) or m < min_samples_split or p == 0 or p == m:
             if 0 <= slot < scratch:
@@ -354,11 +357,12 @@ def _build_hist_tree_all(Xb, y, idx, max_depth, min_samples_split, seed):
             continue
         if slot < 0:
             slot = scratch
-            _fill_hist(Xb, y, idx, start, end, hn[slot], hp[slot])
+            _fill_hist(Xb, y, w, idx, start, end, hn[slot], hp[slot])
         best = -1.0
         bf = -1
         bv = 0
         best_pl = 0
+        best_nl = 0
         for j in range(d):
             state, z = _splitmix64(state)
             r = j + np.int64(z % np.uint64(d - j))
@@ -394,6 +398,7 @@ def _build_hist_tree_all(Xb, y, idx, max_depth, min_samples_split, seed):
                     bf = f
                     bv = v
                     best_pl = pl
+                    best_nl = nl
         if bf < 0:
             if slot < scratch:
                 free[n_free] = slot
@@ -416,8 +421,8 @@ def _build_hist_tree_all(Xb, y, idx, max_depth, min_samples_split, seed):
         feature[node] = bf
         threshold[node] = bv
         # Histograms of the children that will be split in turn.
-        m_l = i - start
-        m_r = end - i
+        m_l = best_nl
+        m_r = m - best_nl
         p_l = best_pl
         p_r = p - best_pl
         deep = max_depth < 0 or depth + 1 < max_depth
@@ -435,11 +440,11 @@ def _build_hist_tree_all(Xb, y, idx, max_depth, min_samples_split, seed):
             else:
                 s_large = free[n_free - 1]
                 n_free -= 1
-            if m_l <= m_r:
-                _fill_hist(Xb, y, idx, start, i, hn[s_small], hp[s_small])
+            if i - start <= end - i:
+                _fill_hist(Xb, y, w, idx, start, i, hn[s_small], hp[s_small])
                 slot_l, slot_r = s_small, s_large
             else:
-                _fill_hist(Xb, y, idx, i, end, hn[s_small], hp[s_small])
+                _fill_hist(Xb, y, w, idx, i, end, hn[s_small], hp[s_small])
                 slot_l, slot_r = s_large, s_small
             for f in range(d):
                 for b in range(256):
@@ -656,6 +661,45 @@ def _bin_edges(X: np.ndarray) -> list[np.ndarray]:
     return edges
 
 
+class _DistinctRows:
+    """The distinct (features, label) rows of a buffer, each with a stable id.
+
+    The buffer of a learner that sees the same frame again holds the same rows again;
+    a tree grown on ``(distinct rows, how often each was drawn)`` is the tree grown on
+    the drawn rows themselves (:func:`_build_hist_tree_all`), at the cost of the
+    distinct rows only.  Ids are given in order of first appearance (within one batch:
+    in the order of the rows' bytes).
+    """
+
+    def __init__(self, d: int) -> None:
+        self._ids: dict[bytes, int] = {}
+        self.X = np.empty((1024, d), np.uint8)
+        self.y = np.empty(1024, np.int8)
+        self.n = 0
+
+    def ids(self, X: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """(n,) int32 ids of rows ``X`` (n, d) uint8 with labels ``y`` (n,) int8."""
+        keys = np.empty((X.shape[0], X.shape[1] + 1), np.uint8)
+        keys[:, :-1] = X
+        keys[:, -1] = y
+        rows = keys.view(np.dtype((np.void, keys.shape[1]))).ravel()
+        distinct, first, inverse = np.unique(rows, return_index=True, return_inverse=True)
+        ids = np.empty(len(distinct), np.int32)
+        table = self._ids
+        for j, key in enumerate(distinct.tolist()):
+            i = table.get(key)
+            if i is None:
+                i = table[key] = self.n
+                if self.n == len(self.y):
+                    self.X = np.concatenate([self.X, np.empty_like(self.X)])
+                    self.y = np.concatenate([self.y, np.empty_like(self.y)])
+                self.X[i] = X[first[j]]
+                self.y[i] = y[first[j]]
+                self.n += 1
+            ids[j] = i
+        return ids[inverse.ravel()]
+
+
 class OnlineRandomForest(ClassifierMixin, BaseEstimator):
     """Binary random forest updated online by retraining a few trees per update.
 
@@ -782,22 +826,21 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         ConfigError
             On an unknown key or an invalid value, naming ``learner.<key>``.
         """
-        d = {} if d is None else d
-        if not isinstance(d, Mapping):
-            raise ConfigError(f"learner: expected a mapping, got {type(d).__name__}")
-        known = set(cls._get_param_names()) - {"random_state"}
-        for key, value in d.items():
-            if key not in known:
-                raise ConfigError(f"learner.{key}: unknown key (known: {', '.join(sorted(known))})")
+        from rliac.config import section_values
+
+        values = section_values("learner", d)  # the schema's defaults filled in
+        for key, value in values.items():
             try:
                 _check_param(key, value)
             except ValueError as exc:
-                raise ConfigError(f"learner.{key}: {exc}") from None
-        forest = cls(**dict(d), random_state=random_state)
+                raise ConfigError(f"config: invalid value for 'learner.{key}': {exc}") from None
+        forest = cls(**values, random_state=random_state)
         try:
             forest._validate_parameters()
         except ValueError as exc:
-            raise ConfigError(f"learner.trees_per_update: {exc}") from None
+            raise ConfigError(
+                f"config: invalid value for 'learner.trees_per_update': {exc}"
+            ) from None
         return forest
 
     def _validate_parameters(self) -> None:
@@ -900,6 +943,8 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
             buf_dtype = np.uint8 if self.tree == "hist" else np.float32
             self._buf_X_ = np.empty((0, X_arr.shape[1]), dtype=buf_dtype)
             self._buf_y_ = np.empty(0, dtype=np.int8)
+            self._buf_u_ = np.empty(0, dtype=np.int32)
+            self._distinct_ = _DistinctRows(X_arr.shape[1]) if self.tree == "hist" else None
         elif self.tree != self._kind_:
             raise ValueError(
                 f"tree was changed from {self._kind_!r} to {self.tree!r} after fitting; "
@@ -952,10 +997,13 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         cap = self.buffer_size
         n_buf = self.n_buffer_
         n_direct = n_new if cap is None else max(0, min(n_new, cap - n_buf))
+        u = self._distinct_.ids(X, y) if self._distinct_ is not None else None
         if n_direct:
             self._reserve(n_buf + n_direct)
             self._buf_X_[n_buf : n_buf + n_direct] = X[:n_direct]
             self._buf_y_[n_buf : n_buf + n_direct] = y[:n_direct]
+            if u is not None:
+                self._buf_u_[n_buf : n_buf + n_direct] = u[:n_direct]
             n_buf += n_direct
         if n_direct < n_new:
             # Algorithm R: the sample of global index k replaces slot j ~ U{0..k} if j < cap.
@@ -969,6 +1017,8 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
                 last = dst.size - 1 - np.unique(dst[::-1], return_index=True)[1]
                 self._buf_X_[dst[last]] = X[src[last]]
                 self._buf_y_[dst[last]] = y[src[last]]
+                if u is not None:
+                    self._buf_u_[dst[last]] = u[src[last]]
         self.n_buffer_ = n_buf
         self.n_samples_seen_ = seen + n_new
 
@@ -981,9 +1031,11 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
             new_cap = min(new_cap, self.buffer_size)
         X = np.empty((new_cap, self._buf_X_.shape[1]), dtype=self._buf_X_.dtype)
         y = np.empty(new_cap, dtype=np.int8)
+        u = np.empty(new_cap, dtype=np.int32)
         X[: self.n_buffer_] = self._buf_X_[: self.n_buffer_]
         y[: self.n_buffer_] = self._buf_y_[: self.n_buffer_]
-        self._buf_X_, self._buf_y_ = X, y
+        u[: self.n_buffer_] = self._buf_u_[: self.n_buffer_]
+        self._buf_X_, self._buf_y_, self._buf_u_ = X, y, u
 
     @property
     def buffer_X_(self) -> np.ndarray:
@@ -1017,10 +1069,14 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
             max_depth = -1 if self.max_depth is None else int(self.max_depth)
             n_candidates = _n_candidates(self.max_features, d)
             if n_candidates >= d:
+                # grown on the distinct rows drawn, each weighted by how often it was
+                distinct = self._distinct_
+                w = np.bincount(self._buf_u_[idx], minlength=distinct.n).astype(np.int32)
                 arrays = _build_hist_tree_all(
-                    self._buf_X_,
-                    self._buf_y_,
-                    idx.astype(np.int64),
+                    distinct.X,
+                    distinct.y,
+                    w,
+                    np.flatnonzero(w),
                     max_depth,
                     int(self.min_samples_split),
                     seed,

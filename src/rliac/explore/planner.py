@@ -112,13 +112,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numba
 import numpy as np
 
 from rliac.errors import ConfigError
+from rliac.explore._random import splitmix64 as _splitmix64
+from rliac.formats.actions import ACTIONS, LEARN, STAY
+from rliac.formats.actions import N_MOVES as MOVES
 
 __all__ = [
     "ACTIONS",
@@ -131,11 +134,6 @@ __all__ = [
     "paper_q",
     "time_aware_q",
 ]
-
-ACTIONS = ("up", "down", "left", "right", "stay", "learn")
-MOVES = 5  # number of move actions (indices 0..4)
-STAY = 4
-LEARN = 5
 
 MODES = ("paper", "exact", "time_aware")
 BEHAVIOURS = ("uniform", "epsilon_greedy")
@@ -235,24 +233,24 @@ class PlannerParams:
     def from_config(cls, d: Mapping[str, Any] | None) -> PlannerParams:
         """Parameters from the ``planner`` configuration section (same key names).
 
-        Missing keys take their defaults; ``None`` gives all the defaults.
+        Missing keys take their defaults (the schema's, :func:`rliac.config.section_values`);
+        ``None`` gives all the defaults. ``mode`` may also be ``"time_aware"``, which only
+        the strategy ``rliac_time_aware`` sets (a configuration may not).
 
         Raises
         ------
         ConfigError
-            If a key is unknown (naming ``planner.<key>``) or a value is invalid.
+            If a key is unknown or a value is invalid, naming ``planner.<key>``.
         """
-        if d is None:
-            return cls()
-        if not isinstance(d, Mapping):
-            raise ConfigError(f"planner: expected a mapping, got {type(d).__name__}")
-        names = {f.name for f in fields(cls)}
-        unknown = sorted(str(k) for k in d if k not in names)
-        if unknown:
-            raise ConfigError(
-                f"unknown key 'planner.{unknown[0]}' (allowed: {', '.join(sorted(names))})"
-            )
-        return cls(**dict(d))
+        from rliac.config import section_values
+
+        extension = isinstance(d, Mapping) and d.get("mode") == "time_aware"
+        if extension:
+            d = {k: v for k, v in d.items() if k != "mode"}
+        values = section_values("planner", d)
+        if extension:
+            values["mode"] = "time_aware"
+        return cls(**values)
 
 
 # ---------------------------------------------------------------------------------------
@@ -303,26 +301,10 @@ def _greedy_nb(Q, s):
 # ---------------------------------------------------------------------------------------
 # Paper mode: simulated episodes, compiled
 
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
-_MIX2 = np.uint64(0x94D049BB133111EB)
-_S30 = np.uint64(30)
-_S27 = np.uint64(27)
-_S31 = np.uint64(31)
 _S32 = np.uint64(32)
 _S11 = np.uint64(11)
 _SIX = np.uint64(6)
 _TWO_M53 = 1.0 / 9007199254740992.0
-
-
-@numba.njit(cache=True)
-def _splitmix64(state):
-    """Next ``(state, output)`` of the splitmix64 generator (all ``uint64``)."""
-    state += _GOLDEN
-    z = state
-    z = (z ^ (z >> _S30)) * _MIX1
-    z = (z ^ (z >> _S27)) * _MIX2
-    return state, z ^ (z >> _S31)
 
 
 @numba.njit(cache=True)

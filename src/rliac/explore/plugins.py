@@ -3,8 +3,9 @@
 A module ``src/rliac/explore/strategy_<name>.py`` or ``motivation_<name>.py`` (or any
 module named in the environment variable ``RLIAC_PLUGINS``, comma-separated) is
 imported before a simulation looks its strategy and motivation up, so that its
-``@register_strategy`` / ``@register_motivation`` classes are available by name:
-adding one is one new file and one configuration entry.
+``@register_strategy`` (:mod:`rliac.explore.strategies`) / ``@register_motivation``
+(:mod:`rliac.explore.motivations`) classes are available by name: adding one is one new
+file and one configuration entry.
 """
 
 from __future__ import annotations

@@ -51,10 +51,11 @@ everywhere (as the authors' forest does before its first update).
 
 Intrinsic motivations (Section IV-C)
     A motivation is a class registered by name with :func:`register_motivation`
-    (:data:`MOTIVATIONS`); its ``value(tracker, region)`` is the reward of learning in
-    the region (Eq. 5).  ``progress``: ``LP_i``; ``error``: the latest error ``Err_i``
-    (1.0 before any); ``novelty``: ``1 / t_i`` with ``t_i`` the frames learnt in the
-    region (1.0 when ``t_i = 0``); ``uncertainty``: how fuzzy the learner's saliency
+    (:data:`MOTIVATIONS`, both in :mod:`rliac.explore.motivations`, re-exported here);
+    its ``value(tracker, region)`` is the reward of learning in the region (Eq. 5).
+    ``progress``: ``LP_i``; ``error``: the latest error ``Err_i`` (1.0 before any);
+    ``novelty``: ``1 / t_i`` with ``t_i`` the frames learnt in the region (1.0 when
+    ``t_i = 0``); ``uncertainty``: how fuzzy the learner's saliency
     maps of the region are (:func:`frame_uncertainty`), measured with the current
     learner on the stored history in backward mode, on the new frame before the
     update in forward mode.  Its default form is the authors' (each map min-max
@@ -92,7 +93,7 @@ progress motivation       LP            abs(LP) x (1 + t_i)
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable, Mapping, Sequence
+from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -100,6 +101,16 @@ import numpy as np
 from sklearn.exceptions import NotFittedError
 
 from rliac.errors import ConfigError
+from rliac.explore.motivations import (
+    MOTIVATIONS,
+    ErrorMotivation,
+    Motivation,
+    NoveltyMotivation,
+    ProgressMotivation,
+    UncertaintyMotivation,
+    get_motivation,
+    register_motivation,
+)
 from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN
 
 MODES = ("forward", "backward")
@@ -638,22 +649,19 @@ class ProgressTracker:
         ConfigError
             On an unknown key or an invalid value, naming ``progress.<key>``.
         """
-        d = {} if d is None else d
-        if not isinstance(d, Mapping):
-            raise ConfigError(f"progress: expected a mapping, got {type(d).__name__}")
-        for key in d:
-            if key not in cls.CONFIG_KEYS:
-                raise ConfigError(
-                    f"progress.{key}: unknown key (known: {', '.join(sorted(cls.CONFIG_KEYS))})"
-                )
-        params = dict(d)
+        from rliac.config import section_values
+
+        given = None if not isinstance(d, Mapping) else {k: v for k, v in d.items() if k != "mode"}
+        params = section_values("progress", d if given is None else given)  # schema defaults
+        if isinstance(d, Mapping) and "mode" in d:
+            params["mode"] = d["mode"]  # the strategy's, not a configuration key
         if mode is not None:
             params["mode"] = mode
         for key, value in params.items():
             try:
                 _check_tracker_param(key, value)
             except ValueError as exc:
-                raise ConfigError(f"progress.{key}: {exc}") from None
+                raise ConfigError(f"config: invalid value for 'progress.{key}': {exc}") from None
         return cls(region_learners, random_state=random_state, **params)
 
     # ------------------------------------------------------------ bookkeeping
@@ -872,119 +880,6 @@ class ProgressTracker:
         """
         m = get_motivation(motivation) if isinstance(motivation, str) else motivation
         return np.array([m.value(self, r) for r in self.regions], dtype=np.float64)
-
-
-# --------------------------------------------------------------- motivations
-class Motivation:
-    """An intrinsic motivation: the reward of learning in a region (Eq. 5).
-
-    Subclasses implement :meth:`value` and are registered with
-    :func:`register_motivation`, which sets :attr:`name`.
-    """
-
-    name: ClassVar[str] = ""
-
-    def value(self, tracker: ProgressTracker, region: Hashable) -> float:
-        """The motivation of ``region`` given the tracker's current state."""
-        raise NotImplementedError
-
-    def __repr__(self) -> str:
-        return f"{type(self).__name__}()"
-
-
-MOTIVATIONS: dict[str, type[Motivation]] = {}
-"""Registered motivation classes by name."""
-
-
-def register_motivation(name: str) -> Callable[[type[Motivation]], type[Motivation]]:
-    """Class decorator registering a :class:`Motivation` subclass under ``name``.
-
-    Raises
-    ------
-    ValueError
-        If another class is already registered under ``name``.
-
-    Examples
-    --------
-    >>> @register_motivation("doc-example-constant")
-    ... class Constant(Motivation):
-    ...     def value(self, tracker, region):
-    ...         return 1.0
-    >>> "doc-example-constant" in MOTIVATIONS
-    True
-    >>> del MOTIVATIONS["doc-example-constant"]
-    """
-
-    def decorate(cls: type[Motivation]) -> type[Motivation]:
-        other = MOTIVATIONS.get(name)
-        if other is not None and other is not cls:
-            raise ValueError(f"motivation {name!r} is already registered ({other.__name__})")
-        cls.name = name
-        MOTIVATIONS[name] = cls
-        return cls
-
-    return decorate
-
-
-def get_motivation(name: str) -> Motivation:
-    """A new instance of the motivation registered under ``name``.
-
-    Raises
-    ------
-    ConfigError
-        If no motivation has that name.
-    """
-    try:
-        return MOTIVATIONS[name]()
-    except KeyError:
-        raise ConfigError(
-            f"unknown intrinsic motivation {name!r} (known: {', '.join(sorted(MOTIVATIONS))})"
-        ) from None
-
-
-@register_motivation("progress")
-class ProgressMotivation(Motivation):
-    """``LP_i`` (Eq. 3, R-MAX start included); ``|LP_i| x (1 + t_i)`` in the authors' variant."""
-
-    def value(self, tracker: ProgressTracker, region: Hashable) -> float:
-        lp = tracker.lp(region)
-        if tracker.weighted_progress:
-            return abs(lp) * (1 + tracker.n_frames(region))
-        return lp
-
-
-@register_motivation("error")
-class ErrorMotivation(Motivation):
-    """``Err_i``: the region's latest error (backward error in backward mode); 1.0 before any."""
-
-    def value(self, tracker: ProgressTracker, region: Hashable) -> float:
-        err = tracker.latest_error(region)
-        return 1.0 if err is None else err
-
-
-@register_motivation("novelty")
-class NoveltyMotivation(Motivation):
-    """``Nov_i = 1 / t_i``, ``t_i`` the frames learnt in the region; 1.0 when ``t_i = 0``."""
-
-    def value(self, tracker: ProgressTracker, region: Hashable) -> float:
-        return 1.0 / max(tracker.n_frames(region), 1)
-
-
-@register_motivation("uncertainty")
-class UncertaintyMotivation(Motivation):
-    """``Unc_i``: the uncertainty of the region's saliency maps (:func:`frame_uncertainty`).
-
-    Higher means fuzzier maps.  Measured whenever the region's errors are (see the
-    module documentation), so in backward mode it is the current learner's value on
-    the stored history.  Before any measurement a region gets the top of the form's
-    range (:data:`UNCERTAINTY_UNMEASURED`: 1 for ``"authors"``, as the authors' code
-    starts every region at 1; 0 for ``"paper"``), as error and novelty start at
-    theirs, so that every region is tried.
-    """
-
-    def value(self, tracker: ProgressTracker, region: Hashable) -> float:
-        unc = tracker.uncertainty(region)
-        return UNCERTAINTY_UNMEASURED[tracker.uncertainty_form] if unc is None else unc
 
 
 __all__ = [

@@ -40,10 +40,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from rliac.explore.environment import SimulationParams, View
-from rliac.explore.planner import ACTIONS, LEARN, MOVES, STAY, Planner, PlannerParams
-
-MOVE_INDEX = {name: k for k, name in enumerate(ACTIONS[:MOVES])}
-ACTION_NAMES = ACTIONS
+from rliac.explore.planner import Planner, PlannerParams
+from rliac.formats.actions import LEARN, N_MOVES, STAY
 
 STRATEGIES: dict[str, type[Strategy]] = {}
 
@@ -203,7 +201,7 @@ class RLIAC(Strategy):
         if view.rng.random() < self.params.epsilon:
             if self.params.epsilon_move == "trip":
                 return self._go_and_learn(view, random_region(view), learn_on_way=False)
-            return [int(view.rng.integers(MOVES))]  # a disallowed move is stay
+            return [int(view.rng.integers(N_MOVES))]  # a disallowed move is stay
         return [int(self.planner.act(view.region, view.motivation))]
 
 

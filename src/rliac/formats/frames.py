@@ -252,7 +252,8 @@ class Sequence:
         The ``.mat`` bounding-box file, or None if the sequence has none.
     missing : tuple of int
         Frame indices absent between 1 and the last frame (gaps in the numbering; a
-        warning is logged when the sequence is indexed).
+        warning, :meth:`gap_warning`, is logged when the sequence is indexed and counted
+        in the QC warnings table, :mod:`rliac.qc`).
     """
 
     scene: str
@@ -286,6 +287,17 @@ class Sequence:
                 f"{self.name} in {self.directory} has {len(self.frames)} frame(s)"
             )
         return boxes
+
+    def gap_warning(self) -> str | None:
+        """The warning about gaps in the frame numbering (:attr:`missing`), or None."""
+        if not self.missing:
+            return None
+        last = self.frames[-1].index
+        return (
+            f"{self.directory}: gaps in the frame numbering of sequence {self.name}: "
+            f"frame(s) {_ranges(list(self.missing))} of 1..{last} are missing "
+            f"({self.name}_{self.missing[0]}.png and its depth image do not exist)"
+        )
 
 
 def frame_paths(root: PathLike, scene: str, sequence: str, index: int) -> tuple[Path, Path]:
@@ -353,19 +365,8 @@ def _index_sequence(scene: str, directory: Path, root: Path) -> Sequence | None:
         FrameRef(sequence=name, index=i, rgb_path=rgb[i], depth_path=depth[i]) for i in sorted(rgb)
     )
     missing = sorted(set(range(1, max(rgb) + 1)) - set(rgb))
-    if missing:
-        log.warning(
-            "%s: gaps in the frame numbering of sequence %s: frame(s) %s of 1..%d are "
-            "missing (%s_%d.png and its depth image do not exist)",
-            directory,
-            name,
-            _ranges(missing),
-            max(rgb),
-            name,
-            missing[0],
-        )
     labels = labels_path(root, scene, name)
-    return Sequence(
+    seq = Sequence(
         scene=scene,
         name=name,
         directory=directory,
@@ -373,6 +374,11 @@ def _index_sequence(scene: str, directory: Path, root: Path) -> Sequence | None:
         labels_path=labels if labels.is_file() else None,
         missing=tuple(missing),
     )
+    warning = seq.gap_warning()
+    if warning:
+        # counted in results/<experiment>/qc/warnings.tsv (rliac.qc)
+        log.warning("%s", warning)
+    return seq
 
 
 def index_dataset(root: PathLike) -> dict[str, Sequence]:

@@ -55,7 +55,8 @@ structure and then :meth:`NavigationGraph.validate`; every error is a
 
 Array conventions
 -----------------
-Moves are indexed in :data:`MOVES` order (0 up, 1 down, 2 left, 3 right, 4 stay).
+Moves are indexed in :data:`~rliac.formats.actions.MOVES` order (0 up, 1 down, 2 left,
+3 right, 4 stay).
 :meth:`NavigationGraph.neighbour_array` gives the region each move leads to (the region
 itself for ``stay`` and for moves that are not allowed) and
 :meth:`NavigationGraph.travel_time_array` their durations (the stay time for ``stay``
@@ -98,6 +99,7 @@ import numpy as np
 
 from rliac.atomic import write_text
 from rliac.errors import DataError
+from rliac.formats.actions import DIRECTIONS, MOVES, OPPOSITE
 
 __all__ = [
     "DIRECTIONS",
@@ -115,12 +117,6 @@ __all__ = [
     "read_graph",
     "write_graph",
 ]
-
-MOVES = ("up", "down", "left", "right", "stay")
-"""The displacement actions, in array order."""
-DIRECTIONS = MOVES[:4]
-"""The moves that lead to another region."""
-OPPOSITE = {"up": "down", "down": "up", "left": "right", "right": "left"}
 
 PathLike = str | os.PathLike[str]
 

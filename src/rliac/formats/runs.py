@@ -50,13 +50,11 @@ import os
 
 import pandas as pd
 
+from rliac.formats.actions import LOGGED_ACTIONS
 from rliac.formats.tsv import Cells, read_tsv, write_tsv
 
 BASE_COLUMNS = ["step", "time_s", "frames", "action", "region", "learner", "corridor", "error"]
 FLOAT_FORMAT = "%.6g"
-MOVE_NAMES = ("up", "down", "left", "right", "stay")
-ACTIONS = ("start", "learn", *MOVE_NAMES, *(f"{m}+learn" for m in MOVE_NAMES))
-"""Every value of the ``action`` column."""
 
 _COUNT = Cells("int", lo=0)
 
@@ -72,7 +70,7 @@ def run_table_cells(column: str) -> Cells | None:
     if column in ("step", "frames", "region", "learner") or column.startswith("frames_"):
         return _COUNT
     if column == "action":
-        return Cells("text", choices=ACTIONS)
+        return Cells("text", choices=LOGGED_ACTIONS)
     return None
 
 

@@ -2,8 +2,8 @@
 
 ``results/<experiment>/samples/<sequence>.npz`` (reproducible compressed NPZ), made
 from the sequence's cache by nearest-neighbour sampling of the feature maps and the
-masks at the centres of an R x R grid (the authors' R = 12 on RGB-D Scenes, 20-30
-elsewhere)::
+masks at the centres of an R x R grid (:func:`rliac.formats.grid.nearest_indices`;
+the authors' R = 12 on RGB-D Scenes, 20-30 elsewhere)::
 
     frames        (N,) int64           1-based frame numbers
     features      (N, R*R, C) uint8    the C (39) colour features of each grid cell
@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from rliac.formats.frame_arrays import read_frame_arrays, write_frame_arrays
+from rliac.formats.grid import nearest_indices
 
 PathLike = str | os.PathLike[str]
 
@@ -46,18 +47,13 @@ class Samples:
         return k
 
 
-def grid_indices(n_in: int, n_out: int) -> np.ndarray:
-    """Input index of each of ``n_out`` output cells (nearest to the cell centre)."""
-    return np.minimum(((np.arange(n_out) + 0.5) * n_in / n_out).astype(np.int64), n_in - 1)
-
-
 def to_grid(arrays: np.ndarray, grid: int) -> np.ndarray:
     """Sample ``(N, h, w, ...)`` maps at the centres of a ``grid`` x ``grid`` grid.
 
     Returns ``(N, grid * grid, ...)``.
     """
     n, h, w = arrays.shape[:3]
-    rows, cols = grid_indices(h, grid), grid_indices(w, grid)
+    rows, cols = nearest_indices(h, grid), nearest_indices(w, grid)
     out = arrays[:, rows][:, :, cols]
     return out.reshape(n, grid * grid, *arrays.shape[3:])
 

@@ -15,7 +15,7 @@ Two sources of ground truth:
   inside each box, the pixels standing above the fitted support plane.
 
 All resizing is nearest neighbour sampled at pixel centres
-(:func:`rliac.perception.segmentation.nearest_indices`).
+(:func:`rliac.formats.grid.nearest_indices`).
 """
 
 from __future__ import annotations
@@ -30,13 +30,13 @@ import numpy as np
 from rliac.atomic import write_text
 from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN
 from rliac.formats.frames import Box, Intrinsics
+from rliac.formats.grid import nearest_indices
 from rliac.perception.segmentation import (
     KIND_WALL,
     SegmentationParams,
     _back_project,
     _check_inputs,
     _cluster_kernel,
-    nearest_indices,
     segment_with_planes,
 )
 

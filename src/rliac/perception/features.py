@@ -70,6 +70,7 @@ import numba
 import numpy as np
 
 from rliac.errors import ConfigError, DataError
+from rliac.formats.grid import FeatureGrid, nearest_indices
 
 REFERENCE_WIDTH = 320
 """Feature width (px) at which ``offsets_px`` are expressed."""
@@ -179,6 +180,12 @@ class FeatureParams:
             )
         return cls(**d)
 
+    @property
+    def grid(self) -> FeatureGrid:
+        """The grid of the feature maps (:class:`~rliac.formats.grid.FeatureGrid`), which
+        the segmentation and the evaluation masks share."""
+        return FeatureGrid(self.width)
+
 
 FEATURE_COUNT = 3 + 12 * len(FeatureParams().offsets_px)
 """Number of features per pixel with the default offsets (39)."""
@@ -214,17 +221,16 @@ def scaled_offsets(params: FeatureParams = _DEFAULT) -> tuple[int, ...]:
 
 
 def feature_shape(height: int, width: int, params: FeatureParams = _DEFAULT) -> tuple[int, int]:
-    """``(h, w)`` of the feature map of a ``height x width`` image.
+    """``(h, w)`` of the feature map of a ``height x width`` image: the shape of
+    ``params.grid`` (:meth:`rliac.formats.grid.FeatureGrid.shape`).
 
     ``w = params.width`` and ``h = max(1, round_half_up(height * w / width))``
     (480x640 gives 240x320).
     """
-    for name, v in (("height", height), ("width", width)):
-        if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < 1:
-            raise FeatureInputError(f"image {name} must be a positive integer, got {v!r}")
-    w = params.width
-    h = max(1, (2 * int(height) * w + int(width)) // (2 * int(width)))
-    return h, w
+    try:
+        return params.grid.shape(height, width)
+    except ValueError as exc:
+        raise FeatureInputError(str(exc)) from None
 
 
 # --------------------------------------------------------------------------- validation
@@ -245,18 +251,13 @@ def _check_image(rgb, what: str = "RGB image") -> np.ndarray:
 # --------------------------------------------------------------------------- resizing
 
 
-def _nearest_index(n_out: int, n_in: int) -> np.ndarray:
-    """Source index of each output index, sampling at pixel centres."""
-    i = np.arange(n_out, dtype=np.int64)
-    return np.minimum(((2 * i + 1) * n_in) // (2 * n_out), n_in - 1)
-
-
 def resize_nearest(array: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     """Nearest-neighbour resize of a ``(H, W)`` or ``(H, W, C)`` array to ``(h, w)``.
 
     Output pixel ``(i, j)`` takes input pixel ``(floor((i + 0.5) * H / h),
     floor((j + 0.5) * W / w))``: the input pixel containing the output pixel's centre
-    (exact integer arithmetic).  Works for any dtype (masks, labels, features).
+    (exact integer arithmetic, :func:`rliac.formats.grid.nearest_indices`).  Works for
+    any dtype (masks, labels, features).
 
     Parameters
     ----------
@@ -281,8 +282,8 @@ def resize_nearest(array: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
         raise FeatureInputError(f"target shape must be (h, w), got {shape!r}") from None
     if h < 1 or w < 1:
         raise FeatureInputError(f"target shape must be positive, got {shape!r}")
-    rows = _nearest_index(h, array.shape[0])
-    cols = _nearest_index(w, array.shape[1])
+    rows = nearest_indices(array.shape[0], h)
+    cols = nearest_indices(array.shape[1], w)
     return np.ascontiguousarray(array[rows][:, cols])
 
 

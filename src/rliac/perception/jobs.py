@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from rliac.errors import DataError
-from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN, FrameRecord, write_cache
+from rliac.formats.cache import MASK_ENCODING, SALIENT, UNKNOWN, FrameRecord, write_cache
 from rliac.formats.frame_arrays import read_frame_arrays, write_frame_arrays
 from rliac.formats.frames import (
     Intrinsics,
@@ -27,8 +27,14 @@ from rliac.formats.frames import (
     read_depth,
     read_frame,
 )
+from rliac.formats.grid import FeatureGrid
 from rliac.formats.ground_poses import read_ground_poses, write_ground_poses
 from rliac.formats.groundtruth import info_path, mask_path, poses_path, read_info, read_mask
+from rliac.formats.odometry_steps import (
+    OdometrySteps,
+    read_odometry_steps,
+    write_odometry_steps,
+)
 from rliac.formats.regions import write_regions
 from rliac.formats.trajectory import read_tum
 from rliac.perception import evaluation_masks, trajectory_quality
@@ -36,15 +42,13 @@ from rliac.perception.evaluation_masks import (
     groundtruth_from_boxes,
     groundtruth_from_instance_mask,
 )
-from rliac.perception.features import FeatureExtractor, FeatureParams, feature_names, feature_shape
+from rliac.perception.features import FeatureExtractor, FeatureParams, feature_names
 from rliac.perception.odometry import OdometryParams, ground_plane_poses, run_odometry
 from rliac.perception.regions import RegionParams, split_regions
 from rliac.perception.segmentation import SegmentationParams, segment
-from rliac.progress import Progress
+from rliac.progressbar import Progress
 
 log = logging.getLogger(__name__)
-
-MASK_ENCODING = {"salient": SALIENT, "not_salient": NOT_SALIENT, "unknown": UNKNOWN}
 
 
 def open_sequence(dataset_root: str | Path, sequence: str) -> Sequence:
@@ -63,10 +67,19 @@ def frame_seed(seed: int, sequence: str, frame: int) -> int:
     return int(ss.generate_state(1, np.uint32)[0])
 
 
-def _segmentation_params(params: SegmentationParams, features: FeatureParams) -> SegmentationParams:
-    """The segmentation parameters with the mask resolution of the feature maps."""
+def _feature_grid(grid: FeatureGrid | FeatureParams) -> FeatureGrid:
+    """The grid of the masks: ``grid`` itself, or the grid of the feature parameters."""
+    if isinstance(grid, FeatureParams):
+        return grid.grid
+    if not isinstance(grid, FeatureGrid):
+        raise TypeError(f"grid must be a FeatureGrid or FeatureParams, got {type(grid).__name__}")
+    return grid
+
+
+def _segmentation_params(params: SegmentationParams, grid: FeatureGrid) -> SegmentationParams:
+    """The segmentation parameters with the masks on the feature maps' grid."""
     d = params.to_dict()
-    d["output_width"] = features.width
+    d["output_width"] = grid.width
     return SegmentationParams(**d)
 
 
@@ -102,16 +115,20 @@ def segmentation_job(
     sequence: str,
     intrinsics: Intrinsics,
     params: SegmentationParams,
-    features: FeatureParams,
+    grid: FeatureGrid | FeatureParams,
     out_path: str | Path,
     *,
     seed: int = 0,
     logger: logging.Logger | None = None,
 ) -> None:
-    """Three-state masks of every frame -> ``out_path`` (``segmentation`` (N, h, w) uint8)."""
+    """Three-state masks of every frame -> ``out_path`` (``segmentation`` (N, h, w) uint8).
+
+    The masks lie on ``grid``, the feature maps' grid (of the feature parameters, when
+    those are given): only its width matters, none of the other feature settings.
+    """
     logger = logger or log
     seq = open_sequence(dataset_root, sequence)
-    params = _segmentation_params(params, features)
+    params = _segmentation_params(params, _feature_grid(grid))
     masks = []
     with Progress(len(seq), f"segmentation {sequence}", logger=logger) as progress:
         for frame in seq.frames:
@@ -157,7 +174,7 @@ def groundtruth_job(
     sequence: str,
     intrinsics: Intrinsics,
     params: SegmentationParams,
-    features: FeatureParams,
+    grid: FeatureGrid | FeatureParams,
     out_path: str | Path,
     *,
     seed: int = 0,
@@ -183,6 +200,9 @@ def groundtruth_job(
     learner is scored against its teacher's labels on frames it never trained on: an
     approximation for recordings without labels, said so in the report.
 
+    The masks lie on ``grid``, the feature maps' grid (of the feature parameters, when
+    those are given): only its width matters, none of the other feature settings.
+
     Raises
     ------
     DataError
@@ -193,7 +213,8 @@ def groundtruth_job(
     if source not in ("labels", "segmentation"):
         raise ValueError(f"source must be 'labels' or 'segmentation', got {source!r}")
     seq = open_sequence(dataset_root, sequence)
-    params = _segmentation_params(params, features)
+    grid = _feature_grid(grid)
+    params = _segmentation_params(params, grid)
     want = np.array([f.index for f in seq.frames])
     if source == "segmentation":
         kind = "segmentation"
@@ -216,7 +237,7 @@ def groundtruth_job(
                     raise DataError(f"{frame.depth_path}: {exc}") from None
             stack = np.stack(masks)
         depth = read_depth(seq.frames[0].depth_path)
-        shape = feature_shape(depth.shape[0], depth.shape[1], features)
+        shape = grid.shape(depth.shape[0], depth.shape[1])
         if stack.shape[1:] != shape:
             raise DataError(
                 f"{segmentation_path}: masks of {stack.shape[2]}x{stack.shape[1]} pixels, "
@@ -244,7 +265,7 @@ def groundtruth_job(
         with Progress(len(seq), f"groundtruth {sequence}", logger=logger) as progress:
             for k, frame in enumerate(seq.frames):
                 depth = read_depth(frame.depth_path)
-                shape = feature_shape(depth.shape[0], depth.shape[1], features)
+                shape = grid.shape(depth.shape[0], depth.shape[1])
                 if exact:
                     path = mask_path(groundtruth_root, seq.scene, sequence, frame.index)
                     inst = read_mask(path)
@@ -402,9 +423,9 @@ def odometry_job(
 ) -> None:
     """Camera trajectory (TUM) and the robot's ground-plane poses (TSV) of a sequence.
 
-    ``out_steps`` (optional) gets a JSON record of every odometry step: its status
+    ``out_steps`` (optional) gets the record of every odometry step: its status
     (``ok`` / ``recovered`` / ``failed``), fitness, inlier RMSE and intensity residual,
-    and the counts.
+    and the counts (:mod:`rliac.formats.odometry_steps`).
     """
     logger = logger or log
     result = run_odometry(
@@ -415,21 +436,16 @@ def odometry_job(
     first = (read_frame(f) for f in seq.frames[:up_frames])
     xytheta = ground_plane_poses(poses, frames=first, intrinsics=intrinsics)
     write_ground_poses(out_ground, [f.index for f in seq.frames], timestamps_s, xytheta)
-    counts = {s: result.status.count(s) for s in ("ok", "recovered", "failed")}
+    steps = OdometrySteps(
+        sequence,
+        tuple(result.status),
+        result.fitness,
+        result.inlier_rmse_m,
+        result.intensity_residual,
+    )
+    counts = steps.counts
     if out_steps is not None:
-        import json
-
-        from rliac.atomic import write_text
-
-        record = {
-            "sequence": sequence,
-            "counts": counts,
-            "status": list(result.status),
-            "fitness": [round(float(v), 6) for v in result.fitness],
-            "inlier_rmse_m": [round(float(v), 6) for v in result.inlier_rmse_m],
-            "intensity_residual": [round(float(v), 6) for v in result.intensity_residual],
-        }
-        write_text(out_steps, json.dumps(record, indent=1) + "\n")
+        write_odometry_steps(out_steps, steps)
     logger.info(
         "%s: %d frames, steps ok %d, recovered %d, failed %d; path length %.2f m",
         sequence,
@@ -455,32 +471,13 @@ def odometry_qc_job(
     Without ground truth (real data) the table has the estimated path only and the
     figure shows the estimated trajectories.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from rliac.atomic import atomic_path
-
     rows = []
-    n = len(sequences)
-    cols = min(n, 4)
-    nrows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(nrows, cols, figsize=(4 * cols, 4 * nrows), squeeze=False)
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
-    import json
-    from types import SimpleNamespace
-
-    counts = []
-    for p in steps or [None] * n:
-        c = json.loads(Path(p).read_text())["counts"] if p else {"failed": 0, "recovered": 0}
-        counts.append(SimpleNamespace(n_failed=c["failed"], n_recovered=c["recovered"]))
-    for ax, (scene, sequence), tum, gp, count in zip(
-        axes.flat, sequences, trajectories, ground_poses, counts, strict=False
+    views = []
+    counts = [read_odometry_steps(p) if p else None for p in steps or [None] * len(sequences)]
+    for (scene, sequence), tum, gp, count in zip(
+        sequences, trajectories, ground_poses, counts, strict=True
     ):
         _, est = read_tum(tum)
-        est_xyt = read_ground_poses(gp).xy_theta
         truth_xyt = None
         if groundtruth_root is not None:
             _, truth = read_tum(poses_path(groundtruth_root, scene, sequence))
@@ -494,25 +491,14 @@ def odometry_qc_job(
                 {
                     "sequence": sequence,
                     "frames": len(est),
-                    "failed": count.n_failed,
-                    "recovered": count.n_recovered,
+                    "failed": count.n_failed if count else 0,
+                    "recovered": count.n_recovered if count else 0,
                 }
             )
-        ax.plot(est_xyt[:, 0], est_xyt[:, 1], "-", color="C0", label="odometry")
-        if truth_xyt is not None:
-            ax.plot(truth_xyt[:, 0], truth_xyt[:, 1], "--", color="k", lw=1, label="truth")
-        ax.plot(est_xyt[0, 0], est_xyt[0, 1], "o", color="C0")
-        ax.set_title(sequence)
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(alpha=0.3)
-    axes.flat[0].legend(loc="best", fontsize=8)
-    fig.suptitle("Robot trajectories on the ground plane (top view)")
-    fig.tight_layout()
-    with atomic_path(out_figure) as tmp:
-        fig.savefig(tmp, dpi=100)
-    plt.close(fig)
+        views.append(
+            trajectory_quality.TopView(sequence, read_ground_poses(gp).xy_theta, truth_xyt)
+        )
+    trajectory_quality.plot_top_views(views, out_figure)
     if groundtruth_root is not None:
         trajectory_quality.write_qc_table(rows, out_table)
     else:

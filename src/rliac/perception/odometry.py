@@ -127,7 +127,7 @@ from rliac._open3d import import_open3d
 from rliac.errors import ConfigError, DataError
 from rliac.formats.frames import Intrinsics, index_dataset, read_frame
 from rliac.formats.trajectory import write_tum
-from rliac.progress import Progress
+from rliac.progressbar import Progress
 
 __all__ = [
     "METHODS",

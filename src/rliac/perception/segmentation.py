@@ -71,7 +71,8 @@ Method
    UNKNOWN (an object's base lies within the plane distance).
 8. **Output**: labels are transferred to the output grid by nearest neighbour at pixel
    centres, output pixel ``(i, j)`` reading processing pixel ``(floor((i + 0.5) hp /
-   h), floor((j + 0.5) wp / w))`` (:func:`nearest_indices`); each output pixel then
+   h), floor((j + 0.5) wp / w))`` (:func:`rliac.formats.grid.nearest_indices`); each
+   output pixel then
    checks its own depth, sampled the same way from the input, ``(floor((i + 0.5) H /
    h), floor((j + 0.5) W / w))``: no valid depth, a depth discontinuity with its
    processing pixel, a plane pixel more than 1.5 plane distances off its plane or a
@@ -106,6 +107,7 @@ from scipy import ndimage
 from rliac.errors import ConfigError
 from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN
 from rliac.formats.frames import Intrinsics
+from rliac.formats.grid import grid_shape, nearest_indices
 
 __all__ = [
     "KIND_FLOOR",
@@ -114,7 +116,6 @@ __all__ = [
     "Plane",
     "SegmentationParams",
     "SegmentationResult",
-    "nearest_indices",
     "output_shape",
     "segment",
     "segment_with_planes",
@@ -425,37 +426,18 @@ class SegmentationResult:
 # --------------------------------------------------------------------------- sampling
 
 
-def nearest_indices(n_in: int, n_out: int) -> np.ndarray:
-    """Source indices of a nearest-neighbour resize sampled at pixel centres.
-
-    Output pixel ``i`` has its centre at input coordinate ``(i + 0.5) n_in / n_out``
-    (in pixel-corner units) and reads input pixel ``floor((i + 0.5) n_in / n_out)``.
-
-    Returns
-    -------
-    ndarray, (n_out,) int64
-        Values in ``[0, n_in)``.
-    """
-    i = np.arange(int(n_out), dtype=np.int64)
-    return np.minimum(((2 * i + 1) * int(n_in)) // (2 * int(n_out)), int(n_in) - 1)
-
-
-def _grid_shape(height: int, width: int, target_width: int) -> tuple[int, int]:
-    # round half up in integers, as rliac.perception.features.feature_shape does, so the
-    # masks and the feature maps of a frame always have the same shape
-    w = int(target_width)
-    return max(1, (2 * int(height) * w + int(width)) // (2 * int(width))), w
-
-
 def output_shape(
     height: int, width: int, params: SegmentationParams | None = None
 ) -> tuple[int, int]:
     """``(h, w)`` of the mask of an ``height`` x ``width`` depth image.
 
-    ``w = params.output_width`` and ``h = round(height * w / width)``.
+    ``w = params.output_width`` and ``h = round(height * w / width)``
+    (:func:`rliac.formats.grid.grid_shape`, the rule of the feature maps' grid, so that
+    masks and feature maps of a frame have the same shape when ``output_width`` is the
+    features' width).
     """
     params = params or SegmentationParams()
-    return _grid_shape(height, width, params.output_width)
+    return grid_shape(height, width, params.output_width)
 
 
 def _check_inputs(depth_mm: Any, intrinsics: Any, params: Any) -> np.ndarray:
@@ -1114,7 +1096,7 @@ def segment_with_planes(
     depth_mm = _check_inputs(depth_mm, intrinsics, params)
     rng = np.random.default_rng(seed)
     big_h, big_w = depth_mm.shape
-    hp, wp = _grid_shape(big_h, big_w, min(params.processing_width, big_w))
+    hp, wp = grid_shape(big_h, big_w, min(params.processing_width, big_w))
     pts, valid = _processing_points(depth_mm, hp, wp, intrinsics, params)
     pix = float(big_w / wp / intrinsics.fx)  # processing pixel size at 1 m (m)
     normals = _normals_kernel(

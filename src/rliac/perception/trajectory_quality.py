@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -47,9 +47,12 @@ from rliac.perception.odometry import ground_plane_poses
 
 __all__ = [
     "QC_COLUMNS",
+    "TOP_VIEWS_TITLE",
+    "TopView",
     "TrajectoryErrors",
     "absolute_trajectory_error",
     "plot_top_view",
+    "plot_top_views",
     "qc_row",
     "relative_pose_error",
     "trajectory_errors",
@@ -318,6 +321,117 @@ def write_qc_table(rows: Iterable[Mapping[str, Any]], path: PathLike) -> None:
     write_text(path, "\n".join(lines) + "\n")
 
 
+@dataclass(frozen=True)
+class TopView:
+    """One panel of :func:`plot_top_views`: a sequence's ground-plane trajectories.
+
+    Attributes
+    ----------
+    title : str
+        Panel title (the sequence name).
+    estimated_xytheta : np.ndarray
+        (N, 3) ``(x_m, y_m, theta_rad)`` of the estimate, N >= 1.
+    truth_xytheta : np.ndarray or None
+        (M, 3) the same for the ground truth, if any
+        (:func:`truth_ground_plane`).
+    """
+
+    title: str
+    estimated_xytheta: np.ndarray
+    truth_xytheta: np.ndarray | None = None
+
+
+def _xytheta(x: np.ndarray, name: str) -> np.ndarray:
+    x = np.asarray(x, dtype=np.float64)
+    if x.ndim != 2 or x.shape[1] != 3 or len(x) == 0:
+        raise ValueError(f"{name} must be (N, 3) with N >= 1, got {x.shape}")
+    return x
+
+
+def _draw_top_view(ax, view: TopView, arrows: int) -> None:
+    """Draw one :class:`TopView` on the axes ``ax``."""
+    est = _xytheta(view.estimated_xytheta, "estimated_xytheta")
+    truth = None if view.truth_xytheta is None else _xytheta(view.truth_xytheta, "truth_xytheta")
+    ax.plot(est[:, 0], est[:, 1], "-", color="C0", label="odometry")
+    if truth is not None:
+        ax.plot(truth[:, 0], truth[:, 1], "--", color="k", lw=1, label="truth")
+    ax.plot(est[0, 0], est[0, 1], "o", color="C0")
+    if arrows > 0:
+        tracks = [(est, "C0")] + ([] if truth is None else [(truth, "k")])
+        extent = max(float(np.ptp(xyt[:, :2], axis=0).max()) for xyt, _ in tracks)
+        length = max(0.05, 0.08 * extent)
+        for xyt, colour in tracks:
+            sel = xyt[:: max(1, math.ceil(len(xyt) / arrows))]
+            ax.quiver(
+                sel[:, 0],
+                sel[:, 1],
+                np.cos(sel[:, 2]),
+                np.sin(sel[:, 2]),
+                color=colour,
+                angles="xy",
+                scale_units="xy",
+                scale=1.0 / length,
+                width=0.004,
+                alpha=0.8,
+            )
+    ax.set_title(view.title)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+
+
+TOP_VIEWS_TITLE = "Robot trajectories on the ground plane (top view)"
+"""Figure title of :func:`plot_top_views` (the QC figure ``qc/trajectories.png``)."""
+
+
+def plot_top_views(
+    views: Sequence[TopView],
+    path: PathLike,
+    title: str | None = TOP_VIEWS_TITLE,
+    *,
+    arrows: int = 0,
+) -> None:
+    """Top views of ground-plane trajectories, one panel per sequence, as a PNG.
+
+    Each panel shows the estimate (solid, a circle at its start) and the ground truth
+    (dashed), if any; up to 4 panels per row.
+
+    Parameters
+    ----------
+    views : sequence of TopView
+        The panels, in order (at least one).
+    path : path
+        Destination ``.png``, written atomically.
+    title : str or None
+        Figure title (none if None).
+    arrows : int
+        About this many heading arrows per trajectory (every ``ceil(N / arrows)``
+        frames); 0 for none.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    n = len(views)
+    if n == 0:
+        raise ValueError("no trajectories to draw")
+    cols = min(n, 4)
+    nrows = (n + cols - 1) // cols
+    fig = Figure(figsize=(4 * cols, 4 * nrows))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(nrows, cols, squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    for ax, view in zip(axes.flat, views, strict=False):
+        _draw_top_view(ax, view, arrows)
+    axes.flat[0].legend(loc="best", fontsize=8)
+    if title is not None:
+        fig.suptitle(title)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100)
+
+
 def plot_top_view(
     estimated_xytheta: np.ndarray,
     truth_xytheta: np.ndarray | None,
@@ -326,7 +440,8 @@ def plot_top_view(
     *,
     arrows: int = 15,
 ) -> None:
-    """Top view of ground-plane trajectories with heading arrows, as a PNG.
+    """Top view of one sequence's trajectories with heading arrows, as a PNG: the
+    one-panel :func:`plot_top_views` titled ``title``.
 
     Parameters
     ----------
@@ -342,51 +457,4 @@ def plot_top_view(
         About this many heading arrows per trajectory (every ``ceil(N / arrows)``
         frames).
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    est = np.asarray(estimated_xytheta, dtype=np.float64)
-    if est.ndim != 2 or est.shape[1] != 3:
-        raise ValueError(f"estimated_xytheta must be (N, 3), got {est.shape}")
-    tracks = [("estimate", est, "tab:blue", "-")]
-    if truth_xytheta is not None:
-        gt = np.asarray(truth_xytheta, dtype=np.float64)
-        if gt.ndim != 2 or gt.shape[1] != 3:
-            raise ValueError(f"truth_xytheta must be (M, 3), got {gt.shape}")
-        tracks.insert(0, ("ground truth", gt, "black", "--"))
-    fig = Figure(figsize=(6.0, 6.0), dpi=100)
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot(1, 1, 1)
-    extent = max(
-        [float(np.ptp(t[:, :2], axis=0).max()) if len(t) else 0.0 for _, t, _, _ in tracks]
-    )
-    length = max(0.05, 0.08 * extent)
-    for label, xyt, colour, style in tracks:
-        if len(xyt) == 0:
-            continue
-        ax.plot(xyt[:, 0], xyt[:, 1], style, color=colour, lw=1.5, label=label)
-        ax.plot(xyt[0, 0], xyt[0, 1], "o", color=colour, ms=6)
-        ax.plot(xyt[-1, 0], xyt[-1, 1], "s", color=colour, ms=5)
-        step = max(1, math.ceil(len(xyt) / max(1, arrows)))
-        sel = xyt[::step]
-        ax.quiver(
-            sel[:, 0],
-            sel[:, 1],
-            np.cos(sel[:, 2]),
-            np.sin(sel[:, 2]),
-            color=colour,
-            angles="xy",
-            scale_units="xy",
-            scale=1.0 / length,
-            width=0.004,
-            alpha=0.8,
-        )
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(title)
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", title="circle: start, square: end, arrows: heading")
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
+    plot_top_views([TopView(title, estimated_xytheta, truth_xytheta)], path, None, arrows=arrows)

@@ -3,13 +3,13 @@
 The real dataset cannot always be downloaded, so the offline default is a building of
 ``rooms`` rooms (one sequence each, ``room<r>/room<r>_1``) and ``corridor_sequences``
 corridor sequences (``background/background_<k>``, like the dataset's ``background``
-scene: nothing salient).  The scene model, camera paths and the Kinect noise model are
-described in :mod:`rliac.data.synthetic_scene`; in short: a small meeting room with a
-table of everyday objects (categories ``bowl, cap, cereal_box, coffee_mug, flashlight,
-soda_can``) and office chairs, seen by a Kinect on a robot that drives along an arc
-around the table.  Camera distance and height, room and object sizes, object counts,
-depth range and depth noise are calibrated on real RGB-D Scenes frames
-(``benchmarks/bench_realism.py``).
+scene: nothing salient).  The scenes, camera paths and the Kinect noise model are
+described in the modules of :mod:`rliac.data.synthetic`; in short: a small meeting
+room with a table of everyday objects (categories ``bowl, cap, cereal_box,
+coffee_mug, flashlight, soda_can``) and office chairs, seen by a Kinect on a robot that
+drives along an arc around the table.  Camera distance and height, room and object
+sizes, object counts, depth range and depth noise are calibrated on real RGB-D Scenes
+frames (``benchmarks/bench_realism.py``).
 
 Rooms differ in how hard their objects are to tell from the background by colour:
 room ``r`` of ``n`` has ``difficulty = (r - 1) / (n - 1)`` (0.5 for a single room),
@@ -61,20 +61,20 @@ import numpy as np
 from scipy import ndimage
 
 from rliac.atomic import atomic_dir
-from rliac.data.synthetic_scene import (
-    BASELINE_M,
+from rliac.data.synthetic.camera_path import (
     CORRIDOR_STEP_M,
+    MAX_ARC_STEP_DEG,
+    corridor_trajectory,
+    room_trajectory,
+)
+from rliac.data.synthetic.layout import build_corridor, build_room
+from rliac.data.synthetic.render import RenderedFrame, SceneModel
+from rliac.data.synthetic.sensor import (
+    BASELINE_M,
     DISPARITY_STEP_PER_M,
     DISTORTION_PER_M,
     GRAZING_COS,
-    MAX_ARC_STEP_DEG,
     MIN_DEPTH_M,
-    RenderedFrame,
-    SceneModel,
-    build_corridor,
-    build_room,
-    corridor_trajectory,
-    room_trajectory,
 )
 from rliac.errors import ConfigError
 from rliac.formats.frames import (
@@ -88,7 +88,7 @@ from rliac.formats.frames import (
 )
 from rliac.formats.groundtruth import info_path, mask_path, poses_path, write_info, write_mask
 from rliac.formats.trajectory import write_tum
-from rliac.progress import Progress
+from rliac.progressbar import Progress
 
 __all__ = [
     "SyntheticSpec",
