@@ -31,8 +31,8 @@ rule all:
     input:
         MANIFEST,
         perception_targets(),
-        f"{QC}/learnability.tsv",
-        f"{QC}/warnings.tsv",
+        layout.qc_path(config, "learnability.tsv"),
+        layout.qc_path(config, "warnings.tsv"),
         run_targets(),
         results_targets(),
         scenario_targets(),

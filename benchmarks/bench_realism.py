@@ -52,12 +52,13 @@ from scipy import ndimage  # noqa: E402
 from scipy.spatial import ConvexHull, QhullError  # noqa: E402
 
 from rliac.data.synthetic import SyntheticSpec, build_sequence_scene, sequence_names  # noqa: E402
+from rliac.formats.cache import SALIENT  # noqa: E402
 from rliac.formats.frames import Intrinsics, index_dataset, read_depth  # noqa: E402
+from rliac.formats.grid import nearest_indices  # noqa: E402
 from rliac.perception.evaluation_masks import groundtruth_from_instance_mask  # noqa: E402
 from rliac.perception.segmentation import (  # noqa: E402
     KIND_SUPPORT,
     SegmentationParams,
-    nearest_indices,
     segment_with_planes,
 )
 
@@ -105,7 +106,7 @@ def frame_statistics(
         if valid_all.any()
         else np.nan,
         "with_depth": float(valid_all.mean()),
-        "salient_segmentation": float((res.mask == 255).mean()),
+        "salient_segmentation": float((res.mask == SALIENT).mean()),
     }
     valid = (z >= params.min_depth_m) & (z <= params.max_depth_m)
     pts = np.stack(
@@ -167,7 +168,7 @@ def frame_statistics(
     out["plane_noise_mm"] = noise
     out["plane_depth_m"] = plane_z
     if instance_mask is not None:
-        exact = groundtruth_from_instance_mask(instance_mask, (h, w)) == 255
+        exact = groundtruth_from_instance_mask(instance_mask, (h, w)) == SALIENT
         out["salient_exact"] = float(exact.mean())
         out["_tp"] = float((exact & on).sum())
         out["_on"] = float(on.sum())

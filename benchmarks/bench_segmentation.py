@@ -36,6 +36,7 @@ from rliac._open3d import import_open3d  # noqa: E402
 from rliac.data.synthetic import SyntheticSpec, build_sequence_scene, sequence_names  # noqa: E402
 from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN  # noqa: E402
 from rliac.formats.frames import Intrinsics  # noqa: E402
+from rliac.formats.grid import nearest_indices  # noqa: E402
 from rliac.perception.evaluation_masks import (  # noqa: E402
     accumulate,
     groundtruth_from_instance_mask,
@@ -43,7 +44,6 @@ from rliac.perception.evaluation_masks import (  # noqa: E402
 )
 from rliac.perception.segmentation import (  # noqa: E402
     SegmentationParams,
-    nearest_indices,
     output_shape,
     segment,
 )

@@ -255,7 +255,7 @@ def test_errors(ci_tables):
     b = default_building(["room1_1", "room2_1", "room3_1"], ["background_1"])
     with pytest.raises(ConfigError, match="variant"):
         build_graph(ci_tables, b, "medium")
-    with pytest.raises(ConfigError, match=r"building: unknown key\(s\) colour"):
+    with pytest.raises(ConfigError, match=r"config: unknown key 'building.colour'"):
         build_graph(ci_tables, dict(b, colour="red"), "short")
     bad = json.loads(json.dumps(b))
     bad["rooms"][1]["cell"] = [0, 0]

@@ -112,6 +112,35 @@ def test_prepare_refuses_frames_that_do_not_match_the_camera(tmp_path, capsys):
     assert "camera" in capsys.readouterr().err
 
 
+def test_qc_warnings_names_a_missing_graph_and_writes_nothing(tmp_path, capsys):
+    _tiny_dataset(tmp_path / "ds", size=(480, 640), corridor=True)
+    path = _real_config(tmp_path, ["desk_1"])
+    manifest = tmp_path / "dataset.json"
+    assert main(["prepare", "--config", str(path), "--out", str(manifest)]) == 0
+    capsys.readouterr()
+    graph, out = tmp_path / "graphs" / "short.json", tmp_path / "qc"
+    args = ["qc", "warnings", "--manifest", str(manifest), "--graph", str(graph)]
+    assert main([*args, "--out-dir", str(out)]) == 2
+    assert f"navigation graph not found: {graph}" in capsys.readouterr().err
+    assert not (out / "warnings.tsv").exists() and not (out / "warnings.html").exists()
+    assert (
+        main(
+            [
+                "qc",
+                "warnings",
+                "--manifest",
+                str(tmp_path / "no.json"),
+                "--graph",
+                str(graph),
+                "--out-dir",
+                str(out),
+            ]
+        )
+        == 2
+    )
+    assert "no.json" in capsys.readouterr().err
+
+
 def test_download_offline_says_what_to_do(tmp_path, capsys):
     import socket
 

@@ -261,6 +261,22 @@ def test_learnability(work):
     assert_same_files({ci / RES / "qc" / n: out / n for n in names})
 
 
+def test_qc_warnings(work):
+    ci, out = work
+    graphs = [RES / f"graphs/{g}.json" for g in _config()["simulation"]["graphs"]]
+    rliac(
+        "qc",
+        "warnings",
+        "--manifest",
+        RES / "data/dataset.json",
+        "--graph",
+        *graphs,
+        "--out-dir",
+        out,
+    )
+    assert_same_files({ci / RES / "qc" / n: out / n for n in ("warnings.tsv", "warnings.html")})
+
+
 @pytest.mark.parametrize(
     ("what", "names"),
     [

@@ -91,7 +91,12 @@ SEGMENTATION_FIXED = {
 constants, and ``output_width`` (the features' width, set by the perception jobs). Listed
 here so that a new field must be either a key of the schema or named here."""
 
-FIXED = {"segmentation": SEGMENTATION_FIXED}
+PLANNER_FED = {"learn_time_s"}
+"""Fields of PlannerParams that are not keys of the ``planner`` section but fed by the
+simulation: the learn action's time, ``simulation.learn_time_s``, which the strategy
+passes (one value for the world and the planner's episodes)."""
+
+FIXED = {"segmentation": SEGMENTATION_FIXED, "planner": PLANNER_FED}
 
 
 def _fields(cls, fixed: set[str] = frozenset()) -> dict[str, tuple[object, object]]:
@@ -187,7 +192,7 @@ def test_a_renamed_field_fails_the_comparison():
     or type differs, is reported both ways."""
     from rliac.explore.planner import PlannerParams
 
-    fields = _fields(PlannerParams)
+    fields = _fields(PlannerParams, PLANNER_FED)
     renamed = dict(fields)
     renamed["gama"] = renamed.pop("gamma")
     assert _compare("planner", renamed, set(), exact_types=True) == [
@@ -280,12 +285,37 @@ def test_the_time_aware_planner_is_only_the_strategy_s():
     cfg = rc.validate_config({"experiment": "x", "planner": {"episodes": 5}})["planner"]
     assert STRATEGIES["rliac_time_aware"](nb, tt, planner=cfg).planner.params.mode == "time_aware"
     assert STRATEGIES["rliac_backward"](nb, tt, planner=cfg).planner.params.mode == "paper"
+    # nor can a section given directly, outside a configuration
+    with pytest.raises(ConfigError, match="'planner.mode': 'time_aware' is refused"):
+        STRATEGIES["rliac_backward"](nb, tt, planner={"mode": "time_aware"})
 
 
 def test_the_learn_time_is_one_value():
-    with pytest.raises(ConfigError, match="'simulation.learn_time_s' is 2.0 and 'planner.learn"):
-        rc.validate_config({"experiment": "x", "simulation": {"learn_time_s": 2.0}})
+    """The learn time is one key, simulation.learn_time_s: the planner section has none
+    (a configuration that sets one is told where it went), and the planner of every
+    RL-IAC strategy, time-aware included, takes the world's."""
+    import numpy as np
+
+    from rliac.explore.environment import SimulationParams
+    from rliac.explore.planner import time_aware_q
+    from rliac.explore.strategies import STRATEGIES
+
+    assert "learn_time_s" not in rc.load_schema()["properties"]["planner"]["properties"]
+    with pytest.raises(ConfigError, match="'planner.learn_time_s' is no longer a key: the"):
+        rc.validate_config({"experiment": "x", "planner": {"learn_time_s": 2.0}})
     cfg = rc.validate_config(
-        {"experiment": "x", "simulation": {"learn_time_s": 2.0}, "planner": {"learn_time_s": 2.0}}
+        {"experiment": "x", "simulation": {"learn_time_s": 2.5}, "planner": {"episodes": 5}}
     )
-    assert cfg["simulation"]["learn_time_s"] == cfg["planner"]["learn_time_s"] == 2.0
+    params = SimulationParams.from_config(cfg["simulation"])
+    assert params.learn_time_s == 2.5
+    nb = np.array([[1, 1, 0, 0, 0], [1, 1, 0, 0, 1]])
+    tt = np.ones((2, 5))
+    for name in ("rliac_backward", "rliac_forward", "rliac_time_aware"):
+        planner = STRATEGIES[name](nb, tt, params=params, planner=cfg["planner"]).planner
+        assert planner.params.learn_time_s == 2.5, name
+    # the time-aware planner's Q is that of a 2.5 s learn, not of the 1 s default
+    reward = np.array([0.2, 0.5])
+    g = cfg["planner"]["gamma_per_s"]
+    q = planner.q_values(0, reward)
+    np.testing.assert_allclose(q, time_aware_q(nb, tt, reward, g, 2.5), rtol=1e-9)
+    assert not np.allclose(q, time_aware_q(nb, tt, reward, g, 1.0))

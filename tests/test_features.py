@@ -304,11 +304,15 @@ def test_from_config():
     p = FeatureParams.from_config({"width": 160, "offsets_px": [10, 20, 40], "method": "grid"})
     assert p.width == 160 and p.offsets_px == (10, 20, 40) and p.method == "grid"
     hash(p)
-    with pytest.raises(ConfigError, match=r"features\.bogus"):
+    with pytest.raises(ConfigError, match=r"^config: unknown key 'features\.bogus' \(allowed here"):
         FeatureParams.from_config({"width": 320, "bogus": 1})
+    with pytest.raises(ConfigError, match="^config: invalid value for 'features': expected a map"):
+        FeatureParams.from_config([320])
+    # a whole number from YAML or JSON is an integer (rliac.config.section_values)
+    assert FeatureParams.from_config({"width": 320.0}).width == 320
     for key, value in [
         ("width", 0),
-        ("width", 320.0),
+        ("width", 320.5),
         ("width", True),
         ("offsets_px", []),
         ("offsets_px", [25, -1]),

@@ -324,3 +324,52 @@ def test_missing_runs_raise_data_error(runs, tmp_path):
     with pytest.raises(DataError, match=r"short/rnd/progress/seed0 ends at .* before the horizon"):
         F.plot_error_vs_time(runs, ["rnd"], ["short"], 10 * HORIZON, 10, out)
     assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+# -- the runs a figure reads ---------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    """Every run of a default sweep (2 seeds, 300 s), and a third seed of each."""
+    import rliac.config as rc
+    from rliac.analysis.runs import sweep_runs
+
+    cfg = rc.validate_config(
+        {"experiment": "x", "simulation": {"seeds": 2, "time_budget_s": HORIZON}}
+    )
+    sim, res = cfg["simulation"], cfg["results"]
+    combos = sorted({key.combo for key in sweep_runs(sim)})
+    speeds = {combo: {"speed": 0.5 + 0.25 * i} for i, combo in enumerate(combos)}
+    root = tmp_path_factory.mktemp("full_sweep")
+    return sim, res, write_fake_sweep(root, speeds, seeds=3, horizon_s=HORIZON)
+
+
+@pytest.mark.parametrize("fig", ["fig6", "fig7", "fig8", "fig9"])
+def test_a_figure_reads_only_the_runs_chosen_for_it(sweep, tmp_path, fig):
+    """Given every run table of a folder (as `rliac results figN --runs DIR` gives), the
+    figure job draws exactly what it draws from the runs figure_runs chooses (the rule's
+    inputs): the other strategies' and motivations' runs, a seed beyond
+    simulation.seeds and a file that is not a run table are not read."""
+    from rliac.analysis.jobs import figure_job
+    from rliac.analysis.runs import figure_runs, parse_run_path
+
+    sim, res, paths = sweep
+    chosen = set(figure_runs(fig, sim, res))
+    own = [p for p in paths if parse_run_path(p) in chosen]
+    assert len(own) == len(chosen) and len(own) < len(paths)
+    broken = tmp_path / "runs" / "short" / "rnd" / "progress" / "seed7.tsv"
+    broken.parent.mkdir(parents=True)
+    broken.write_text("not a run table\n")
+    alone, given_all = _outputs(tmp_path / "a", fig), _outputs(tmp_path / "b", fig)
+    for out in (alone, given_all):
+        out[0].parent.mkdir()
+    figure_job(fig, own, sim, res, alone)
+    figure_job(fig, [*paths, broken], sim, res, given_all)
+    for a, b in zip(alone, given_all, strict=True):
+        assert a.read_bytes() == b.read_bytes(), b.name
+    # the third seed is drawn once the sweep has three: the extra runs would show
+    three = _outputs(tmp_path / "c", fig)
+    three[0].parent.mkdir()
+    figure_job(fig, paths, {**sim, "seeds": 3}, res, three)
+    assert three[0].read_bytes() != alone[0].read_bytes()

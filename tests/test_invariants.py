@@ -174,7 +174,7 @@ def test_every_user_has_the_owners_actions():
     assert actions.ACTIONS[: actions.N_MOVES] == actions.MOVES
     assert (actions.N_MOVES, actions.STAY, actions.LEARN) == (5, 4, 5)
     assert graph.MOVES is actions.MOVES and graph.DIRECTIONS is actions.DIRECTIONS
-    assert planner.ACTIONS is actions.ACTIONS and planner.MOVES == actions.N_MOVES
+    assert planner.ACTIONS is actions.ACTIONS and planner.N_MOVES == actions.N_MOVES
     for module in (planner, strategies, environment):
         assert (module.LEARN, module.STAY) == (actions.LEARN, actions.STAY)
     assert environment.ACTIONS is actions.ACTIONS

@@ -112,10 +112,29 @@ _PATH_FSTRING = re.compile(
 )
 
 
+def _workflow_files() -> list[Path]:
+    """The Snakefile and every rule file it includes."""
+    rules = sorted((REPO / "workflow" / "rules").glob("*.smk"))
+    assert rules, "no rule files found"
+    return [REPO / "Snakefile", *rules]
+
+
+def _composed_paths(path: Path) -> list[str]:
+    return [
+        f"{path.name}:{n}: {line.strip()}"
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+        if _PATH_FSTRING.search(line)
+    ]
+
+
 def test_the_rules_take_their_paths_from_the_layout():
-    found = []
-    for path in sorted((REPO / "workflow" / "rules").glob("*.smk")):
-        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
-            if _PATH_FSTRING.search(line):
-                found.append(f"{path.name}:{n}: {line.strip()}")
+    found = [hit for path in _workflow_files() for hit in _composed_paths(path)]
     assert not found, "paths composed in the rules, not by rliac.layout:\n" + "\n".join(found)
+
+
+def test_the_scan_finds_a_composed_path(tmp_path):
+    """The check above would see the kind of path it forbids, in the Snakefile too."""
+    snakefile = tmp_path / "Snakefile"
+    snakefile.write_text('rule all:\n    input:\n        f"{QC}/warnings.tsv",\n')
+    assert _composed_paths(snakefile) == ['Snakefile:3: f"{QC}/warnings.tsv",']
+    assert REPO / "Snakefile" in _workflow_files()

@@ -15,13 +15,9 @@ MAX_LINES = 120
 NUMBA_DECORATORS = {"njit", "jit", "numba.njit", "numba.jit"}
 """Decorators of numba kernels, which stay whole so that numba compiles one loop nest."""
 
-ALLOWED = {
-    # Longer functions that are still to be split, each in a module of its own concern:
-    # remove an entry when its function is split (the test fails on a stale entry).
-    "cli.py:build_parser",  # one argparse block per subcommand
-    "perception/jobs.py:groundtruth_job",  # labels or segmentation as evaluation masks
-    "perception/odometry.py:estimate_trajectory",  # the odometry loop with its recovery
-}
+ALLOWED: set[str] = set()
+"""``module.py:function`` of longer functions still to be split (none now): an entry
+must name a function over the limit (the test fails on a stale entry)."""
 
 
 def _decorator_name(node: ast.expr) -> str:

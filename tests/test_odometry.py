@@ -272,11 +272,11 @@ def test_params_from_config():
     assert OdometryParams.from_config(None) == OdometryParams()
     p = OdometryParams.from_config({"iterations": [4, 2], "scale": 1, "method": "intensity"})
     assert p.iterations == (4, 2) and p.scale == 1.0 and p.factor == 1
-    with pytest.raises(ConfigError, match=r"odometry\.bogus"):
+    with pytest.raises(ConfigError, match=r"^config: unknown key 'odometry\.bogus' \(allowed here"):
         OdometryParams.from_config({"bogus": 1})
     with pytest.raises(ConfigError, match=r"odometry\.scale"):
         OdometryParams.from_config({"scale": 0.4})
-    with pytest.raises(ConfigError, match=r"odometry\.method"):
+    with pytest.raises(ConfigError, match=r"^config: invalid value for 'odometry\.method': 'icp'"):
         OdometryParams.from_config({"method": "icp"})
     with pytest.raises(ConfigError, match=r"odometry\.iterations"):
         OdometryParams.from_config({"iterations": []})
@@ -290,7 +290,7 @@ def test_params_from_config():
         OdometryParams.from_config({"depth_huber_delta_m": 0.1})
     with pytest.raises(ConfigError, match=r"odometry\.threads"):
         OdometryParams.from_config({"threads": True})
-    with pytest.raises(ConfigError, match="odometry: expected a mapping"):
+    with pytest.raises(ConfigError, match="^config: invalid value for 'odometry': expected a map"):
         OdometryParams.from_config([1])
 
 

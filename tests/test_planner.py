@@ -393,8 +393,11 @@ def test_params_from_config():
         0.1,
         1.0,
     )
-    p = PlannerParams.from_config({"mode": "time_aware", "gamma_per_s": 0.8, "episodes": 10})
-    assert (p.mode, p.gamma_per_s, p.episodes) == ("time_aware", 0.8, 10)
+    p = PlannerParams.from_config({"mode": "exact", "gamma_per_s": 0.8}, learn_time_s=2.5)
+    assert (p.mode, p.gamma_per_s, p.learn_time_s) == ("exact", 0.8, 2.5)
+    # the time-aware planner is a strategy's, not a value of the section
+    with pytest.raises(ConfigError, match="'planner.mode': 'time_aware' is refused"):
+        PlannerParams.from_config({"mode": "time_aware"})
     with pytest.raises(ConfigError, match="planner.horizon"):
         PlannerParams.from_config({"horizon": 100})
     with pytest.raises(ConfigError, match="planner.mode"):
@@ -405,8 +408,16 @@ def test_params_from_config():
         PlannerParams.from_config({"episodes": 0})
     with pytest.raises(ConfigError, match="planner.episodes"):
         PlannerParams.from_config({"episodes": 10.5})
-    with pytest.raises(ConfigError, match="planner.learn_time_s"):
-        PlannerParams.from_config({"learn_time_s": 0})
+    # the learn time is the world's (simulation.learn_time_s), not a key of this section
+    with pytest.raises(
+        ConfigError,
+        match="'planner.learn_time_s' is no longer a key: .* is simulation.learn_time_s",
+    ):
+        PlannerParams.from_config({"learn_time_s": 1.0})
+    with pytest.raises(ConfigError, match="simulation.learn_time_s: must be > 0"):
+        PlannerParams.from_config({}, learn_time_s=0)
+    with pytest.raises(ConfigError, match="simulation.learn_time_s: expected a number"):
+        PlannerParams(learn_time_s="1")
     with pytest.raises(ConfigError, match="planner.epsilon_behaviour"):
         PlannerParams.from_config({"epsilon_behaviour": 0.5})  # behaviour is uniform
     with pytest.raises(ConfigError, match="planner.behaviour"):

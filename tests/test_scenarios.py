@@ -574,10 +574,8 @@ def _jobs(out: str) -> dict[str, int]:
     return counts
 
 
-def test_two_scenarios_on_the_ci_subset(ci_data, tmp_path):
-    """Two scenarios beside the finished CI experiment: only their runs are planned (the
-    base runs are the same files, not recomputed), their outputs are apart, the ablation
-    compares them, and one scenario run is remade alone by its path."""
+def _ci_work(ci_data: Path, tmp_path: Path) -> Path:
+    """A copy of the finished CI experiment (results and Snakemake's records)."""
     work = tmp_path / "w"
     shutil.copytree(ci_data / "results", work / "results")
     shutil.copytree(
@@ -585,6 +583,14 @@ def test_two_scenarios_on_the_ci_subset(ci_data, tmp_path):
         work / ".snakemake",
         ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
     )
+    return work
+
+
+def test_two_scenarios_on_the_ci_subset(ci_data, tmp_path):
+    """Two scenarios beside the finished CI experiment: only their runs are planned (the
+    base runs are the same files, not recomputed), their outputs are apart, the ablation
+    compares them, and one scenario run is remade alone by its path."""
+    work = _ci_work(ci_data, tmp_path)
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
     cfg["scenarios"] = {"define": CI_SCENARIOS, "run": "all"}
     path = tmp_path / "ci_scenarios.yaml"
@@ -688,13 +694,7 @@ def test_a_seed_offset_scenario_repeats_every_run_with_other_seeds(ci_data, tmp_
     """config/stability.yaml's mechanism on the CI subset: a scenario that changes only
     simulation_seed reruns every run, with the seeds 100003 + k, and the ablation grades
     the claims on both sets of seeds side by side (how many paper verdicts change)."""
-    work = tmp_path / "w"
-    shutil.copytree(ci_data / "results", work / "results")
-    shutil.copytree(
-        ci_data / ".snakemake",
-        work / ".snakemake",
-        ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
-    )
+    work = _ci_work(ci_data, tmp_path)
     shipped = yaml.safe_load((REPO / "config" / "stability.yaml").read_text())
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
     cfg["scenarios"] = shipped["scenarios"]

@@ -315,7 +315,13 @@ def test_params_from_config():
     assert p.max_depth_m == 3.0 and p.processing_width == 120
     assert SegmentationParams.from_config(None) == SegmentationParams()
     assert SegmentationParams.from_config(p.to_dict()) == p
-    with pytest.raises(ConfigError, match=r"segmentation\.max_dept\b"):
+    # the fixed fields (not configuration keys) pass through, checked by the class
+    fixed = SegmentationParams.fixed_fields()
+    assert "output_width" in fixed and "max_depth_m" not in fixed
+    assert SegmentationParams.from_config({"output_width": 160.0}).output_width == 160
+    with pytest.raises(ConfigError, match=r"^segmentation\.jump_slope: must be finite and >= 0"):
+        SegmentationParams.from_config({"jump_slope": -1.0})
+    with pytest.raises(ConfigError, match=r"^config: unknown key 'segmentation\.max_dept' \("):
         SegmentationParams.from_config({"max_dept": 3.0})
     with pytest.raises(ConfigError, match=r"segmentation\.ransac_iterations"):
         SegmentationParams.from_config({"ransac_iterations": "many"})
@@ -325,16 +331,16 @@ def test_params_from_config():
         SegmentationParams.from_config({"min_depth_m": 4.0})
     with pytest.raises(ConfigError, match=r"segmentation\.normal_angle_deg"):
         SegmentationParams.from_config({"normal_angle_deg": -1})
-    with pytest.raises(ConfigError, match="segmentation: expected a mapping"):
+    with pytest.raises(ConfigError, match="^config: invalid value for 'segmentation': expected"):
         SegmentationParams.from_config([1, 2])
     # max_height_m: a positive number, or None for no limit (the default)
     assert SegmentationParams.from_config({"max_height_m": None}).max_height_m is None
     assert SegmentationParams.from_config({"max_height_m": 0.38}).max_height_m == 0.38
-    with pytest.raises(ConfigError, match=r"segmentation\.max_height_m: must be > 0"):
+    with pytest.raises(ConfigError, match=r"'segmentation\.max_height_m': 0 is less than or equal"):
         SegmentationParams.from_config({"max_height_m": 0})
-    with pytest.raises(ConfigError, match=r"segmentation\.max_height_m: expected a number"):
+    with pytest.raises(ConfigError, match=r"'segmentation\.max_height_m': 'tall' is not of type"):
         SegmentationParams.from_config({"max_height_m": "tall"})
-    with pytest.raises(ConfigError, match=r"segmentation\.max_diagonal_m: expected a number"):
+    with pytest.raises(ConfigError, match=r"'segmentation\.max_diagonal_m': None is not of type"):
         SegmentationParams.from_config({"max_diagonal_m": None})
 
 

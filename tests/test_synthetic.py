@@ -304,7 +304,7 @@ def test_spec_validation():
     assert (spec.rooms, spec.intrinsics.width, spec.intrinsics.fx) == (3, 320, 285.15)
     with pytest.raises(ConfigError, match="rooms"):
         SyntheticSpec(rooms=0)
-    with pytest.raises(ConfigError, match="roomz"):
+    with pytest.raises(ConfigError, match=r"^config: unknown key 'synthetic\.roomz' \(allowed"):
         SyntheticSpec.from_config({"roomz": 3})
     with pytest.raises(ConfigError, match="frames_per_room"):
         SyntheticSpec.from_config({"frames_per_room": 2.5})

@@ -13,6 +13,7 @@
     rliac regions --ground desk_1_ground.tsv --sequence desk_1 --out-dir DIR
     rliac cache build ... / rliac cache show FILE
     rliac learnability --regions-dir DIR --samples-dir DIR --config config/ci.yaml --out-dir DIR
+    rliac qc warnings --manifest results/ci/data/dataset.json --graph GRAPH.json... --out-dir DIR
     rliac results claims --runs results/ci/runs --config config/ci.yaml --out DIR
     rliac results ablation --runs results/default/runs --config config/ablation.yaml --out DIR
     rliac regression check results/ci/tables/summary.tsv
@@ -372,6 +373,7 @@ def _cmd_graph_build(args: argparse.Namespace) -> int:
         out,
         out.with_name(out.stem + "_region_map.dat"),
         out.with_name(out.stem + ".png"),
+        learn_time_s=config["simulation"]["learn_time_s"],
         logger=log,
     )
     print(out)
@@ -445,6 +447,17 @@ def _cmd_learnability(args: argparse.Namespace) -> int:
         logger=log,
     )
     print(out / "learnability.tsv")
+    return 0
+
+
+def _cmd_qc_warnings(args: argparse.Namespace) -> int:
+    from rliac.qc import qc_warnings_job
+
+    out = Path(args.out_dir)
+    table, page = out / "warnings.tsv", out / "warnings.html"
+    qc_warnings_job(args.manifest, list(args.graph), table, page, logger=log)
+    print(table)
+    print(page)
     return 0
 
 
@@ -619,12 +632,8 @@ def _add_sequence_args(p: argparse.ArgumentParser, *, camera: bool = True) -> No
             )
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="rliac", description=__doc__.split("\n\n")[0])
-    p.add_argument("--version", action="version", version=f"rliac {__version__}")
-    p.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
-    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-
+def _add_config_commands(sub: argparse._SubParsersAction) -> None:
+    """``config check``, ``config experiment``: the configuration."""
     cfg = sub.add_parser("config", help="check a configuration file")
     cfg_sub = cfg.add_subparsers(dest="config_command", required=True, metavar="ACTION")
     chk = cfg_sub.add_parser("check", help="validate against the schema, fill defaults")
@@ -644,6 +653,9 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument("snakemake_args", nargs=argparse.REMAINDER)
     exp.set_defaults(func=_cmd_config_experiment)
 
+
+def _add_data_commands(sub: argparse._SubParsersAction) -> None:
+    """``synthesize``, ``download``, ``dataset``, ``prepare``: the data stage."""
     syn = sub.add_parser(
         "synthesize", help="render the synthetic building (rule synthesize_sequence)"
     )
@@ -688,6 +700,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     prep.set_defaults(func=_cmd_prepare)
 
+
+def _add_perception_commands(sub: argparse._SubParsersAction) -> None:
+    """``odometry``, ``segment``, ``features``, ``groundtruth``, ``regions``,
+    ``cache``: the perception stage, one sequence at a time."""
     odo = sub.add_parser("odometry", help="camera trajectory of a sequence (rule odometry)")
     _add_sequence_args(odo)
     odo.add_argument("--ground", type=Path, help="ground-plane poses (default: <out>_ground.tsv)")
@@ -735,6 +751,10 @@ def build_parser() -> argparse.ArgumentParser:
     cs.add_argument("file", type=Path)
     cs.set_defaults(func=_cmd_cache_show)
 
+
+def _add_explore_commands(sub: argparse._SubParsersAction) -> None:
+    """``samples``, ``graph``, ``simulate``, ``learnability``: learning and
+    exploration."""
     smp = sub.add_parser("samples", help="learning samples on the R x R grid (rule samples)")
     smp.add_argument("--cache", required=True, type=Path)
     smp.add_argument("--grid", type=int, default=16)
@@ -793,6 +813,33 @@ def build_parser() -> argparse.ArgumentParser:
     lb.add_argument("--out-dir", required=True, type=Path, help="the tables and the figure")
     lb.set_defaults(func=_cmd_learnability)
 
+
+def _add_qc_commands(sub: argparse._SubParsersAction) -> None:
+    """``qc warnings``: quality control over the stages."""
+    qc = sub.add_parser("qc", help="quality control over the stages (rule qc_warnings)")
+    qc_sub = qc.add_subparsers(dest="qc_command", required=True, metavar="ACTION")
+    qw = qc_sub.add_parser(
+        "warnings", help="count the warnings of the dataset and of the navigation graphs"
+    )
+    qw.add_argument(
+        "--manifest", required=True, type=Path, help="results/<experiment>/data/dataset.json"
+    )
+    qw.add_argument(
+        "--graph",
+        required=True,
+        type=Path,
+        nargs="+",
+        action="extend",
+        help="navigation graph(s) <graph>.json, in the order of simulation.graphs",
+    )
+    qw.add_argument(
+        "--out-dir", required=True, type=Path, help="warnings.tsv and warnings.html go here"
+    )
+    qw.set_defaults(func=_cmd_qc_warnings)
+
+
+def _add_results_commands(sub: argparse._SubParsersAction) -> None:
+    """``results``, ``regression``: the figures, tables and CI regression values."""
     rs = sub.add_parser("results", help="summary, claims or one figure from a folder of run tables")
     rs.add_argument(
         "what", choices=["summary", "claims", "fig6", "fig7", "fig8", "fig9", "ablation"]
@@ -834,6 +881,20 @@ def build_parser() -> argparse.ArgumentParser:
         "the platform the values were made on and within the tolerances elsewhere",
     )
     rg.set_defaults(func=_cmd_regression)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``rliac`` command line: one subcommand per workflow rule."""
+    p = argparse.ArgumentParser(prog="rliac", description=__doc__.split("\n\n")[0])
+    p.add_argument("--version", action="version", version=f"rliac {__version__}")
+    p.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    _add_config_commands(sub)
+    _add_data_commands(sub)
+    _add_perception_commands(sub)
+    _add_explore_commands(sub)
+    _add_qc_commands(sub)
+    _add_results_commands(sub)
     return p
 
 

@@ -147,6 +147,11 @@ REPLACED: dict[tuple[str, ...], tuple[Any, str]] = {
         "planner is computed (paper or exact), so that a strategy's name always says "
         "which method ran",
     ),
+    ("planner", "learn_time_s"): (
+        None,
+        "the time of a learn action is simulation.learn_time_s, in the world and in the "
+        "planner's simulated episodes alike",
+    ),
 }
 """Values that a configuration may no longer hold, ``key path -> (value, what replaced
 it)``; :func:`check_replaced` refuses them with that sentence (``None`` as the value:
@@ -329,30 +334,6 @@ def _check_building(config: dict[str, Any], source: str) -> None:
                 )
 
 
-AGREE: tuple[tuple[str, str], ...] = (("simulation.learn_time_s", "planner.learn_time_s"),)
-"""Keys that say the same thing in two places and must agree: the time a learn takes in
-the world, and in the planner's simulated episodes."""
-
-
-def _get(config: Mapping[str, Any], dotted: str) -> Any:
-    node: Any = config
-    for part in dotted.split("."):
-        node = node[part]
-    return node
-
-
-def _check_agreement(config: dict[str, Any], source: str) -> None:
-    """Refuse a configuration whose keys of :data:`AGREE` differ."""
-    for a, b in AGREE:
-        va, vb = _get(config, a), _get(config, b)
-        if va != vb:
-            raise ConfigError(
-                f"{source}: '{a}' is {va!r} and '{b}' is {vb!r}: both are the time of a "
-                "learn action (in the world, and in the planner's simulated episodes) and "
-                "must be equal; set both"
-            )
-
-
 def check_consistency(config: dict[str, Any], source: str = "config") -> None:
     """Checks that the schema cannot express: finite numbers, names matched in full,
     strategies and motivations that exist, a building that can be made, keys that
@@ -394,7 +375,6 @@ def check_consistency(config: dict[str, Any], source: str = "config") -> None:
             )
     _check_building(config, source)
     _check_registered(config, source)
-    _check_agreement(config, source)
     fig6 = config.get("results", {}).get("fig6")
     if fig6:
         sim = config["simulation"]

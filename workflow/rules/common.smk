@@ -19,23 +19,16 @@ except rliac.errors.ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 
 
-EXP = config["experiment"]
 # the results' folders (rliac.layout, where every path of the workflow is made)
 RESULTS = str(layout.experiment_dir(config))
-LOGS = str(layout.logs_dir(config))
-BENCH = str(layout.benchmarks_dir(config))
 MANIFEST = str(layout.manifest_path(config))
 SOURCE = config["dataset"]["source"]
 SEQUENCES = rliac.config.sequences(config)  # [(scene, sequence, role)]
 SCENE_OF = {seq: scene for scene, seq, _ in SEQUENCES}
 SEQUENCE_NAMES = [seq for _, seq, _ in SEQUENCES]
 ROLE_OF = {seq: role for _, seq, role in SEQUENCES}
-PERC = str(layout.perception_dir(config))
-CACHE = str(layout.cache_dir(config))
-QC = str(layout.qc_dir(config))
 CACHE_FORMAT = config["cache"]["format"]
 RUNS = str(layout.runs_dir(config))
-FIGURES = str(layout.figures_dir(config))
 ROOM_SEQUENCES = [seq for _, seq, role in SEQUENCES if role == "room"]
 CORRIDOR_SEQUENCES = [seq for _, seq, role in SEQUENCES if role == "corridor"]
 SIM = config["simulation"]
@@ -175,7 +168,6 @@ FIGURE_RUNS = {
     for fig in layout.FIGURE_STEMS
 }
 FIGURE_NAMES = layout.FIGURE_STEMS
-TABLES = str(layout.tables_dir(config))
 
 
 def results_targets():

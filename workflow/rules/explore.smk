@@ -54,6 +54,7 @@ rule navigation_graph:
         runtime=5,
     params:
         building=config["building"],
+        learn_time_s=SIM["learn_time_s"],
         rooms=ROOM_SEQUENCES,
         corridors=CORRIDOR_SEQUENCES,
     script:

@@ -135,7 +135,7 @@ properties:
         default: 480
       max_depth_m:
         type: number
-        minimum: 0.5
+        exclusiveMinimum: 0.5
         maximum: 10
         default: 5.0
       fps:
@@ -191,7 +191,7 @@ properties:
       seeds_histogram_bins:
         type: integer
         minimum: 2
-        maximum: 32
+        maximum: 16
         default: 5
   segmentation:
     type: object
@@ -204,7 +204,7 @@ properties:
       processing_width: {type: integer, minimum: 16, maximum: 1280, default: 160}
       ransac_iterations: {type: integer, minimum: 1, default: 150}
       plane_distance_m: {type: number, exclusiveMinimum: 0, default: 0.012}
-      normal_angle_deg: {type: number, exclusiveMinimum: 0, maximum: 90, default: 25.0}
+      normal_angle_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 25.0}
       max_planes: {type: integer, minimum: 1, maximum: 20, default: 4}
       cluster_distance_m: {type: number, exclusiveMinimum: 0, default: 0.02}
       min_diagonal_m: {type: number, minimum: 0, default: 0.05}
@@ -357,11 +357,6 @@ properties:
       horizon_s: {type: number, exclusiveMinimum: 0, default: 3600.0}
       gamma: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.1}
       gamma_per_s: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.9}
-      learn_time_s:
-        type: number
-        exclusiveMinimum: 0
-        default: 1.0
-        description: The learn action's cost in the episodes; must equal simulation.learn_time_s.
       behaviour: {type: string, enum: [uniform, epsilon_greedy], default: uniform}
       epsilon_behaviour: {type: number, minimum: 0, maximum: 1, default: 1.0}
       max_steps_per_episode: {type: [integer, "null"], minimum: 1, default: null}

@@ -21,6 +21,7 @@ def main(snakemake, logger):
         snakemake.output.graph,
         snakemake.output.region_map,
         snakemake.output.png,
+        learn_time_s=snakemake.params.learn_time_s,
         logger=logger,
     )
 

@@ -16,7 +16,7 @@ from typing import Any
 from rliac.analysis import figures
 from rliac.analysis.claims import ClaimParams, evaluate_claims, verdict_sentences, verdicts_rst
 from rliac.analysis.report_tables import write_table_html
-from rliac.analysis.runs import load_runs
+from rliac.analysis.runs import figure_runs, load_runs, parse_run_path
 from rliac.analysis.summary import summarize
 from rliac.atomic import write_text
 from rliac.errors import ConfigError, DataError
@@ -191,9 +191,22 @@ def figure_job(
 ) -> None:
     """One of the paper's result figures: ``fig6`` (error per room vs frames in that
     room), ``fig7`` (error vs time), ``fig8`` (error vs frames), ``fig9``
-    (motivations)."""
+    (motivations).
+
+    It reads only the runs that :func:`rliac.analysis.runs.figure_runs` chooses for
+    ``figure`` (the rule's inputs); other run tables among ``run_paths`` are left
+    unread."""
     logger = logger or log
-    runs = _load(run_paths, logger, results)
+    chosen = set(figure_runs(figure, simulation, results))
+    kept = [p for p in run_paths if parse_run_path(p) in chosen]
+    if len(kept) < len(run_paths):
+        logger.info(
+            "%s: %d of %d run tables are not among its runs and are left out",
+            figure,
+            len(run_paths) - len(kept),
+            len(run_paths),
+        )
+    runs = _load(kept, logger, results)
     outputs = [Path(p) for p in outputs]
     horizon_s = float(simulation["time_budget_s"])
     grid_s = float(results["grid_s"])

@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from rliac import layout
 from rliac.errors import DataError
 from rliac.formats.runs import read_run_table
 
@@ -117,8 +118,8 @@ def sweep_runs(simulation: Mapping) -> list[RunKey]:
 
 def run_path(root: PathLike, key: RunKey) -> str:
     """``<root>/<graph>/<strategy>/<motivation>/seed<k>.tsv`` (:func:`parse_run_path`'s
-    inverse; ``root`` is a ``runs`` folder)."""
-    return f"{root}/{key.graph}/{key.strategy}/{key.motivation}/seed{key.seed}.tsv"
+    inverse; ``root`` is a ``runs`` folder; :func:`rliac.layout.run_path`)."""
+    return str(layout.run_path(root, key.graph, key.strategy, key.motivation, key.seed))
 
 
 def load_runs(paths: Iterable[PathLike]) -> dict[RunKey, pd.DataFrame]:

@@ -28,7 +28,7 @@ symmetric pairs (``A.right = B`` <=> ``B.left = A``):
    closest pair with any free symmetric pair of moves, the best-aligned first);
 4. inside each room, all pairs of regions by increasing distance: ``A`` and ``B``
    are joined by the move whose 90-degree cone contains ``B - A`` (ties between
-   cones go to the first move in :data:`~rliac.formats.graph.MOVES` order) when both
+   cones go to the first move in :data:`~rliac.formats.actions.MOVES` order) when both
    sides are free -- so each region's move in a direction leads to the nearest
    region in that cone still free;
 5. a room left in several pieces is joined along its closest pairs, with the
@@ -57,15 +57,8 @@ import numpy as np
 
 from rliac.building.spec import VARIANTS, normalise, number
 from rliac.errors import ConfigError, DataError
-from rliac.formats.graph import (
-    DIRECTIONS,
-    MOVES,
-    OPPOSITE,
-    Learner,
-    NavigationGraph,
-    Region,
-    check_frames,
-)
+from rliac.formats.actions import DIRECTIONS, MOVES, OPPOSITE
+from rliac.formats.graph import Learner, NavigationGraph, Region, check_frames
 from rliac.formats.regions import RegionTable
 
 _UNIT = {"up": (0.0, 1.0), "down": (0.0, -1.0), "left": (-1.0, 0.0), "right": (1.0, 0.0)}

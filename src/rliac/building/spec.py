@@ -81,21 +81,28 @@ def number(v: Any, key: str, *, positive: bool = True, maximum: float | None = N
     return float(v)
 
 
+def _refuse_unknown(at: str, values: Mapping[str, Any], allowed: set[str]) -> None:
+    """The configuration's one error format for an unknown key (:mod:`rliac.config`)."""
+    extra = sorted(str(k) for k in values if k not in allowed)
+    if extra:
+        raise ConfigError(
+            f"config: unknown key '{at}.{extra[0]}' (allowed here: {', '.join(sorted(allowed))})"
+        )
+
+
 def _merged(building: Mapping[str, Any]) -> dict[str, Any]:
     """:data:`DEFAULTS` with ``building``'s keys over them; unknown keys refused."""
     if not isinstance(building, Mapping):
-        raise ConfigError("building: must be a mapping")
-    extra = set(building) - {"rooms", *DEFAULTS}
-    if extra:
-        raise ConfigError(f"building: unknown key(s) {', '.join(sorted(extra))}")
+        raise ConfigError("config: invalid value for 'building': expected a mapping")
+    _refuse_unknown("building", building, {"rooms", *DEFAULTS})
     b = copy.deepcopy(DEFAULTS)
     for k, v in building.items():
         if k == "corridor":
             if not isinstance(v, Mapping):
-                raise ConfigError("building.corridor: must be a mapping")
-            extra = set(v) - set(DEFAULTS["corridor"])
-            if extra:
-                raise ConfigError(f"building.corridor: unknown key(s) {', '.join(sorted(extra))}")
+                raise ConfigError(
+                    "config: invalid value for 'building.corridor': expected a mapping"
+                )
+            _refuse_unknown("building.corridor", v, set(DEFAULTS["corridor"]))
             b["corridor"].update(copy.deepcopy(dict(v)))
         else:
             b[k] = copy.deepcopy(v)
@@ -106,10 +113,8 @@ def _room(i: int, r: Any, seen_seq: set[str], seen_cell: set[tuple[int, int]]) -
     """Room ``i`` of ``building.rooms`` checked and completed (its ``name``)."""
     at = f"building.rooms[{i}]"
     if not isinstance(r, Mapping):
-        raise ConfigError(f"{at}: must be a mapping")
-    extra = set(r) - {"sequence", "cell", "name"}
-    if extra:
-        raise ConfigError(f"{at}: unknown key(s) {', '.join(sorted(extra))}")
+        raise ConfigError(f"config: invalid value for '{at}': expected a mapping")
+    _refuse_unknown(at, r, {"sequence", "cell", "name"})
     seq = r.get("sequence")
     if not isinstance(seq, str) or not seq:
         raise ConfigError(f"{at}.sequence: must be a sequence name")

@@ -10,7 +10,7 @@ takes one action and says what it cost, and :meth:`ExplorationEnv.view` is all t
 strategy (:mod:`rliac.explore.strategies`) may look at: where the robot is, the graph,
 and the regions' intrinsic motivation.
 
-Actions (:data:`rliac.explore.planner.ACTIONS`): the moves ``up``, ``down``, ``left``,
+Actions (:data:`rliac.formats.actions.ACTIONS`): the moves ``up``, ``down``, ``left``,
 ``right``, ``stay`` (0-4; a move the graph does not allow is ``stay``) take the move's
 travel time and bring the robot to the neighbouring region; ``learn`` (5) takes
 ``learn_time_s`` and trains the region's learner on a frame.

@@ -79,9 +79,12 @@ def graph_job(
     out_region_map: str | Path,
     out_figure: str | Path,
     *,
+    learn_time_s: float = 1.0,
     logger=None,
 ) -> None:
-    """Build, check, write and draw the navigation graph of one corridor variant."""
+    """Build, check, write and draw the navigation graph of one corridor variant;
+    ``learn_time_s`` (``simulation.learn_time_s``, the schema's default 1 s) is the
+    learn action's time that the graph records."""
     logger = logger or log
     tables = _tables(frames_paths, centroids_paths)
     spec = default_building(rooms, corridors)
@@ -92,7 +95,7 @@ def graph_job(
             spec["corridor"] = {**spec["corridor"], **value}
         else:
             spec[key] = value
-    graph = build_graph(tables, spec, variant)  # validated, frames checked
+    graph = build_graph(tables, spec, variant, learn_time_s=learn_time_s)  # validated
     write_graph(out_graph, graph)
     export_region_map(graph, out_region_map)
     plot_graph(graph, Path(out_figure).with_suffix(""), f"Navigation graph, {variant} corridor")

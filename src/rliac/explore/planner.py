@@ -120,13 +120,12 @@ import numpy as np
 
 from rliac.errors import ConfigError
 from rliac.explore._random import splitmix64 as _splitmix64
-from rliac.formats.actions import ACTIONS, LEARN, STAY
-from rliac.formats.actions import N_MOVES as MOVES
+from rliac.formats.actions import ACTIONS, LEARN, N_MOVES, STAY
 
 __all__ = [
     "ACTIONS",
     "LEARN",
-    "MOVES",
+    "N_MOVES",
     "Planner",
     "PlannerParams",
     "exact_q",
@@ -136,6 +135,7 @@ __all__ = [
 ]
 
 MODES = ("paper", "exact", "time_aware")
+_KEY_OF = {"learn_time_s": "simulation.learn_time_s"}  # fields that are not planner keys
 BEHAVIOURS = ("uniform", "epsilon_greedy")
 
 TIE_RTOL = 1e-9  # Q values within TIE_RTOL * max|Q[state]| of the best are tied
@@ -160,7 +160,9 @@ class PlannerParams:
     gamma : float
         Discount per action, in ``[0, 1)`` (``"paper"`` and ``"exact"``; the paper: 0.1).
     learn_time_s : float
-        Duration of the learn action in seconds, > 0 (the paper: 1).
+        Duration of the learn action in seconds, > 0 (the paper: 1): not a key of the
+        ``planner`` section but the world's ``simulation.learn_time_s``, which the
+        strategy passes (:meth:`from_config`), so that the episodes and the world agree.
     behaviour : {"uniform", "epsilon_greedy"}
         Behaviour policy inside the simulated episodes (see the module docstring).
     epsilon_behaviour : float
@@ -186,12 +188,13 @@ class PlannerParams:
     def __post_init__(self) -> None:
         def num(key: str, integer: bool = False) -> float:
             v = getattr(self, key)
+            name = _KEY_OF.get(key, f"planner.{key}")
             ok = (int, np.integer) if integer else (int, float, np.integer, np.floating)
             if isinstance(v, bool) or not isinstance(v, ok):
                 kind = "an integer" if integer else "a number"
-                raise ConfigError(f"planner.{key}: expected {kind}, got {v!r}")
+                raise ConfigError(f"{name}: expected {kind}, got {v!r}")
             if not math.isfinite(v):
-                raise ConfigError(f"planner.{key}: must be finite, got {v!r}")
+                raise ConfigError(f"{name}: must be finite, got {v!r}")
             return v
 
         if self.mode not in MODES:
@@ -210,7 +213,7 @@ class PlannerParams:
         if not 0.0 <= num("gamma") < 1.0:
             raise ConfigError(f"planner.gamma: must be in [0, 1), got {self.gamma}")
         if num("learn_time_s") <= 0:
-            raise ConfigError(f"planner.learn_time_s: must be > 0, got {self.learn_time_s}")
+            raise ConfigError(f"simulation.learn_time_s: must be > 0, got {self.learn_time_s}")
         if not 0.0 <= num("epsilon_behaviour") <= 1.0:
             raise ConfigError(
                 f"planner.epsilon_behaviour: must be in [0, 1], got {self.epsilon_behaviour}"
@@ -230,12 +233,16 @@ class PlannerParams:
             raise ConfigError(f"planner.gamma_per_s: must be in (0, 1), got {self.gamma_per_s}")
 
     @classmethod
-    def from_config(cls, d: Mapping[str, Any] | None) -> PlannerParams:
-        """Parameters from the ``planner`` configuration section (same key names).
+    def from_config(
+        cls, d: Mapping[str, Any] | None, *, learn_time_s: float = 1.0
+    ) -> PlannerParams:
+        """Parameters from the ``planner`` configuration section (same key names) and
+        the learn action's duration, ``simulation.learn_time_s``.
 
         Missing keys take their defaults (the schema's, :func:`rliac.config.section_values`);
-        ``None`` gives all the defaults. ``mode`` may also be ``"time_aware"``, which only
-        the strategy ``rliac_time_aware`` sets (a configuration may not).
+        ``None`` gives all the defaults. ``mode`` is ``"paper"`` or ``"exact"``: the
+        ``"time_aware"`` mode is the strategy ``rliac_time_aware``'s, which sets it on the
+        result (a configuration may not).
 
         Raises
         ------
@@ -244,13 +251,7 @@ class PlannerParams:
         """
         from rliac.config import section_values
 
-        extension = isinstance(d, Mapping) and d.get("mode") == "time_aware"
-        if extension:
-            d = {k: v for k, v in d.items() if k != "mode"}
-        values = section_values("planner", d)
-        if extension:
-            values["mode"] = "time_aware"
-        return cls(**values)
+        return cls(**section_values("planner", d), learn_time_s=learn_time_s)
 
 
 # ---------------------------------------------------------------------------------------
@@ -456,7 +457,7 @@ def _six(neighbours: np.ndarray, per_move: np.ndarray, learn_value: float) -> tu
     n = neighbours.shape[0]
     nb6 = np.ascontiguousarray(np.column_stack([neighbours, np.arange(n)]), dtype=np.int64)
     val6 = np.empty((n, 6))
-    val6[:, :MOVES] = per_move
+    val6[:, :N_MOVES] = per_move
     val6[:, LEARN] = learn_value
     return nb6, val6
 
@@ -522,10 +523,10 @@ def time_aware_q(
 
 def _check_graph(neighbours: Any, travel_time_s: Any) -> tuple[np.ndarray, np.ndarray]:
     nb = np.asarray(neighbours)
-    if nb.ndim != 2 or nb.shape[1] != MOVES or nb.shape[0] < 1:
+    if nb.ndim != 2 or nb.shape[1] != N_MOVES or nb.shape[0] < 1:
         raise ValueError(
-            f"neighbours must have shape (S, {MOVES}) with S >= 1 "
-            f"(moves {', '.join(ACTIONS[:MOVES])}), got shape {nb.shape}"
+            f"neighbours must have shape (S, {N_MOVES}) with S >= 1 "
+            f"(moves {', '.join(ACTIONS[:N_MOVES])}), got shape {nb.shape}"
         )
     n = nb.shape[0]
     if nb.dtype.kind not in "iu":

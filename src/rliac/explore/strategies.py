@@ -34,6 +34,7 @@ and the name in the configuration's ``simulation.strategies``.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from typing import Any, ClassVar
 
@@ -185,15 +186,14 @@ class RLIAC(Strategy):
         seed: int = 0,
     ) -> None:
         super().__init__(neighbours, travel_time_s, params=params)
-        cfg = dict(planner or {})
-        if type(self).planner_mode == "time_aware" or cfg.get("mode") == "time_aware":
-            cfg["mode"] = "time_aware"
-        elif cfg.get("mode") is None:
-            cfg["mode"] = type(self).planner_mode
+        # the planner section, with the learn time of the world (simulation.learn_time_s)
+        planner_params = PlannerParams.from_config(planner, learn_time_s=self.params.learn_time_s)
+        if type(self).planner_mode == "time_aware":  # the strategy's, never the section's
+            planner_params = dataclasses.replace(planner_params, mode="time_aware")
         self.planner = Planner(
             neighbours,
             travel_time_s,
-            PlannerParams.from_config(cfg),
+            planner_params,
             rng=np.random.default_rng(seed),
         )
 

@@ -63,7 +63,9 @@ per-pixel kernels are single-threaded (numba, compiled on first use and cached).
 from __future__ import annotations
 
 import threading
-from dataclasses import dataclass, fields
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import cv2
 import numba
@@ -164,21 +166,16 @@ class FeatureParams:
         _check_int("seeds_histogram_bins", self.seeds_histogram_bins, 1, 16)
 
     @classmethod
-    def from_config(cls, d: dict) -> FeatureParams:
+    def from_config(cls, d: Mapping[str, Any] | None) -> FeatureParams:
         """Parameters from the ``features`` section of the configuration.
 
-        Missing keys take their defaults; an unknown key or a bad value raises a
+        Missing keys take the schema's defaults (:func:`rliac.config.section_values`);
+        ``None`` gives all of them.  An unknown key or a bad value raises a
         :class:`~rliac.errors.ConfigError` naming it (``features.<key>``).
         """
-        if not isinstance(d, dict):
-            raise ConfigError(f"features: expected a mapping, got {type(d).__name__}")
-        names = {f.name for f in fields(cls)}
-        unknown = sorted(set(d) - names)
-        if unknown:
-            raise ConfigError(
-                f"unknown key 'features.{unknown[0]}' (allowed: {', '.join(sorted(names))})"
-            )
-        return cls(**d)
+        from rliac.config import section_values
+
+        return cls(**section_values("features", d))
 
     @property
     def grid(self) -> FeatureGrid:

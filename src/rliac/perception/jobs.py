@@ -215,76 +215,24 @@ def groundtruth_job(
     seq = open_sequence(dataset_root, sequence)
     grid = _feature_grid(grid)
     params = _segmentation_params(params, grid)
-    want = np.array([f.index for f in seq.frames])
     if source == "segmentation":
         kind = "segmentation"
-        if segmentation_path is not None:
-            seg = read_frame_arrays(segmentation_path, ["segmentation"])
-            if not np.array_equal(seg.frames, want):
-                raise DataError(
-                    f"{segmentation_path}: frame numbers differ from the dataset's for "
-                    f"{sequence}; rerun the segmentation"
-                )
-            stack = seg.arrays["segmentation"]
-        else:
-            masks = []
-            for frame in seq.frames:
-                depth = read_depth(frame.depth_path)
-                s = frame_seed(seed, sequence, frame.index)
-                try:
-                    masks.append(segment(depth, intrinsics, params, seed=s))
-                except ValueError as exc:
-                    raise DataError(f"{frame.depth_path}: {exc}") from None
-            stack = np.stack(masks)
-        depth = read_depth(seq.frames[0].depth_path)
-        shape = grid.shape(depth.shape[0], depth.shape[1])
-        if stack.shape[1:] != shape:
-            raise DataError(
-                f"{segmentation_path}: masks of {stack.shape[2]}x{stack.shape[1]} pixels, "
-                f"the features' grid is {shape[1]}x{shape[0]}; rerun the segmentation"
-            )
-        logger.info(
-            "%s: evaluation masks from the depth segmentation (groundtruth.source: "
-            "segmentation), %.1f%% of the pixels salient, %.1f%% not evaluated",
-            sequence,
-            100 * float(np.mean(stack == SALIENT)),
-            100 * float(np.mean(stack == UNKNOWN)),
+        stack = _segmentation_masks(
+            seq, intrinsics, params, grid, segmentation_path, seed=seed, logger=logger
         )
     else:
-        exact = groundtruth_root is not None
-        kind = "exact" if exact else "boxes"
-        if not exact and require_labels and seq.labels_path is None:
-            raise DataError(
-                f"{labels_path(dataset_root, seq.scene, sequence)}: labels file of room "
-                f"sequence '{sequence}' does not exist; without it every evaluation mask "
-                f"would hold nothing salient (set groundtruth.source: segmentation to "
-                f"evaluate against the depth segmentation instead)"
-            )
-        boxes = None if exact else seq.boxes()
-        truths = []
-        with Progress(len(seq), f"groundtruth {sequence}", logger=logger) as progress:
-            for k, frame in enumerate(seq.frames):
-                depth = read_depth(frame.depth_path)
-                shape = grid.shape(depth.shape[0], depth.shape[1])
-                if exact:
-                    path = mask_path(groundtruth_root, seq.scene, sequence, frame.index)
-                    inst = read_mask(path)
-                    if inst.shape != depth.shape:
-                        raise DataError(f"{path}: mask is {inst.shape}, frame is {depth.shape}")
-                    truths.append(groundtruth_from_instance_mask(inst, shape))
-                else:
-                    truths.append(
-                        groundtruth_from_boxes(
-                            depth,
-                            boxes[k],
-                            intrinsics,
-                            params,
-                            shape,
-                            seed=frame_seed(seed, sequence, frame.index),
-                        )
-                    )
-                progress.update()
-        stack = np.stack(truths)
+        kind = "exact" if groundtruth_root is not None else "boxes"
+        stack = _label_masks(
+            dataset_root,
+            groundtruth_root,
+            seq,
+            intrinsics,
+            params,
+            grid,
+            seed=seed,
+            require_labels=require_labels,
+            logger=logger,
+        )
     meta = {
         "kind": "groundtruth",
         "sequence": sequence,
@@ -292,6 +240,106 @@ def groundtruth_job(
         "source": MASK_SOURCES[kind],
     }
     write_frame_arrays(out_path, [f.index for f in seq.frames], {"groundtruth": stack}, meta)
+
+
+def _segmentation_masks(
+    seq: Sequence,
+    intrinsics: Intrinsics,
+    params: SegmentationParams,
+    grid: FeatureGrid,
+    segmentation_path: str | Path | None,
+    *,
+    seed: int,
+    logger: logging.Logger,
+) -> np.ndarray:
+    """The evaluation masks of ``groundtruth.source: segmentation``: (N, h, w) uint8, the
+    three-state masks of ``segmentation_path`` or, without it, made again (same
+    parameters and seeds as the segmentation job)."""
+    sequence = seq.name
+    if segmentation_path is not None:
+        seg = read_frame_arrays(segmentation_path, ["segmentation"])
+        if not np.array_equal(seg.frames, np.array([f.index for f in seq.frames])):
+            raise DataError(
+                f"{segmentation_path}: frame numbers differ from the dataset's for "
+                f"{sequence}; rerun the segmentation"
+            )
+        stack = seg.arrays["segmentation"]
+    else:
+        masks = []
+        for frame in seq.frames:
+            depth = read_depth(frame.depth_path)
+            s = frame_seed(seed, sequence, frame.index)
+            try:
+                masks.append(segment(depth, intrinsics, params, seed=s))
+            except ValueError as exc:
+                raise DataError(f"{frame.depth_path}: {exc}") from None
+        stack = np.stack(masks)
+    depth = read_depth(seq.frames[0].depth_path)
+    shape = grid.shape(depth.shape[0], depth.shape[1])
+    if stack.shape[1:] != shape:
+        raise DataError(
+            f"{segmentation_path}: masks of {stack.shape[2]}x{stack.shape[1]} pixels, "
+            f"the features' grid is {shape[1]}x{shape[0]}; rerun the segmentation"
+        )
+    logger.info(
+        "%s: evaluation masks from the depth segmentation (groundtruth.source: "
+        "segmentation), %.1f%% of the pixels salient, %.1f%% not evaluated",
+        sequence,
+        100 * float(np.mean(stack == SALIENT)),
+        100 * float(np.mean(stack == UNKNOWN)),
+    )
+    return stack
+
+
+def _label_masks(
+    dataset_root: str | Path,
+    groundtruth_root: str | Path | None,
+    seq: Sequence,
+    intrinsics: Intrinsics,
+    params: SegmentationParams,
+    grid: FeatureGrid,
+    *,
+    seed: int,
+    require_labels: bool,
+    logger: logging.Logger,
+) -> np.ndarray:
+    """The evaluation masks of ``groundtruth.source: labels``: (N, h, w) uint8, from the
+    exact object masks under ``groundtruth_root``, or without it from the ``.mat``
+    boxes and the depth standing above the support plane."""
+    sequence = seq.name
+    exact = groundtruth_root is not None
+    if not exact and require_labels and seq.labels_path is None:
+        raise DataError(
+            f"{labels_path(dataset_root, seq.scene, sequence)}: labels file of room "
+            f"sequence '{sequence}' does not exist; without it every evaluation mask "
+            f"would hold nothing salient (set groundtruth.source: segmentation to "
+            f"evaluate against the depth segmentation instead)"
+        )
+    boxes = None if exact else seq.boxes()
+    truths = []
+    with Progress(len(seq), f"groundtruth {sequence}", logger=logger) as progress:
+        for k, frame in enumerate(seq.frames):
+            depth = read_depth(frame.depth_path)
+            shape = grid.shape(depth.shape[0], depth.shape[1])
+            if exact:
+                path = mask_path(groundtruth_root, seq.scene, sequence, frame.index)
+                inst = read_mask(path)
+                if inst.shape != depth.shape:
+                    raise DataError(f"{path}: mask is {inst.shape}, frame is {depth.shape}")
+                truths.append(groundtruth_from_instance_mask(inst, shape))
+            else:
+                truths.append(
+                    groundtruth_from_boxes(
+                        depth,
+                        boxes[k],
+                        intrinsics,
+                        params,
+                        shape,
+                        seed=frame_seed(seed, sequence, frame.index),
+                    )
+                )
+            progress.update()
+    return np.stack(truths)
 
 
 def regions_job(

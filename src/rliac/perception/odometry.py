@@ -115,7 +115,7 @@ import logging
 import math
 import time
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -330,25 +330,18 @@ class OdometryParams:
     def from_config(cls, d: Mapping[str, Any] | None) -> OdometryParams:
         """Parameters from the ``odometry`` configuration section (same key names).
 
-        Missing keys take their defaults; lists are accepted for the tuple fields.
+        Missing keys take the schema's defaults (:func:`rliac.config.section_values`);
+        ``None`` gives all of them; lists are accepted for the tuple fields.
 
         Raises
         ------
         ConfigError
-            If a key is unknown (naming ``odometry.<key>``) or a value has the wrong
-            type or range.
+            If a key is unknown or a value has the wrong type or range, naming
+            ``odometry.<key>`` (``config: unknown key 'odometry.x' ...``).
         """
-        if d is None:
-            return cls()
-        if not isinstance(d, Mapping):
-            raise ConfigError(f"odometry: expected a mapping, got {type(d).__name__}")
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(str(k) for k in d if k not in known)
-        if unknown:
-            raise ConfigError(
-                f"odometry.{unknown[0]}: unknown key (known: {', '.join(sorted(known))})"
-            )
-        return cls(**dict(d))
+        from rliac.config import section_values
+
+        return cls(**section_values("odometry", d))
 
 
 # --------------------------------------------------------------------------- results
@@ -741,53 +734,25 @@ class _Estimate:
     reason: str  # what it fell short of
 
 
-def estimate_trajectory(
-    frames: Iterable[tuple[np.ndarray, np.ndarray]],
-    intrinsics: Intrinsics,
-    params: OdometryParams | None = None,
-    *,
-    logger: logging.Logger | None = None,
-) -> OdometryResult:
-    """Chain frame-to-frame RGB-D odometry over a sequence (see the module docstring).
+class _Registration:
+    """Open3D's one-iteration odometry kernels on prepared frames: the estimate of one
+    step from one start (steps 2 and 3 of the module docstring) and its check."""
 
-    Parameters
-    ----------
-    frames : iterable of (rgb, depth_mm)
-        The sequence in order: ``rgb`` (H, W, 3) uint8, ``depth_mm`` (H, W) uint16
-        millimetres (0 = no measurement).  Consumed once, one frame at a time.
-    intrinsics : Intrinsics
-        Camera intrinsics; if they describe another image size with the same aspect
-        ratio they are scaled to the frames' size.
-    params : OdometryParams, optional
-        Defaults to ``OdometryParams()``.
-    logger : logging.Logger, optional
-        Receives one line per recovered or failed step and a summary.
+    def __init__(self, prepare: _Preparer, params: OdometryParams, o3d: Any) -> None:
+        self.prepare = prepare
+        self.params = params
+        self.o3d = o3d
+        self.od = o3d.t.pipelines.odometry
 
-    Returns
-    -------
-    OdometryResult
-        ``poses`` (N, 4, 4) camera-to-world with ``poses[0]`` = identity, and per-step
-        status, fitness and inlier RMSE.
-
-    Raises
-    ------
-    ValueError
-        If ``frames`` is empty or a frame has the wrong shape or dtype.
-    """
-    params = params or OdometryParams()
-    logger = logger or logging.getLogger("rliac.odometry")
-    o3d = import_open3d()
-    od = o3d.t.pipelines.odometry
-    trunc = params.depth_diff_max_m
-    depth_huber = params.depth_huber_delta_m
-    intensity_huber = params.intensity_huber_delta
-    prepare = _Preparer(intrinsics, params, o3d)
-
-    def iterate(method: str, src: _Prepared, tgt: _Prepared, level: int, first: int, T: Any) -> Any:
+    def iterate(
+        self, method: str, src: _Prepared, tgt: _Prepared, level: int, first: int, T: Any
+    ) -> Any:
         """One Gauss-Newton step of Open3D's kernel at ``level`` (its update)."""
         # The source points of a level are those of the next coarser one: a quarter
         # of the pixels, at the target's full resolution (at the first level used, its
         # own pixels).
+        od, prepare, params = self.od, self.prepare, self.params
+        trunc = params.depth_diff_max_m
         source_level = level - 1 if level > first else level
         s = src.levels[source_level]
         t = tgt.levels[level]
@@ -807,8 +772,8 @@ def estimate_trajectory(
                 K,
                 T,
                 trunc,
-                depth_huber,
-                intensity_huber,
+                params.depth_huber_delta_m,
+                params.intensity_huber_delta,
             )
         if method == "intensity":
             return od.compute_odometry_result_intensity(
@@ -822,24 +787,25 @@ def estimate_trajectory(
                 K,
                 T,
                 trunc,
-                intensity_huber,
+                params.intensity_huber_delta,
             )
         normal = prepare.normals(tgt, level)
         return od.compute_odometry_result_point_to_plane(
-            s_vertex, prepare.vertex(tgt, level), normal, K, T, trunc, depth_huber
+            s_vertex, prepare.vertex(tgt, level), normal, K, T, trunc, params.depth_huber_delta_m
         )
 
     def register(
-        src: _Prepared, tgt: _Prepared, method: str, init: np.ndarray, coarse: bool = False
+        self, src: _Prepared, tgt: _Prepared, method: str, init: np.ndarray, coarse: bool = False
     ) -> np.ndarray | None:
-        T = o3d.core.Tensor(init)
+        """``T_r_k`` refined coarse to fine from ``init`` ((4, 4) float64), or None."""
+        T = self.o3d.core.Tensor(init)
         finest = len(src.levels) - 1
-        schedule = prepare.coarse_schedule if coarse else prepare.schedule
+        schedule = self.prepare.coarse_schedule if coarse else self.prepare.schedule
         first = next(i for i, n in enumerate(schedule) if n is not None)
         for level, n_iter in enumerate(schedule):
             for _ in range(n_iter or 0):
                 try:
-                    delta = iterate(method, src, tgt, level, first, T).transformation
+                    delta = self.iterate(method, src, tgt, level, first, T).transformation
                 except RuntimeError:
                     # Open3D raises when no pixel has a correspondence (or the normal
                     # equations are singular): a coarse level is skipped, the finest
@@ -858,6 +824,7 @@ def estimate_trajectory(
         return out if np.all(np.isfinite(out)) else None
 
     def estimate(
+        self,
         src: _Prepared,
         tgt: _Prepared,
         attempt: int,
@@ -867,7 +834,9 @@ def estimate_trajectory(
         gap: int,
         coarse: bool = False,
     ) -> _Estimate:
-        T = register(src, tgt, method, init, coarse)
+        """One attempt at a step, checked against the failure and retry thresholds."""
+        params = self.params
+        T = self.register(src, tgt, method, init, coarse)
         if T is None:
             return _Estimate(
                 attempt,
@@ -881,7 +850,7 @@ def estimate_trajectory(
                 False,
                 "Open3D found no solution",
             )
-        fitness, rmse, photometric = prepare.check(src, tgt, T)
+        fitness, rmse, photometric = self.prepare.check(src, tgt, T)
         trans = float(np.linalg.norm(T[:3, 3])) / gap
         rot = _rotation_deg(T[:3, :3]) / gap
         reasons = []
@@ -918,138 +887,209 @@ def estimate_trajectory(
             "; ".join(reasons),
         )
 
-    def best_of(estimates: list[_Estimate]) -> _Estimate | None:
-        """The plausible estimate whose intensities agree best, among those whose
-        fitness is within ``_FITNESS_TIE`` of the highest (None if none is plausible)."""
-        plausible = [e for e in estimates if e.plausible]
-        if not plausible:
-            return None
-        top = max(e.fitness for e in plausible)
-        close = [e for e in plausible if e.fitness >= top - _FITNESS_TIE]
-        return min(close, key=lambda e: (e.photometric, e.attempt))
+    def attempts(
+        self, cur: _Prepared, ref: _Prepared, predicted: np.ndarray, gap: int
+    ) -> list[_Estimate]:
+        """Every estimate of a step (step 4 of the module docstring): the first, from
+        the prediction, and when it is not good enough the retries, in their order."""
+        params = self.params
+        first = self.estimate(cur, ref, 0, params.method, predicted, "the prediction", gap)
+        estimates = [first]
+        if first.good:
+            return estimates
+        if not np.allclose(predicted, np.eye(4), rtol=0.0, atol=1e-9):
+            estimates.append(
+                self.estimate(cur, ref, 1, params.method, np.eye(4), "the identity", gap)
+            )
+        if self.prepare.coarse_schedule is not None:
+            estimates.append(
+                self.estimate(
+                    cur,
+                    ref,
+                    len(estimates),
+                    params.method,
+                    np.eye(4),
+                    "the identity, with one pyramid level more",
+                    gap,
+                    coarse=True,
+                )
+            )
+        for m in params.recovery_methods:
+            rec = self.estimate(cur, ref, len(estimates), m, predicted, "the prediction", gap)
+            estimates.append(rec)
+            if rec.T is not None and m != params.method:
+                estimates.append(
+                    self.estimate(
+                        cur, ref, len(estimates), params.method, rec.T, f"the {m} estimate", gap
+                    )
+                )
+        return estimates
 
+
+def _best_of(estimates: list[_Estimate]) -> _Estimate | None:
+    """The plausible estimate whose intensities agree best, among those whose fitness
+    is within ``_FITNESS_TIE`` of the highest (None if none is plausible)."""
+    plausible = [e for e in estimates if e.plausible]
+    if not plausible:
+        return None
+    top = max(e.fitness for e in plausible)
+    close = [e for e in plausible if e.fitness >= top - _FITNESS_TIE]
+    return min(close, key=lambda e: (e.photometric, e.attempt))
+
+
+class _Chain:
+    """The trajectory as it is chained, step by step: the poses, the record of every
+    step, the constant-motion prediction and the reference frame (step 4 of the module
+    docstring)."""
+
+    def __init__(self, params: OdometryParams, logger: logging.Logger) -> None:
+        self.params = params
+        self.logger = logger
+        self.poses: list[np.ndarray] = []
+        self.status: list[str] = []
+        self.fitness: list[float] = []
+        self.rmse: list[float] = []
+        self.photometric: list[float] = []
+        self.refs: list[int] = []
+        self.used: list[str] = []
+        self.velocity = np.eye(4)  # motion per frame, T_{k-1,k}
+        self.ref: _Prepared | None = None
+        self.ref_idx = 0
+
+    def add(self, k: int, cur: _Prepared, registration: _Registration) -> None:
+        """Frame ``k``: the first is the world; any other is registered against the
+        reference, and its pose, status and check are recorded."""
+        if self.ref is None:
+            self.poses.append(np.eye(4))
+            self.ref, self.ref_idx = cur, 0
+            return
+        poses, ref_idx = self.poses, self.ref_idx
+        gap = k - ref_idx
+        predicted = np.linalg.inv(poses[ref_idx]) @ poses[k - 1] @ self.velocity
+        estimates = registration.attempts(cur, self.ref, predicted, gap)
+        first, best = estimates[0], _best_of(estimates)
+        self.refs.append(ref_idx)
+        if best is not None:
+            self._accept(k, cur, first, best, gap)
+        else:
+            self._fail(k, cur, first, predicted)
+
+    def _accept(self, k: int, cur: _Prepared, first: _Estimate, best: _Estimate, gap: int) -> None:
+        ref_idx = self.ref_idx
+        self.status.append("ok" if best.attempt == 0 else "recovered")
+        if best.attempt:
+            self.logger.info(
+                "odometry: frame %d against frame %d: %s; recovered with %s from %s "
+                "(fitness %.2f, inlier RMSE %.3f m, intensity residual %.3f)",
+                k + 1,
+                ref_idx + 1,
+                first.reason,
+                best.method,
+                best.start,
+                best.fitness,
+                best.rmse,
+                best.photometric,
+            )
+        self.poses.append(self.poses[ref_idx] @ best.T)
+        self.velocity = best.T if gap == 1 else _fraction(best.T, 1.0 / gap)
+        self.ref, self.ref_idx = cur, k
+        self._record(best.fitness, best.rmse, best.photometric, best.method)
+
+    def _fail(self, k: int, cur: _Prepared, first: _Estimate, predicted: np.ndarray) -> None:
+        ref_idx = self.ref_idx
+        self.status.append("failed")
+        self.poses.append(self.poses[ref_idx] @ predicted)
+        switch = (
+            k - ref_idx > self.params.max_skipped_frames
+            and cur.valid_fraction >= _MIN_REFERENCE_VALID
+        )
+        self.logger.warning(
+            "odometry: frame %d against frame %d failed (%s); pose "
+            "predicted from the previous motion%s",
+            k + 1,
+            ref_idx + 1,
+            first.reason,
+            "; it becomes the reference" if switch else "",
+        )
+        if switch:
+            self.ref, self.ref_idx = cur, k
+        self._record(first.fitness, first.rmse, first.photometric, "constant_velocity")
+
+    def _record(self, fitness: float, rmse: float, photometric: float, method: str) -> None:
+        self.fitness.append(fitness)
+        self.rmse.append(rmse)
+        self.photometric.append(photometric)
+        self.used.append(method)
+
+    def result(self, seconds: float) -> OdometryResult:
+        """The chained poses made exact rigid transforms, and the steps' record."""
+        pose_arr = np.array(self.poses, dtype=np.float64)
+        pose_arr[:, 3] = (0.0, 0.0, 0.0, 1.0)
+        u, _, vt = np.linalg.svd(pose_arr[:, :3, :3])  # remove the chain's rounding drift
+        pose_arr[:, :3, :3] = u @ vt
+        pose_arr[0] = np.eye(4)
+        return OdometryResult(
+            poses=pose_arr,
+            status=tuple(self.status),
+            fitness=np.array(self.fitness, dtype=np.float64),
+            inlier_rmse_m=np.array(self.rmse, dtype=np.float64),
+            intensity_residual=np.array(self.photometric, dtype=np.float64),
+            reference=np.array(self.refs, dtype=np.int64),
+            method=tuple(self.used),
+            seconds=seconds,
+        )
+
+
+def estimate_trajectory(
+    frames: Iterable[tuple[np.ndarray, np.ndarray]],
+    intrinsics: Intrinsics,
+    params: OdometryParams | None = None,
+    *,
+    logger: logging.Logger | None = None,
+) -> OdometryResult:
+    """Chain frame-to-frame RGB-D odometry over a sequence (see the module docstring).
+
+    Parameters
+    ----------
+    frames : iterable of (rgb, depth_mm)
+        The sequence in order: ``rgb`` (H, W, 3) uint8, ``depth_mm`` (H, W) uint16
+        millimetres (0 = no measurement).  Consumed once, one frame at a time.
+    intrinsics : Intrinsics
+        Camera intrinsics; if they describe another image size with the same aspect
+        ratio they are scaled to the frames' size.
+    params : OdometryParams, optional
+        Defaults to ``OdometryParams()``.
+    logger : logging.Logger, optional
+        Receives one line per recovered or failed step and a summary.
+
+    Returns
+    -------
+    OdometryResult
+        ``poses`` (N, 4, 4) camera-to-world with ``poses[0]`` = identity, and per-step
+        status, fitness and inlier RMSE.
+
+    Raises
+    ------
+    ValueError
+        If ``frames`` is empty or a frame has the wrong shape or dtype.
+    """
+    params = params or OdometryParams()
+    logger = logger or logging.getLogger("rliac.odometry")
+    o3d = import_open3d()
+    prepare = _Preparer(intrinsics, params, o3d)
+    registration = _Registration(prepare, params, o3d)
+    chain = _Chain(params, logger)
     t0 = time.perf_counter()
-    poses: list[np.ndarray] = []
-    status: list[str] = []
-    fit_list: list[float] = []
-    rmse_list: list[float] = []
-    photo_list: list[float] = []
-    refs: list[int] = []
-    used: list[str] = []
-    velocity = np.eye(4)  # motion per frame, T_{k-1,k}
-    ref: _Prepared | None = None
-    ref_idx = 0
     with _open3d_threads(o3d, params.threads) if params.threads else contextlib.nullcontext():
         for k, (rgb, depth_mm) in enumerate(frames):
-            cur = prepare(rgb, depth_mm, k)
-            if ref is None:
-                poses.append(np.eye(4))
-                ref, ref_idx = cur, 0
-                continue
-            gap = k - ref_idx
-            predicted = np.linalg.inv(poses[ref_idx]) @ poses[k - 1] @ velocity
-            first = estimate(cur, ref, 0, params.method, predicted, "the prediction", gap)
-            estimates = [first]
-            if not first.good:
-                if not np.allclose(predicted, np.eye(4), rtol=0.0, atol=1e-9):
-                    estimates.append(
-                        estimate(cur, ref, 1, params.method, np.eye(4), "the identity", gap)
-                    )
-                if prepare.coarse_schedule is not None:
-                    estimates.append(
-                        estimate(
-                            cur,
-                            ref,
-                            len(estimates),
-                            params.method,
-                            np.eye(4),
-                            "the identity, with one pyramid level more",
-                            gap,
-                            coarse=True,
-                        )
-                    )
-                for m in params.recovery_methods:
-                    rec = estimate(cur, ref, len(estimates), m, predicted, "the prediction", gap)
-                    estimates.append(rec)
-                    if rec.T is not None and m != params.method:
-                        estimates.append(
-                            estimate(
-                                cur,
-                                ref,
-                                len(estimates),
-                                params.method,
-                                rec.T,
-                                f"the {m} estimate",
-                                gap,
-                            )
-                        )
-            best = best_of(estimates)
-            refs.append(ref_idx)
-            if best is not None:
-                status.append("ok" if best.attempt == 0 else "recovered")
-                if best.attempt:
-                    logger.info(
-                        "odometry: frame %d against frame %d: %s; recovered with %s from %s "
-                        "(fitness %.2f, inlier RMSE %.3f m, intensity residual %.3f)",
-                        k + 1,
-                        ref_idx + 1,
-                        first.reason,
-                        best.method,
-                        best.start,
-                        best.fitness,
-                        best.rmse,
-                        best.photometric,
-                    )
-                poses.append(poses[ref_idx] @ best.T)
-                velocity = best.T if gap == 1 else _fraction(best.T, 1.0 / gap)
-                ref, ref_idx = cur, k
-                fitness, rmse, method = best.fitness, best.rmse, best.method
-                photometric = best.photometric
-            else:
-                fitness, rmse, photometric = first.fitness, first.rmse, first.photometric
-                status.append("failed")
-                method = "constant_velocity"
-                poses.append(poses[ref_idx] @ predicted)
-                switch = (
-                    k - ref_idx > params.max_skipped_frames
-                    and cur.valid_fraction >= _MIN_REFERENCE_VALID
-                )
-                logger.warning(
-                    "odometry: frame %d against frame %d failed (%s); pose "
-                    "predicted from the previous motion%s",
-                    k + 1,
-                    ref_idx + 1,
-                    first.reason,
-                    "; it becomes the reference" if switch else "",
-                )
-                if switch:
-                    ref, ref_idx = cur, k
-            fit_list.append(fitness)
-            rmse_list.append(rmse)
-            photo_list.append(photometric)
-            used.append(method)
-    if not poses:
+            chain.add(k, prepare(rgb, depth_mm, k), registration)
+    if not chain.poses:
         raise ValueError("estimate_trajectory: no frame")
-    seconds = time.perf_counter() - t0
-    pose_arr = np.array(poses, dtype=np.float64)
-    pose_arr[:, 3] = (0.0, 0.0, 0.0, 1.0)
-    u, _, vt = np.linalg.svd(pose_arr[:, :3, :3])  # remove the chain's rounding drift
-    pose_arr[:, :3, :3] = u @ vt
-    pose_arr[0] = np.eye(4)
-    result = OdometryResult(
-        poses=pose_arr,
-        status=tuple(status),
-        fitness=np.array(fit_list, dtype=np.float64),
-        inlier_rmse_m=np.array(rmse_list, dtype=np.float64),
-        intensity_residual=np.array(photo_list, dtype=np.float64),
-        reference=np.array(refs, dtype=np.int64),
-        method=tuple(used),
-        seconds=seconds,
-    )
+    result = chain.result(time.perf_counter() - t0)
     logger.info(
         "odometry: %d frames in %.1f s (%.1f frames/s): %d ok, %d recovered, %d failed",
         result.n_frames,
-        seconds,
+        result.seconds,
         result.frames_per_s,
         result.n_ok,
         result.n_recovered,

@@ -15,13 +15,16 @@ too few frames for both is refused with a clear message.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
 from sklearn.cluster import KMeans
 
-from rliac.errors import ConfigError, DataError
+from rliac.errors import DataError
+from rliac.formats.grid import nearest_indices
 from rliac.formats.regions import RegionTable
 
 
@@ -37,14 +40,16 @@ class RegionParams:
     seed: int = 0  # k-means initialisation
 
     @classmethod
-    def from_config(cls, d: dict) -> RegionParams:
-        names = {f.name for f in fields(cls)}
-        unknown = sorted(set(d) - names)
-        if unknown:
-            raise ConfigError(
-                f"unknown key 'regions.{unknown[0]}' (allowed: {', '.join(sorted(names))})"
-            )
-        return cls(**d)
+    def from_config(cls, d: Mapping[str, Any] | None) -> RegionParams:
+        """Parameters from the ``regions`` configuration section (same key names).
+
+        Missing keys take the schema's defaults (:func:`rliac.config.section_values`);
+        ``None`` gives all of them.  An unknown key or a bad value raises a
+        :class:`~rliac.errors.ConfigError` naming it (``regions.<key>``).
+        """
+        from rliac.config import section_values
+
+        return cls(**section_values("regions", d))
 
 
 def _embed(xytheta: np.ndarray, heading_weight_m: float) -> np.ndarray:
@@ -71,11 +76,6 @@ def cluster_poses(xytheta: np.ndarray, k: int, *, heading_weight_m: float, seed:
         raise DataError(f"only {len(order)} distinct regions found among {n} frames (k={k})")
     remap = {old: new for new, old in enumerate(order)}
     return np.array([remap[int(v)] for v in raw], np.int64)
-
-
-def _spread(n: int, m: int) -> np.ndarray:
-    """Positions of ``m`` items spread evenly among ``n`` (deterministic)."""
-    return np.unique(np.floor((np.arange(m) + 0.5) * n / m).astype(int))
 
 
 def split_regions(
@@ -110,7 +110,9 @@ def split_regions(
                 f"regions.eval_frames ({n_eval}) + regions.min_train_frames "
                 f"({params.min_train_frames}); use fewer regions or more frames"
             )
-        role[idx[_spread(len(idx), n_eval)]] = "eval"
+        # spread evenly over the region's frames: the one nearest to the centre of each
+        # of n_eval equal parts (the sampling of the feature grid)
+        role[idx[nearest_indices(len(idx), n_eval)]] = "eval"
         th = xytheta[idx, 2]
         rows.append(
             {

@@ -321,10 +321,22 @@ class SegmentationParams:
                 raise ConfigError(f"segmentation.{name}: must be <= 1, got {getattr(self, name)}")
 
     @classmethod
+    def fixed_fields(cls) -> frozenset[str]:
+        """The fields that are not keys of the ``segmentation`` configuration section:
+        the method's constants, and ``output_width`` (the features' width, which the
+        perception jobs set)."""
+        from rliac.config import load_schema
+
+        keys = load_schema()["properties"]["segmentation"]["properties"]
+        return frozenset(f.name for f in fields(cls) if f.name not in keys)
+
+    @classmethod
     def from_config(cls, d: Mapping[str, Any] | None) -> SegmentationParams:
         """Parameters from the ``segmentation`` configuration section (same key names).
 
-        Missing keys take their defaults; ``None`` gives the defaults.
+        Missing keys take the schema's defaults (:func:`rliac.config.section_values`);
+        ``None`` gives all of them.  The fixed fields (:meth:`fixed_fields`) are set
+        aside first and passed on as given, so that ``from_config(p.to_dict()) == p``.
 
         Raises
         ------
@@ -332,23 +344,18 @@ class SegmentationParams:
             If a key is unknown or a value has the wrong type or range; the message
             names ``segmentation.<key>``.
         """
-        if d is None:
-            return cls()
-        if not isinstance(d, Mapping):
-            raise ConfigError(f"segmentation: expected a mapping, got {type(d).__name__}")
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(str(k) for k in d if k not in known)
-        if unknown:
-            raise ConfigError(
-                f"segmentation.{unknown[0]}: unknown key (unknown: {', '.join(unknown)}; "
-                f"known: {', '.join(sorted(known))})"
-            )
-        values = dict(d)
-        for f in fields(cls):  # integral floats from YAML/JSON are accepted as integers
-            v = values.get(f.name)
-            if f.type == "int" and isinstance(v, float) and v.is_integer():
-                values[f.name] = int(v)
-        return cls(**values)
+        from rliac.config import section_values
+
+        fixed: dict[str, Any] = {}
+        if isinstance(d, Mapping):
+            names = cls.fixed_fields()
+            fixed = {k: v for k, v in d.items() if k in names}
+            d = {k: v for k, v in d.items() if k not in names}
+        types = {f.name: f.type for f in fields(cls)}
+        for k, v in fixed.items():  # integral floats from YAML/JSON are accepted as integers
+            if types[k] == "int" and isinstance(v, float) and v.is_integer():
+                fixed[k] = int(v)
+        return cls(**section_values("segmentation", d), **fixed)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain dictionary of every parameter (inverse of :meth:`from_config`)."""

@@ -53,7 +53,7 @@ import logging
 import math
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -172,26 +172,21 @@ class SyntheticSpec:
             raise ConfigError(f"synthetic.fps: must be > 0, got {self.fps}")
 
     @classmethod
-    def from_config(cls, d: Mapping[str, Any]) -> SyntheticSpec:
+    def from_config(cls, d: Mapping[str, Any] | None) -> SyntheticSpec:
         """Spec from the ``synthetic`` configuration section (same key names).
 
-        Missing keys take their defaults.
+        Missing keys take the schema's defaults (:func:`rliac.config.section_values`);
+        ``None`` gives all of them.
 
         Raises
         ------
         ConfigError
-            If a key is unknown or a value has the wrong type or range (naming the key).
+            If a key is unknown or a value has the wrong type or range, naming
+            ``synthetic.<key>``.
         """
-        if not isinstance(d, Mapping):
-            raise ConfigError(f"synthetic: expected a mapping, got {type(d).__name__}")
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(str(k) for k in d if k not in known)
-        if unknown:
-            raise ConfigError(
-                f"synthetic: unknown key(s) {', '.join(unknown)} "
-                f"(known: {', '.join(sorted(known))})"
-            )
-        return cls(**dict(d))
+        from rliac.config import section_values
+
+        return cls(**section_values("synthetic", d))
 
     @property
     def intrinsics(self) -> Intrinsics:
