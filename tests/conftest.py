@@ -71,3 +71,25 @@ def ci_data(tmp_path_factory) -> Path:
         work, "--cores", "2", "--configfile", str(REPO / "config" / "ci.yaml"), check=True
     )
     return work
+
+
+def copy_run(ci_data: Path, work: Path) -> Path:
+    """A copy of a finished run (outputs and Snakemake's records) in ``work``, to rerun
+    pieces of or to add to."""
+    shutil.copytree(ci_data / "results", work / "results")
+    shutil.copytree(
+        ci_data / ".snakemake",
+        work / ".snakemake",
+        ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
+    )
+    return work
+
+
+def job_counts(out: str) -> dict[str, int]:
+    """The job counts of a Snakemake run's or dry run's summary table."""
+    counts = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit() and parts[0] not in ("total", "job"):
+            counts[parts[0]] = int(parts[1])
+    return counts

@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import math
 import re
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +31,7 @@ from rliac.analysis.ablation import (
 from rliac.errors import ConfigError, DataError
 from rliac.formats.result_tables import read_claims
 
-from .conftest import REPO, run_snakemake, tree_digest
+from .conftest import REPO, copy_run, job_counts, run_snakemake, tree_digest
 from .fake_runs import write_fake_sweep
 
 FIG7 = ["rnd", "iac", "rnd_learn", "rliac_forward", "rliac_backward"]
@@ -564,33 +563,11 @@ CI_SCENARIOS = {
 }
 
 
-def _jobs(out: str) -> dict[str, int]:
-    """The job counts of a dry run's summary table."""
-    counts = {}
-    for line in out.splitlines():
-        parts = line.split()
-        if len(parts) == 2 and parts[1].isdigit() and parts[0] not in ("total", "job"):
-            counts[parts[0]] = int(parts[1])
-    return counts
-
-
-def _ci_work(ci_data: Path, tmp_path: Path) -> Path:
-    """A copy of the finished CI experiment (results and Snakemake's records)."""
-    work = tmp_path / "w"
-    shutil.copytree(ci_data / "results", work / "results")
-    shutil.copytree(
-        ci_data / ".snakemake",
-        work / ".snakemake",
-        ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
-    )
-    return work
-
-
 def test_two_scenarios_on_the_ci_subset(ci_data, tmp_path):
     """Two scenarios beside the finished CI experiment: only their runs are planned (the
     base runs are the same files, not recomputed), their outputs are apart, the ablation
     compares them, and one scenario run is remade alone by its path."""
-    work = _ci_work(ci_data, tmp_path)
+    work = copy_run(ci_data, tmp_path / "w")
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
     cfg["scenarios"] = {"define": CI_SCENARIOS, "run": "all"}
     path = tmp_path / "ci_scenarios.yaml"
@@ -604,8 +581,8 @@ def test_two_scenarios_on_the_ci_subset(ci_data, tmp_path):
     # the whole experiment: the scenarios add only their own jobs to what the same
     # experiment without scenarios would run (nothing, on a finished run)
     ci = ["-n", "--cores", "1", "--configfile", str(REPO / "config" / "ci.yaml")]
-    without = _jobs(run_snakemake(work, *ci, check=True).stdout)
-    planned = _jobs(snake("-n", "--cores", "1").stdout)
+    without = job_counts(run_snakemake(work, *ci, check=True).stdout)
+    planned = job_counts(snake("-n", "--cores", "1").stdout)
     added = {k: n - without.get(k, 0) for k, n in planned.items() if n != without.get(k, 0)}
     added.pop("all", None)
     added.pop("experiment_config", None)  # its configuration gained the scenarios
@@ -671,7 +648,7 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
         tmp_path, "-n", "--cores", "2", "--configfile", str(REPO / "config" / "ablation.yaml")
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
-    jobs = _jobs(proc.stdout)
+    jobs = job_counts(proc.stdout)
     # per seed: 5 scenarios rerun all 18 groups, 3 the 12 of RL-IAC, 2 two, 1 none
     assert jobs["simulate_scenario"] == expected == (5 * 18 + 3 * 12 + 2 * 2) * sim["seeds"]
     assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"]
@@ -694,7 +671,7 @@ def test_a_seed_offset_scenario_repeats_every_run_with_other_seeds(ci_data, tmp_
     """config/stability.yaml's mechanism on the CI subset: a scenario that changes only
     simulation_seed reruns every run, with the seeds 100003 + k, and the ablation grades
     the claims on both sets of seeds side by side (how many paper verdicts change)."""
-    work = _ci_work(ci_data, tmp_path)
+    work = copy_run(ci_data, tmp_path / "w")
     shipped = yaml.safe_load((REPO / "config" / "stability.yaml").read_text())
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
     cfg["scenarios"] = shipped["scenarios"]

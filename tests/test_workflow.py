@@ -15,7 +15,7 @@ from rliac.formats.frames import index_dataset, read_frame
 from rliac.formats.groundtruth import mask_path, read_mask
 from rliac.formats.manifest import read_manifest
 
-from .conftest import REPO, run_snakemake, tree_digest
+from .conftest import REPO, copy_run, run_snakemake, tree_digest
 
 CONFIGS = ["config.yaml", "ci.yaml", "rgbd-scenes.yaml"]
 
@@ -204,19 +204,8 @@ def test_ci_perception_outputs(ci_data):
     assert (rooms.salient_precision > 0.8).all(), seg
 
 
-def _copy_run(ci_data: Path, work: Path) -> Path:
-    """A copy of a finished run (outputs and Snakemake's records) to rerun pieces of."""
-    shutil.copytree(ci_data / "results", work / "results")
-    shutil.copytree(
-        ci_data / ".snakemake",
-        work / ".snakemake",
-        ignore=shutil.ignore_patterns("log*", "locks", "incomplete"),
-    )
-    return work
-
-
 def test_rerun_one_cache_by_its_output_path(ci_data, tmp_path):
-    work = _copy_run(ci_data, tmp_path / "w")
+    work = copy_run(ci_data, tmp_path / "w")
     target = work / "results/ci/cache/room1_1.mcap"
     before = target.read_bytes()
     target.write_bytes(before[: len(before) // 3])  # a truncated cache...
@@ -273,7 +262,7 @@ def test_ci_runs_every_strategy_and_motivation_on_both_graphs(ci_data):
 
 
 def test_rerun_one_simulation_by_its_output_path(ci_data, tmp_path):
-    work = _copy_run(ci_data, tmp_path / "w")
+    work = copy_run(ci_data, tmp_path / "w")
     target = work / "results/ci/runs/long/rnd_learn/progress/seed1.tsv"
     before = target.read_bytes()
     target.unlink()
@@ -307,7 +296,7 @@ def test_ci_results_outputs(ci_data):
 
 
 def test_rerun_only_one_figure_by_its_output_path(ci_data, tmp_path):
-    work = _copy_run(ci_data, tmp_path / "w")
+    work = copy_run(ci_data, tmp_path / "w")
     png = work / "results/ci/figures/fig9_motivations.png"
     before = png.read_bytes()
     png.unlink()
@@ -318,7 +307,7 @@ def test_rerun_only_one_figure_by_its_output_path(ci_data, tmp_path):
 
 
 def test_a_corrupt_run_table_stops_the_results_with_its_name(ci_data, tmp_path):
-    work = _copy_run(ci_data, tmp_path / "w")
+    work = copy_run(ci_data, tmp_path / "w")
     bad = work / "results/ci/runs/short/iac/progress/seed0.tsv"
     bad.write_text("step\ttime_s\n0\tnot-a-number\n")
     claims = work / "results/ci/tables/claims.tsv"

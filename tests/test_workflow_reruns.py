@@ -14,7 +14,7 @@ import yaml
 
 from rliac.formats.frames import Box, frame_paths, labels_path, write_boxes, write_depth, write_rgb
 
-from .conftest import run_snakemake
+from .conftest import job_counts, run_snakemake
 
 pytestmark = pytest.mark.slow
 
@@ -52,16 +52,6 @@ def _config(path: Path, root: Path, **changes) -> None:
     path.write_text(yaml.safe_dump(cfg))
 
 
-def _jobs(out: str) -> dict[str, int]:
-    """The job counts of a dry run's summary table."""
-    counts = {}
-    for line in out.splitlines():
-        parts = line.split()
-        if len(parts) == 2 and parts[1].isdigit() and parts[0] not in ("total", "job"):
-            counts[parts[0]] = int(parts[1])
-    return counts
-
-
 def test_manifest_and_its_dependants_rerun_when_the_dataset_changes(tmp_path):
     data = tmp_path / "data"
     _sequence(data, "desk", "desk_1", labels=True)
@@ -83,7 +73,7 @@ def test_manifest_and_its_dependants_rerun_when_the_dataset_changes(tmp_path):
     def planned() -> dict[str, int]:
         proc = run_snakemake(tmp_path, ODOMETRY[0], "-n", "--cores", "1", "--configfile", str(cfg))
         assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-        return _jobs(proc.stdout + proc.stderr)
+        return job_counts(proc.stdout + proc.stderr)
 
     make_manifest()
     assert planned() == {}
