@@ -10,11 +10,13 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 
 from rliac.errors import ConfigError
+from rliac.explore._random import splitmix64
 from rliac.explore.planner import (
     ACTIONS,
     LEARN,
     Planner,
     PlannerParams,
+    _paper_kernel,
     exact_q,
     greedy_action,
     time_aware_q,
@@ -116,6 +118,66 @@ def test_paper_q_converges_to_exact_on_visited_pairs():
     q_paper = Planner(nb, tt, seed=1).q_values(0, lp)
     q_exact = exact_q(nb, lp, 0.1)
     np.testing.assert_allclose(q_paper, q_exact, rtol=1e-9, atol=1e-12)
+
+
+def _every_assignment(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon, greedy, seed):
+    """The paper's episodes as the plain loop: every action makes its Eq. 6 assignment,
+    one step at a time (the reference the compiled kernel must match to the bit)."""
+    n = nb6.shape[0]
+    q = np.zeros((n, 6))
+    state = seed
+    updates = 0
+    for _ in range(episodes):
+        s, t, k = start, 0.0, 0
+        while t < horizon and k < cap:
+            state, z = splitmix64(np.uint64(state))
+            if greedy and float(int(z) >> 11) * 2.0**-53 >= epsilon:
+                a = greedy_action(q[s])
+            else:
+                if greedy:
+                    state, z = splitmix64(np.uint64(state))
+                a = int((int(z) >> 32) * 6 >> 32)
+            s2 = nb6[s, a]
+            m = max(max(max(q[s2, 0], q[s2, 1]), max(q[s2, 2], q[s2, 3])), max(q[s2, 4], q[s2, 5]))
+            q[s, a] = r6[s, a] + gamma * m
+            t += cost6[s, a]
+            s = s2
+            k += 1
+        updates += k
+    return q, updates
+
+
+@pytest.mark.parametrize("case", range(24))
+def test_the_compiled_episodes_make_every_assignment_to_the_bit(case):
+    # The kernel skips assignments that would write the bits already there and walks two
+    # steps at a time; the Q matrix and the count of updates must be those of the plain
+    # loop: uniform and epsilon-greedy behaviour, negative and zero rewards, zero-cost
+    # moves (the step cap binds), episodes that end after an odd or even number of steps.
+    rng = np.random.default_rng(100 + case)
+    n = int(rng.integers(2, 13))
+    nb, tt = random_graph(rng, n)
+    if case % 4 == 1:
+        tt[rng.random(tt.shape) < 0.3] = 0.0
+    lp = random_reward(rng, n)
+    if case % 6 == 2:
+        lp[rng.random(n) < 0.5] = 0.0
+    nb6 = np.column_stack([nb, np.arange(n)]).astype(np.int64)
+    cost6 = np.column_stack([tt, np.ones(n)])
+    r6 = np.zeros((n, 6))
+    r6[:, LEARN] = lp
+    greedy = case % 3 == 0
+    epsilon = 0.5 if greedy else 1.0
+    horizon = float(rng.choice([0.5, 1.0, 7.0, 60.0, 400.0]))
+    cap = int(rng.choice([1, 2, 3, 50, 10_000]))
+    gamma = float(rng.choice([0.1, 0.3, 0.9]))
+    episodes = int(rng.integers(1, 40))
+    start = int(rng.integers(n))
+    seed = int(rng.integers(2**62))
+    args = (nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon, greedy, seed)
+    q_ref, updates_ref = _every_assignment(*args)
+    q, updates = _paper_kernel(*args)
+    assert updates == updates_ref
+    np.testing.assert_array_equal(q.view(np.int64), q_ref.view(np.int64))
 
 
 def test_exact_matches_shortest_path_closed_form():

@@ -90,12 +90,15 @@ of decisions is therefore deterministic for a given seed.
 
 Cost
 ----
-A ``"paper"`` decision makes one Eq. 6 update per simulated action: about
-``episodes * horizon_s / (mean action cost)``, i.e. 4-8 10^5 updates with 4-16 s moves
-and uniform actions, at about 7 ns each on one core (most of it the random walk itself:
-drawing the action and looking up the next region, a chain of dependent loads that
-cannot be vectorised).  That is 3-5 ms per decision; ``benchmarks/bench_planner.py``
-measures it.  The exact modes take tens of microseconds.
+A ``"paper"`` decision simulates one action per Eq. 6 update: about ``episodes *
+horizon_s / (mean action cost)``, i.e. 4-8 10^5 actions with 4-16 s moves and uniform
+actions.  Q settles after a few episodes (a few thousand assignments that change
+anything, ``gamma = 0.1``); after that an action only walks the graph (draw the action,
+look up the next region, advance the clock) and checks that the pair it updates is not
+stale.  About 2.7 ns per action on one core, 2 ms per decision
+(``benchmarks/bench_planner.py``), the same Q to the bit as making every assignment.  The
+walk is a chain of dependent loads; with the uniform behaviour it does not depend on Q
+and is unrolled two steps at a time.  The exact modes take tens of microseconds.
 
 Greedy action and ties (Eq. 7)
 ------------------------------
@@ -119,6 +122,7 @@ import numba
 import numpy as np
 
 from rliac.errors import ConfigError
+from rliac.explore._random import GOLDEN
 from rliac.explore._random import splitmix64 as _splitmix64
 from rliac.formats.actions import ACTIONS, LEARN, N_MOVES, STAY
 
@@ -308,6 +312,61 @@ _SIX = np.uint64(6)
 _TWO_M53 = 1.0 / 9007199254740992.0
 
 
+@numba.njit(cache=True, inline="always")
+def _row_max(Q, b):
+    """``max_a Q[b + a]`` over the six pairs of the row starting at flat index ``b``."""
+    return max(max(max(Q[b], Q[b + 1]), max(Q[b + 2], Q[b + 3])), max(Q[b + 4], Q[b + 5]))
+
+
+@numba.njit(cache=True, inline="always")
+def _same(a, b):
+    # the same float64 value and sign (a NaN is never the same: that only costs a recomputation)
+    return a == b and math.copysign(1.0, a) == math.copysign(1.0, b)
+
+
+@numba.njit(cache=True)
+def _predecessors(nb6):
+    """The pairs leading to each region, as CSR: ``pred[ptr[s]:ptr[s + 1]]`` are the flat
+    pair indices ``s' * 6 + a`` with ``nb6[s', a] == s``."""
+    n = nb6.shape[0]
+    ptr = np.zeros(n + 1, np.int64)
+    for s in range(n):
+        for a in range(6):
+            ptr[nb6[s, a] + 1] += 1
+    for s in range(n):
+        ptr[s + 1] += ptr[s]
+    fill = ptr[:-1].copy()
+    pred = np.empty(6 * n, np.int64)
+    for s in range(n):
+        for a in range(6):
+            t = nb6[s, a]
+            pred[fill[t]] = s * 6 + a
+            fill[t] += 1
+    return ptr, pred
+
+
+@numba.njit(cache=True, inline="always")
+def _assign(p, Q, V, r, nxt, stale, ptr, pred, gamma):
+    """Eq. 6 on the flat pair ``p = s * 6 + a``: ``Q[p] = r[p] + gamma * V[s2]``, then
+    ``V[s]`` follows, and a change of ``V[s]`` makes every pair leading to ``s`` stale."""
+    stale[p] = False
+    q = r[p] + gamma * V[nxt[p] // 6]
+    if not _same(q, Q[p]):
+        Q[p] = q
+        s = p // 6
+        v = _row_max(Q, s * 6)
+        if not _same(v, V[s]):
+            V[s] = v
+            for i in range(ptr[s], ptr[s + 1]):
+                stale[pred[i]] = True
+
+
+@numba.njit(cache=True, inline="always")
+def _uniform_action(z):
+    # the high 32 bits of a draw, times 6, shifted: a uniform action in 0..5
+    return np.int64(((z >> _S32) * _SIX) >> _S32)
+
+
 @numba.njit(cache=True)
 def _paper_kernel(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon, greedy, seed):
     """Q matrix and number of updates of ``episodes`` simulated episodes from ``start``.
@@ -316,37 +375,87 @@ def _paper_kernel(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon,
     reward of the five moves and learn.  The random numbers come from splitmix64
     seeded with ``seed``: the high 32 bits of an output, multiplied by 6 and shifted,
     give a uniform action; the high 53 bits give a uniform float in ``[0, 1)``.
+
+    Every simulated action is the Eq. 6 assignment ``Q[s, a] = r6[s, a] + gamma *
+    V[s2]``, ``V[s2] = max_a' Q[s2, a']``.  An assignment that would write the value
+    already there is skipped: ``stale[s, a]`` is False once ``Q[s, a]`` was assigned
+    from the current ``V[s2]`` and turns True again only when ``V[s2]`` changes.  Once
+    Q has settled on the pairs visited so far, an action is the walk alone (draw, next
+    region, clock) until a pair is visited for the first time.  The Q matrix is the
+    one that making every assignment gives, to the bit (tested against that loop).
+    With the uniform behaviour the walk does not depend on Q; it is unrolled by two
+    steps with a table of two-step successors so that the chain of dependent loads is
+    half as long.
     """
-    n_states = nb6.shape[0]
-    Q = np.zeros((n_states, 6))
+    n = nb6.shape[0]
+    Q = np.zeros(6 * n)
+    V = np.zeros(n)  # V[s] = _row_max(Q, 6 s), kept in step with Q
+    stale = np.ones(6 * n, np.bool_)
+    ptr, pred = _predecessors(nb6)
+    nxt = np.empty(6 * n, np.int64)  # 6 * the region a pair leads to: its row in Q
+    cost = np.empty(6 * n)
+    r = np.empty(6 * n)
+    for s in range(n):
+        for a in range(6):
+            nxt[s * 6 + a] = nb6[s, a] * 6
+            cost[s * 6 + a] = cost6[s, a]
+            r[s * 6 + a] = r6[s, a]
     state = np.uint64(seed)
     updates = 0
-    for _ in range(episodes):
-        s = start
-        t = 0.0
-        k = 0
-        while t < horizon and k < cap:
-            state, z = _splitmix64(state)
-            if greedy:
+    if greedy:
+        Q2 = Q.reshape((n, 6))  # a view of Q
+        for _ in range(episodes):
+            b = start * 6
+            t = 0.0
+            k = 0
+            while t < horizon and k < cap:
+                state, z = _splitmix64(state)
                 u = np.float64(z >> _S11) * _TWO_M53
                 if u < epsilon:
                     state, z = _splitmix64(state)
-                    a = np.int64(((z >> _S32) * _SIX) >> _S32)
+                    p = b + _uniform_action(z)
                 else:
-                    a = _greedy_nb(Q, s)
-            else:
-                a = np.int64(((z >> _S32) * _SIX) >> _S32)
-            s2 = nb6[s, a]
-            m = max(
-                max(max(Q[s2, 0], Q[s2, 1]), max(Q[s2, 2], Q[s2, 3])),
-                max(Q[s2, 4], Q[s2, 5]),
-            )
-            Q[s, a] = r6[s, a] + gamma * m  # Eq. 6
-            t += cost6[s, a]
-            s = s2
+                    p = b + _greedy_nb(Q2, b // 6)
+                if stale[p]:
+                    _assign(p, Q, V, r, nxt, stale, ptr, pred, gamma)
+                t += cost[p]
+                b = nxt[p]
+                k += 1
+            updates += k
+        return Q.reshape((n, 6)), updates
+    two = np.empty(8 * 6 * n, np.int64)  # two[8 p + a]: the row after pair p, then action a
+    for p in range(6 * n):
+        for a in range(6):
+            two[8 * p + a] = nxt[nxt[p] + a]
+    for _ in range(episodes):
+        b = start * 6
+        t = 0.0
+        k = 0
+        if not (t < horizon and k < cap):
+            continue
+        while True:
+            # two draws ahead; the second is given back if the episode ends in between
+            state, z = _splitmix64(state)
+            p1 = b + _uniform_action(z)
+            state, z = _splitmix64(state)
+            a2 = _uniform_action(z)
+            p2 = nxt[p1] + a2
+            b = two[8 * p1 + a2]
+            if stale[p1]:
+                _assign(p1, Q, V, r, nxt, stale, ptr, pred, gamma)
+            t += cost[p1]
             k += 1
+            if not (t < horizon and k < cap):
+                state = state - GOLDEN
+                break
+            if stale[p2]:
+                _assign(p2, Q, V, r, nxt, stale, ptr, pred, gamma)
+            t += cost[p2]
+            k += 1
+            if not (t < horizon and k < cap):
+                break
         updates += k
-    return Q, updates
+    return Q.reshape((n, 6)), updates
 
 
 def _default_cap(cost6: np.ndarray, horizon_s: float) -> int:
