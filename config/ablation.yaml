@@ -15,9 +15,12 @@
 #
 #   snakemake --cores 2 --configfile config/ablation.yaml config/ci.yaml
 #
-# The time-aware planner (an extension) is not a scenario: it is the strategy
-# rliac_time_aware of the base sweep, compared with RL-IAC backward by the claim
-# ext-time-aware-fastest, so that a strategy's name always says which method ran.
+# The time-aware planner (an extension) is the strategy rliac_time_aware of the base
+# sweep, never a planner.mode of a configuration, so that a strategy's name always says
+# which method ran. Its scenario, time_aware_planner, reruns nothing: it grades the
+# claims with the runs of rliac_time_aware read in place of those of rliac_backward
+# (results.stand_in); the sweep runs the time-aware planner with progress only, so the
+# rows that need RL-IAC backward with another motivation (Fig. 9) are not tested there.
 experiment: default
 
 scenarios:
@@ -55,4 +58,9 @@ scenarios:
     iac_epsilon_03:
       description: IAC picks a random region 30 % of the time (authors' code)
       simulation: {iac_epsilon: 0.3}
+    time_aware_planner:
+      description: >-
+        RL-IAC backward's planner replaced by the time-aware one (an extension); Fig. 9
+        rows not tested: the sweep runs the time-aware planner with progress only
+      results: {stand_in: {rliac_backward: rliac_time_aware}}
   run: all

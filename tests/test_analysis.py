@@ -870,3 +870,114 @@ def test_overall_error_option_reads_the_named_column(tmp_path):
             tmp_path / "x.tsv",
             tmp_path / "x.html",
         )
+
+
+# --- stand-ins (results.stand_in) -------------------------------------------------------
+
+STAND_IN = {"rliac_backward": "rliac_time_aware"}
+
+
+@pytest.fixture(scope="module")
+def slow_time_aware(tmp_path_factory):
+    """The Fig. 7 strategies in the paper's order, RL-IAC backward with every motivation,
+    and a time-aware planner (progress only) slower than RND."""
+    combos = motivation_combos()
+    combos |= {(g, "rliac_time_aware", "progress"): {"speed": 0.05} for g in _BOTH}
+    return load_runs(write_fake_sweep(tmp_path_factory.mktemp("ta"), combos, seeds=6))
+
+
+def test_a_stand_in_reads_its_runs_for_the_named_strategy(slow_time_aware):
+    runs = slow_time_aware
+    params = ClaimParams(horizon_s=300.0, bootstrap=2000)
+    default = by_id(evaluate_claims(runs, params))
+    table = evaluate_claims(runs, dataclasses.replace(params, stand_in=STAND_IN))
+    rows = by_id(table)
+    note = "stand-in (results.stand_in): rliac_backward read from the runs of rliac_time_aware"
+    # RL-IAC backward is fastest; the time-aware runs in its place are slower than RND
+    for claim in ("fig7-rliac-fastest", "fig7-backward-beats-forward"):
+        assert default[(claim, "short")].verdict == "holds", claim
+        row = rows[(claim, "short")]
+        assert row.verdict == "contradicted", claim
+        assert note in row.statistic and note not in default[(claim, "short")].statistic
+    auc = {}
+    for s in ("rliac_forward", "rliac_backward", "rliac_time_aware"):
+        keys = sorted(k for k in runs if k.combo == ("long", s, "progress"))
+        auc[s] = [step_auc(runs[k].time_s.to_list(), runs[k].error.to_list(), 300.0) for k in keys]
+    row = rows[("fig7-backward-beats-forward", "long")]
+    assert row.effect == pytest.approx(reduction_of(auc["rliac_time_aware"], auc["rliac_forward"]))
+    assert default[("fig7-backward-beats-forward", "long")].effect == pytest.approx(
+        reduction_of(auc["rliac_backward"], auc["rliac_forward"])
+    )
+    # a claim without RL-IAC backward reads the same runs, and says nothing of a stand-in
+    for claim in ("fig7-iac-beats-rnd", "fig7-rndlearn-beats-iac"):
+        assert note not in rows[(claim, "short")].statistic
+        assert rows[(claim, "short")].effect == default[(claim, "short")].effect
+        assert rows[(claim, "short")].ci_low == default[(claim, "short")].ci_low
+    # Fig. 9: the time-aware planner runs with progress only: not tested, saying why
+    for key in [("fig9-progress-best", "short"), ("fig9-error-fails-long", "long")]:
+        assert default[key].verdict != "not tested", key
+        row = rows[key]
+        assert row.verdict == "not tested" and row.n == 0 and math.isnan(row.effect), key
+        assert (
+            f"no runs for {key[1]}/rliac_time_aware/error (the stand-in for rliac_backward)"
+            in row.statistic
+        ), key
+        assert note in row.statistic
+    gap = rows[("fig9-progress-gap-larger-long", "both")]
+    assert gap.verdict == "not tested" and "short/rliac_time_aware/novelty" in gap.statistic
+    # the table of a stand-in is as deterministic as any
+    again = evaluate_claims(runs, dataclasses.replace(params, stand_in=STAND_IN))
+    pd.testing.assert_frame_equal(table, again)
+
+
+def test_a_stand_in_never_compares_runs_with_themselves(slow_time_aware):
+    mine = ordering_claim(
+        "mine-time-aware-beats-backward",
+        "fig7",
+        "The time-aware planner beats RL-IAC backward.",
+        each_graph,
+        lower=[("rliac_time_aware", "progress")],
+        higher=[("rliac_backward", "progress")],
+        metric=AUC_TIME,
+        paper=(),
+    )
+    plain = evaluate_claims(slow_time_aware, ClaimParams(horizon_s=300.0), [mine])
+    assert set(plain.verdict) == {"contradicted"}  # the time-aware runs are the slower
+    same = evaluate_claims(slow_time_aware, ClaimParams(horizon_s=300.0, stand_in=STAND_IN), [mine])
+    assert set(same.verdict) == {"not tested"}
+    assert "a comparison of runs with themselves" in same.statistic.iloc[0]
+    # the stand-in of another strategy leaves this claim alone
+    other = evaluate_claims(
+        slow_time_aware, ClaimParams(horizon_s=300.0, stand_in={"rnd": "iac"}), [mine]
+    )
+    pd.testing.assert_frame_equal(other, plain)
+
+
+def test_stand_in_params_are_checked():
+    """(The configuration's checks, naming results.stand_in.<key>: tests/test_config.py.)"""
+    with pytest.raises(ConfigError, match="results.stand_in.rnd: a strategy cannot stand in"):
+        ClaimParams(horizon_s=10.0, stand_in={"rnd": "rnd"})
+    with pytest.raises(ConfigError, match="results.stand_in"):
+        ClaimParams(horizon_s=10.0, stand_in={"rnd": 3})
+    assert ClaimParams(horizon_s=10.0, stand_in={"b": "x", "a": "y"}).stand_in == (
+        ("a", "y"),
+        ("b", "x"),
+    )
+
+
+def test_the_claims_job_reads_the_stand_in_of_the_results_section(tmp_path):
+    from rliac.analysis.jobs import claims_job
+
+    combos = {("short", s, "progress"): {"speed": v} for s, v in SPEEDS.items()}
+    combos[("short", "rliac_time_aware", "progress")] = {"speed": 0.05}
+    paths = write_fake_sweep(tmp_path / "sweep", combos, seeds=5)
+    fig6 = {"graph": "short", "strategy": "rnd_learn", "motivation": "progress", "frames": None}
+    results = {"alpha": 0.05, "bootstrap": 500, "fig6": fig6, "stand_in": STAND_IN}
+    out = {k: tmp_path / f"claims.{k}" for k in ("tsv", "html")}
+    claims_job(paths, {"time_budget_s": 300.0}, results, 0, out["tsv"], out["html"])
+    row = by_id(read_claims(out["tsv"]))[("fig7-backward-beats-forward", "short")]
+    assert row.verdict == "contradicted"
+    assert "rliac_backward read from the runs of rliac_time_aware" in row.statistic
+    assert "arms of rliac_backward are read from the runs of rliac_time_aware" in (
+        out["html"].read_text()
+    )

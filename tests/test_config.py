@@ -62,6 +62,7 @@ def test_defaults_are_not_shared_between_configs():
             "dataset.archives[0].sha256",
             "match",
         ),
+        ({"results": {"stand_in": {"rnd": 3}}}, "results.stand_in.rnd", "not of type"),
     ],
 )
 def test_bad_values_name_the_key(patch, key, words):
@@ -389,6 +390,32 @@ def _real(**dataset):
             "dataset.download_dir",
             "must name a folder",
         ),
+        (
+            {"experiment": "x", "results": {"stand_in": {"nope": "rnd"}}},
+            "results.stand_in.nope",
+            "invalid key 'results.stand_in.nope': unknown strategy 'nope'",
+        ),
+        (
+            {"experiment": "x", "results": {"stand_in": {"rnd": "nope"}}},
+            "results.stand_in.rnd",
+            "unknown strategy 'nope'",
+        ),
+        (
+            {"experiment": "x", "results": {"stand_in": {"rnd": "rnd"}}},
+            "results.stand_in.rnd",
+            "a strategy cannot stand in for itself",
+        ),
+        (
+            {
+                "experiment": "x",
+                "scenarios": {
+                    "define": {"t": {"results": {"stand_in": {"rnd": "rnd"}}}},
+                    "run": "all",
+                },
+            },
+            "results.stand_in.rnd",
+            "scenarios.define.t: invalid value for 'results.stand_in.rnd'",
+        ),
     ],
 )
 def test_values_the_schema_lets_through_are_refused(cfg, key, words):
@@ -397,6 +424,13 @@ def test_values_the_schema_lets_through_are_refused(cfg, key, words):
     msg = str(err.value)
     assert f"'{key}'" in msg
     assert words in msg
+
+
+def test_a_stand_in_is_validated_and_empty_by_default():
+    stand_in = {"rliac_backward": "rliac_time_aware"}
+    cfg = rc.validate_config({"experiment": "x", "results": {"stand_in": stand_in}})
+    assert cfg["results"]["stand_in"] == stand_in
+    assert rc.validate_config({"experiment": "x"})["results"]["stand_in"] == {}
 
 
 def test_the_real_building_is_accepted_with_a_corridor():

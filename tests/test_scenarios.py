@@ -132,12 +132,16 @@ def test_the_shipped_ablation_is_valid_and_switches_one_choice_each():
         "gamma_03",
         "planner_exact",
         "iac_epsilon_03",
+        "time_aware_planner",
     ]
     assert cfg["experiment"] == "default"  # its base runs are the default experiment's
     for s in chosen:
         (key,) = s.keys  # one choice per scenario
-        section, name = key.split(".")
-        assert s.config[section][name] != cfg[section][name], key  # not the default value
+        section, *name = key.split(".")
+        mine, base = s.config[section], cfg[section]
+        for part in name:
+            mine, base = mine.get(part), (base or {}).get(part)
+        assert mine != base, key  # not the default value
         assert s.description
 
 
@@ -421,7 +425,7 @@ def test_the_sentences_are_generated_from_the_numbers(fake_ablation):
     assert expected.startswith("fig7-rliac-fastest (short) holds by default (effect ")
     slow = rows["slow_rliac"]
     assert (
-        f"slow_rliac, where it is contradicted (effect {slow.effect:.2f} "
+        f"but it is contradicted under slow_rliac (effect {slow.effect:.2f} "
         f"[{slow.ci_low:.2f}, {slow.ci_high:.2f}])" in expected
     )
     n_claims = len(dict.fromkeys(zip(table["id"], table["graph"], strict=True)))
@@ -447,29 +451,66 @@ def _row(scenario, verdict, effect, low, high, default="holds"):
     }
 
 
-def test_a_claim_sentence_names_the_scenarios_that_change_its_verdict():
+HEAD = "fig7-x (short) holds by default (effect 0.10 [0.05, 0.15])"
+
+
+def test_a_claim_sentence_when_no_scenario_changes_the_verdict():
+    base = _row("default", "holds", 0.1, 0.05, 0.15)
+    same = _row("a", "holds", 0.12, 0.06, 0.2)
+    also = _row("e", "holds", 0.3, 0.2, 0.4)
+    third = _row("f", "holds", 0.2, 0.1, 0.3)
+    assert claim_sentence([base]) == f"{HEAD}."
+    assert claim_sentence([base, same]) == f"{HEAD} and under a (effect 0.12 [0.06, 0.20]) too."
+    assert claim_sentence([base, same, also]) == (
+        f"{HEAD} and under both scenarios (effects from 0.12 to 0.30)."
+    )
+    assert claim_sentence([base, same, also, third]) == (
+        f"{HEAD} and under all 3 scenarios (effects from 0.12 to 0.30)."
+    )
+
+
+def test_a_claim_sentence_when_some_scenarios_change_the_verdict():
     base = _row("default", "holds", 0.1, 0.05, 0.15)
     same = _row("a", "holds", 0.12, 0.06, 0.2)
     reversed_ = _row("b", "contradicted", -0.08, -0.12, -0.03)
     unsure = _row("c", "inconclusive", 0.01, -0.04, 0.05)
-    assert claim_sentence([base, same, reversed_]) == (
-        "fig7-x (short) holds by default (effect 0.10 [0.05, 0.15]) and under every "
-        "scenario but b, where it is contradicted (effect -0.08 [-0.12, -0.03])."
-    )
-    assert claim_sentence([base, same]) == (
-        "fig7-x (short) holds by default (effect 0.10 [0.05, 0.15]) and under every scenario."
-    )
-    also = _row("e", "holds", 0.3, 0.2, 0.4)
-    assert claim_sentence([base, same, also]).endswith(
-        "and under every scenario (effects from 0.12 to 0.30)."
-    )
-    assert claim_sentence([base, reversed_, unsure]) == (
-        "fig7-x (short) holds by default (effect 0.10 [0.05, 0.15]) and under no "
-        "scenario: under b and c it is inconclusive (effect 0.01 [-0.04, 0.05]) or is "
-        "contradicted (effect -0.08 [-0.12, -0.03])."
-    )
     nan = _row("d", "not tested", math.nan, math.nan, math.nan)
-    assert "d, where it is not tested (no effect computed)" in claim_sentence([base, same, nan])
+    assert claim_sentence([base, same, reversed_]) == (
+        f"{HEAD} and under 1 of the 2 scenarios, but it is contradicted under b (effect "
+        "-0.08 [-0.12, -0.03])."
+    )
+    # grouped by verdict, each scenario with its own effect; not tested: no effect
+    assert claim_sentence([base, same, reversed_, unsure, nan]) == (
+        f"{HEAD} and under 1 of the 4 scenarios, but it is inconclusive under c (effect "
+        "0.01 [-0.04, 0.05]), is contradicted under b (effect -0.08 [-0.12, -0.03]), and "
+        "is not tested under d."
+    )
+    worse = _row("g", "contradicted", -0.2, -0.3, -0.1)
+    assert claim_sentence([base, same, reversed_, worse]).endswith(
+        "but it is contradicted under b (effect -0.08 [-0.12, -0.03]) and g (effect -0.20 "
+        "[-0.30, -0.10])."
+    )
+
+
+def test_a_claim_sentence_when_every_scenario_changes_the_verdict():
+    base = _row("default", "holds", 0.1, 0.05, 0.15)
+    reversed_ = _row("b", "contradicted", -0.08, -0.12, -0.03)
+    unsure = _row("c", "inconclusive", 0.01, -0.04, 0.05)
+    nan = _row("d", "not tested", math.nan, math.nan, math.nan)
+    # one scenario (config/stability.yaml's seeds_1): named, no "under no scenario"
+    assert claim_sentence([base, unsure]) == (
+        f"{HEAD}, but it is inconclusive under c (effect 0.01 [-0.04, 0.05])."
+    )
+    assert claim_sentence([base, nan]) == f"{HEAD}, but it is not tested under d."
+    assert claim_sentence([base, reversed_, unsure]) == (
+        f"{HEAD}, but both scenarios change its verdict: it is inconclusive under c (effect "
+        "0.01 [-0.04, 0.05]), and is contradicted under b (effect -0.08 [-0.12, -0.03])."
+    )
+    assert claim_sentence([base, reversed_, unsure, nan]).startswith(
+        f"{HEAD}, but all 3 scenarios change its verdict: it is inconclusive under c"
+    )
+    for rows in ([base, unsure], [base, reversed_, unsure], [base, reversed_, unsure, nan]):
+        assert "under no scenario" not in claim_sentence(rows)
 
 
 def test_the_summary_counts_the_paper_rows_each_scenario_changes():
@@ -484,6 +525,96 @@ def test_the_summary_counts_the_paper_rows_each_scenario_changes():
         "verdict under all 2 scenarios.",
         "Scenarios that change a paper verdict: b (1 row). No paper verdict changes under a.",
     ]
+
+
+def test_the_summary_does_not_count_an_untested_row_as_a_changed_verdict():
+    rows = []
+    for claim, verdicts in (
+        ("c1", ["holds", "holds", "not tested"]),
+        ("c2", ["holds", "contradicted", "not tested"]),
+        ("c3", ["holds", "holds", "holds"]),
+    ):
+        for scenario, verdict in zip(["default", "a", "b"], verdicts, strict=True):
+            rows.append(_row(scenario, verdict, 0.1, 0.0, 0.2) | {"id": claim})
+    assert summary_sentences(pd.DataFrame(rows)) == [
+        "Of the 3 claims as the paper states them (scope paper), 2 keep their default "
+        "verdict under every scenario that tests them (2 scenarios).",
+        "Scenarios that change a paper verdict: a (1 row). No paper verdict changes under b.",
+        "Paper rows the default tests but a scenario does not (its claims.tsv says why): "
+        "b (2 rows).",
+    ]
+    # one scenario (config/stability.yaml, or the time-aware planner alone): by its name
+    alone = pd.DataFrame([r for r in rows if r["scenario"] != "a"])
+    assert summary_sentences(alone)[0] == (
+        "Of the 3 claims as the paper states them (scope paper), 3 keep their default "
+        "verdict under b, where it tests them."
+    )
+    alone = alone[alone["id"] != "c1"].replace({"not tested": "holds"})
+    assert summary_sentences(alone) == [
+        "Of the 2 claims as the paper states them (scope paper), 2 keep their default "
+        "verdict under b."
+    ]
+
+
+def test_the_time_aware_planner_scenario_reads_its_runs_for_rl_iac_backward(tmp_path):
+    """The shipped scenario time_aware_planner on a fake sweep whose time-aware planner
+    is slower than RND: it reruns nothing, the claims about RL-IAC backward read the
+    time-aware runs (and say so), the Fig. 9 rows are not tested (and say why)."""
+    from rliac.cli import main
+    from rliac.formats.graph import write_graph
+
+    from .test_analysis import fake_graph
+
+    shipped = yaml.safe_load((REPO / "config" / "ablation.yaml").read_text())
+    scenario = shipped["scenarios"]["define"]["time_aware_planner"]
+    root = tmp_path / "exp"
+    combos = {
+        (g, s, "progress"): {"speed": v} for g in ("short", "long") for s, v in SPEEDS.items()
+    }
+    for g in ("short", "long"):
+        combos[(g, "rliac_time_aware", "progress")] = {"speed": 0.05}
+        for m, share in zip(MOTIVATIONS[1:], (0.1, 0.2, 0.3), strict=True):
+            combos[(g, "rliac_backward", m)] = {"speed": 2.0, "corridor_share": share}
+    write_fake_sweep(root, combos, seeds=5)
+    (root / "graphs").mkdir()
+    for g in ("short", "long"):
+        write_graph(root / "graphs" / f"{g}.json", fake_graph([False, True, True, False]))
+    sim = FAKE_SIM | {"strategies": [*FIG7, "rliac_time_aware"]}
+    cfg = {
+        "experiment": "t",
+        "simulation": sim,
+        "results": {"bootstrap": 300},
+        "scenarios": {"define": {"time_aware_planner": scenario}, "run": "all"},
+    }
+    (root / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    (chosen,) = sc.scenarios_to_run(rc.load_config(root / "config.yaml"))
+    assert sc.rerun_combos(chosen) == []  # a results key: no run is rerun
+    assert all(not rerun for _, rerun in sc.scenario_runs(chosen, str(root)))
+    out = root / "ablation"
+    args = ["results", "ablation", "--runs", str(root / "runs"), "--config"]
+    assert main([*args, str(root / "config.yaml"), "--out", str(out)]) == 0
+    assert not (root / "scenarios").exists()  # no run of its own
+    table = read_ablation(out / "ablation.tsv")
+    assert set(table.changes) == {"", "results.stand_in.rliac_backward=rliac_time_aware"}
+    rows = _rows(table, "fig7-backward-beats-forward", "short")
+    assert rows["default"].verdict == "holds"
+    assert rows["time_aware_planner"].verdict == "contradicted"
+    rows = _rows(table, "fig9-progress-best", "long")
+    assert rows["default"].verdict != "not tested"
+    assert rows["time_aware_planner"].verdict == "not tested"
+    claims = read_claims(out / "scenarios/time_aware_planner/claims.tsv")
+    statistic = dict(zip(zip(claims.id, claims.graph, strict=True), claims.statistic, strict=True))
+    read = "rliac_backward read from the runs of rliac_time_aware"
+    assert read in statistic[("fig7-backward-beats-forward", "short")]
+    assert read not in statistic[("fig7-iac-beats-rnd", "short")]
+    assert (
+        "no runs for long/rliac_time_aware/error (the stand-in for rliac_backward"
+        in (statistic[("fig9-progress-best", "long")])
+    )
+    summary = summary_sentences(table)
+    assert summary[0].endswith("under time_aware_planner, where it tests them.")
+    assert summary[-1].startswith("Paper rows the default tests but a scenario does not")
+    assert summary[-1].endswith("time_aware_planner (6 rows).")  # the paper's Fig. 9 rows
 
 
 def test_the_figure_colours_each_cell_by_its_verdict(fake_ablation, tmp_path):
@@ -649,10 +780,10 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = job_counts(proc.stdout)
-    # per seed: 5 scenarios rerun all 18 groups, 3 the 12 of RL-IAC, 2 two, 1 none
+    # per seed: 5 scenarios rerun all 18 groups, 3 the 12 of RL-IAC, 2 two, 2 none
     assert jobs["simulate_scenario"] == expected == (5 * 18 + 3 * 12 + 2 * 2) * sim["seeds"]
     assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"]
-    assert jobs["scenario_claims"] == 11 and jobs["ablation"] == 1
+    assert jobs["scenario_claims"] == 12 and jobs["ablation"] == 1
     assert not (tmp_path / "results").exists()
 
 

@@ -430,6 +430,14 @@ properties:
           strategy: {type: string, pattern: "^[a-z][a-z0-9_]*$", default: rnd_learn}
           motivation: {type: string, pattern: "^[a-z][a-z0-9_]*$", default: progress}
           frames: {type: [integer, "null"], minimum: 1, default: null}
+      stand_in:
+        type: object
+        default: {}
+        description: >-
+          strategy -> the strategy whose runs the claims read in its place (every claim arm
+          of the key's strategy is read from the value's runs with the same motivation).
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+        additionalProperties: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
   scenarios:
     type: object
     additionalProperties: false

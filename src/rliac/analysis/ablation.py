@@ -213,10 +213,38 @@ def _claim_rows(table: pd.DataFrame) -> list[tuple[tuple[str, str], list[dict]]]
     return list(groups.items())
 
 
+def _under(rows: Sequence[Mapping]) -> str:
+    """``A (effect ...) and B (effect ...)``: scenarios with their effects (a scenario
+    without an effect, e.g. not tested, by its name alone)."""
+    return _join(
+        [
+            f"{r['scenario']} ({_effect(r)})"
+            if math.isfinite(float(r["effect"]))
+            else r["scenario"]
+            for r in rows
+        ]
+    )
+
+
+def _changes(differ: Sequence[Mapping]) -> str:
+    """``it is inconclusive under A (...) and B (...), and is contradicted under C
+    (...)``: the scenarios whose verdict differs from the default's, by verdict."""
+    parts = []
+    for verdict in (HOLDS, INCONCLUSIVE, CONTRADICTED, NOT_TESTED):
+        group = [r for r in differ if r["verdict"] == verdict]
+        if group:
+            parts.append(f"{_PHRASE[verdict]} under {_under(group)}")
+    if len(parts) > 1:
+        return "it " + ", ".join(parts[:-1]) + ", and " + parts[-1]
+    return "it " + parts[0]
+
+
 def claim_sentence(rows: Sequence[Mapping]) -> str:
     """One sentence on one claim row (its rows of the ablation table, ``default``
     first): its default verdict and effect, and the scenarios under which the verdict
-    differs, with their effects."""
+    differs, with their effects. Three cases: no scenario changes the verdict (the
+    range of their effects), some do (how many keep it, then those that change it),
+    every one does (a single scenario by name)."""
     base = next((r for r in rows if r["scenario"] == BASE), None)
     if base is None:
         raise DataError("ablation: a claim row without the default's")
@@ -226,28 +254,24 @@ def claim_sentence(rows: Sequence[Mapping]) -> str:
     if not others:
         return head + "."
     differ = [r for r in others if r["verdict"] != base["verdict"]]
+    k = len(others)
     if not differ:
+        if k == 1:
+            return f"{head} and under {_under(others)} too."
         effects = [float(r["effect"]) for r in others if math.isfinite(float(r["effect"]))]
         spread = (
             f" (effects from {_num(min(effects))} to {_num(max(effects))})"
             if len(effects) > 1
             else ""
         )
-        return f"{head} and under every scenario{spread}."
-    parts = []
-    for verdict in (HOLDS, INCONCLUSIVE, CONTRADICTED, NOT_TESTED):
-        group = [r for r in differ if r["verdict"] == verdict]
-        if not group:
-            continue
-        if len(group) == 1:
-            detail = _effect(group[0])
-        else:
-            detail = "; ".join(f"{r['scenario']}: {_effect(r)}" for r in group)
-        parts.append(f"{_PHRASE[verdict]} ({detail})")
-    names = _join([r["scenario"] for r in differ])
-    if len(differ) == len(others):
-        return f"{head} and under no scenario: under {names} it {_join(parts, 'or')}."
-    return f"{head} and under every scenario but {names}, where it {_join(parts, 'or')}."
+        every = "both scenarios" if k == 2 else f"all {k} scenarios"
+        return f"{head} and under {every}{spread}."
+    if len(differ) < k:
+        return f"{head} and under {k - len(differ)} of the {k} scenarios, but {_changes(differ)}."
+    if k == 1:
+        return f"{head}, but {_changes(differ)}."
+    every = "both scenarios change" if k == 2 else f"all {k} scenarios change"
+    return f"{head}, but {every} its verdict: {_changes(differ)}."
 
 
 def claim_sentences(table: pd.DataFrame) -> list[str]:
@@ -255,30 +279,50 @@ def claim_sentences(table: pd.DataFrame) -> list[str]:
     return [claim_sentence(rows) for _, rows in _claim_rows(table)]
 
 
+def _ranked(rows: pd.DataFrame, scenarios: Sequence[str]) -> str:
+    """``a (3 rows), b (1 row)``: the scenarios of ``rows`` by their number of rows."""
+    counts = rows.groupby("scenario", sort=False).size()
+    ranked = sorted(counts.items(), key=lambda kv: (-kv[1], scenarios.index(kv[0])))
+    return _join([f"{name} ({n} row{'s' if n > 1 else ''})" for name, n in ranked])
+
+
 def summary_sentences(table: pd.DataFrame) -> list[str]:
-    """Two sentences on the ``paper`` rows: how many keep their default verdict under
-    every scenario, and which scenarios change how many."""
+    """Sentences on the ``paper`` rows: how many keep their default verdict under every
+    scenario, which scenarios change how many, and (if any) which leave rows the
+    default tests ``not tested`` (a scenario that lacks runs, e.g. a stand-in the sweep
+    does not run with every motivation): those rows are not counted as changed."""
     paper = table[table["scope"] == PAPER]
     scenarios = [s for s in dict.fromkeys(table["scenario"]) if s != BASE]
     keys = list(dict.fromkeys(zip(paper["id"], paper["graph"], strict=True)))
     if not scenarios:
         return [f"No scenario ran: the {len(keys)} paper rows have the default's verdicts only."]
-    changed = paper[(paper["scenario"] != BASE) & (paper["verdict"] != paper["default_verdict"])]
+    differs = (paper["scenario"] != BASE) & (paper["verdict"] != paper["default_verdict"])
+    untested = differs & (paper["verdict"] == NOT_TESTED)
+    changed = paper[differs & ~untested]
     stable = len(keys) - len(set(zip(changed["id"], changed["graph"], strict=True)))
-    counts = changed.groupby("scenario", sort=False).size()
-    ranked = sorted(counts.items(), key=lambda kv: (-kv[1], scenarios.index(kv[0])))
+    if len(scenarios) == 1:
+        under = scenarios[0] + (", where it tests them" if untested.any() else "")
+    elif untested.any():
+        under = f"every scenario that tests them ({len(scenarios)} scenarios)"
+    else:
+        under = f"all {len(scenarios)} scenarios"
     first = (
         f"Of the {len(keys)} claims as the paper states them (scope paper), {stable} keep "
-        f"their default verdict under all {len(scenarios)} scenarios."
+        f"their default verdict under {under}."
     )
-    if not ranked:
-        return [first]
-    listing = _join([f"{name} ({n} row{'s' if n > 1 else ''})" for name, n in ranked])
-    quiet = [s for s in scenarios if s not in counts.index]
-    second = f"Scenarios that change a paper verdict: {listing}."
-    if quiet:
-        second += f" No paper verdict changes under {_join(quiet)}."
-    return [first, second]
+    out = [first]
+    if len(changed):
+        second = f"Scenarios that change a paper verdict: {_ranked(changed, scenarios)}."
+        quiet = [s for s in scenarios if s not in set(changed["scenario"])]
+        if quiet:
+            second += f" No paper verdict changes under {_join(quiet)}."
+        out.append(second)
+    if untested.any():
+        out.append(
+            "Paper rows the default tests but a scenario does not (its claims.tsv says "
+            f"why): {_ranked(paper[untested], scenarios)}."
+        )
+    return out
 
 
 def sentences_rst(table: pd.DataFrame) -> str:

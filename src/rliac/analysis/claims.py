@@ -17,6 +17,19 @@ its sentences about the long corridor only. The same statement tested on another
 is an ``extension`` row. Every ``paper`` row is in the table, ``not tested`` when the
 sweep lacks its runs.
 
+Stand-ins
+---------
+``params.stand_in`` (``results.stand_in``), e.g. ``{rliac_backward: rliac_time_aware}``,
+grades the claims with one strategy's runs in place of another's: every arm
+``(rliac_backward, m)`` of every claim is read from ``(rliac_time_aware, m)``, and the
+row's statistic ends with ``stand-in (results.stand_in): rliac_backward read from the
+runs of rliac_time_aware``. An arm whose stand-in the sweep does not run (the
+time-aware planner runs with progress only) makes the row ``not tested``, naming the
+missing runs as the stand-in's; so does a claim that would compare a stand-in's runs
+with themselves. This is how the ablation asks whether the claims about RL-IAC
+backward still hold with the time-aware planner (scenario ``time_aware_planner`` of
+config/ablation.yaml) without a configuration that makes ``rliac_backward`` time-aware.
+
 Verdicts and effects
 --------------------
 Every effect is computed over seeds (one value per run) and comes with a percentile
@@ -168,7 +181,9 @@ class ClaimParams:
     numpy Generators (the only random choice, so equal inputs give identical tables);
     ``corridor_region_share``: per graph, the share of its regions that are corridor
     (a mapping, stored as sorted ``(graph, share)`` pairs; a graph not in it makes the
-    novelty claim ``not tested`` there)."""
+    novelty claim ``not tested`` there); ``stand_in``: strategy -> the strategy whose
+    runs the claims read in its place (``results.stand_in``: every arm ``(strategy, m)``
+    of a claim is read from ``(stand-in, m)``; a mapping, stored as sorted pairs)."""
 
     horizon_s: float
     alpha: float = 0.05
@@ -179,6 +194,7 @@ class ClaimParams:
     bootstrap: int = 10000
     seed: int = 0
     corridor_region_share: Mapping[str, float] | tuple[tuple[str, float], ...] = ()
+    stand_in: Mapping[str, str] | tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self) -> None:
         if not self.horizon_s > 0:
@@ -220,6 +236,25 @@ class ClaimParams:
                 )
             checked.append((str(graph), share))
         object.__setattr__(self, "corridor_region_share", tuple(sorted(checked)))
+        pairs = self.stand_in.items() if isinstance(self.stand_in, Mapping) else self.stand_in
+        stand_in = []
+        for named, read in pairs:
+            if not (isinstance(named, str) and isinstance(read, str) and named and read):
+                raise ConfigError(
+                    f"results.stand_in: expected strategy -> strategy names, got "
+                    f"{named!r}: {read!r}"
+                )
+            if named == read:
+                raise ConfigError(
+                    f"results.stand_in.{named}: a strategy cannot stand in for itself"
+                )
+            stand_in.append((named, read))
+        object.__setattr__(self, "stand_in", tuple(sorted(stand_in)))
+
+    def read_as(self, strategy: str) -> str:
+        """The strategy whose runs the claims read for ``strategy``: its stand-in
+        (``stand_in``), or itself."""
+        return dict(self.stand_in).get(strategy, strategy)
 
     def region_share(self, graph: str) -> float | None:
         """The corridor's share of the regions of ``graph``, None if unknown."""
@@ -262,9 +297,17 @@ class Sweep:
     """The runs of a sweep grouped by (graph, strategy, motivation), seeds in order, with
     the per-seed quantities the claims compare (computed once, up to ``horizon_s``).
 
+    ``stand_in``: strategy -> the strategy whose runs are read in its place
+    (:attr:`ClaimParams.stand_in`): every combination of the first is answered with the
+    runs of the second (:meth:`read`), so that a claim's test runs unchanged.
     :class:`DataError` if a run ends before ``horizon_s``."""
 
-    def __init__(self, runs: Mapping[RunKey, pd.DataFrame], horizon_s: float) -> None:
+    def __init__(
+        self,
+        runs: Mapping[RunKey, pd.DataFrame],
+        horizon_s: float,
+        stand_in: Mapping[str, str] | Sequence[tuple[str, str]] = (),
+    ) -> None:
         self.horizon_s = float(horizon_s)
         groups: dict[Combo, list[RunKey]] = defaultdict(list)
         for key, table in runs.items():
@@ -272,6 +315,7 @@ class Sweep:
             groups[key.combo].append(key)
         self._keys = {combo: sorted(keys) for combo, keys in groups.items()}
         self._runs = runs
+        self._stand_in = dict(stand_in)
         self._cache: dict[tuple, np.ndarray] = {}
 
     @property
@@ -279,22 +323,29 @@ class Sweep:
         """The graphs of the sweep: the paper's first (short, long), then others, sorted."""
         return graph_order({combo[0] for combo in self._keys})
 
+    def read(self, combo: Combo) -> Combo:
+        """The combination whose runs answer for ``combo``: its strategy's stand-in's,
+        or ``combo`` itself."""
+        graph, strategy, motivation = combo
+        return (graph, self._stand_in.get(strategy, strategy), motivation)
+
     def has(self, combo: Combo) -> bool:
-        return combo in self._keys
+        return self.read(combo) in self._keys
 
     def seeds(self, combo: Combo) -> list[int]:
-        return [k.seed for k in self._keys[combo]]
+        return [k.seed for k in self._keys[self.read(combo)]]
 
     def tables(self, combo: Combo) -> list[pd.DataFrame]:
         """The run tables of ``combo``, by seed, cut to the rows with ``time_s <=
         horizon_s``."""
-        return [self._cut(self._runs[k]) for k in self._keys[combo]]
+        return [self._cut(self._runs[k]) for k in self._keys[self.read(combo)]]
 
     def _cut(self, table: pd.DataFrame) -> pd.DataFrame:
         return table.loc[table["time_s"].to_numpy(float) <= self.horizon_s]
 
     def _per_seed(self, what: tuple, fn: Callable[[pd.DataFrame], float]) -> np.ndarray:
-        combo = what[1]
+        combo = self.read(what[1])
+        what = (what[0], combo, *what[2:])
         if what not in self._cache:
             self._cache[what] = np.array([fn(self._runs[k]) for k in self._keys[combo]], float)
         return self._cache[what]
@@ -968,6 +1019,46 @@ def _row(claim: Claim, graph: str, scope: str, **values) -> dict:
     }
 
 
+def _missing(sweep: Sweep, combos: Sequence[Combo]) -> str:
+    """Why the runs ``combos`` cannot be compared ("" if they can): the runs the sweep
+    lacks (those of the stand-in named, where one reads for a strategy), or two
+    combinations that one stand-in would make the same runs."""
+    lacking = []
+    for combo in combos:
+        if not sweep.has(combo):
+            read = sweep.read(combo)
+            text = "/".join(read)
+            if read != combo:
+                text += f" (the stand-in for {combo[1]})"
+            lacking.append(text)
+    if lacking:
+        return "no runs for " + ", ".join(dict.fromkeys(lacking))
+    seen: dict[Combo, Combo] = {}
+    for combo in combos:
+        first = seen.setdefault(sweep.read(combo), combo)
+        if first != combo:
+            return (
+                f"{'/'.join(first)} and {'/'.join(combo)} would both be the runs of "
+                f"{'/'.join(sweep.read(combo))} (results.stand_in): a comparison of runs with "
+                "themselves"
+            )
+    return ""
+
+
+def _stand_in_note(combos: Sequence[Combo], params: ClaimParams) -> str:
+    """What the claim read in place of which runs (results.stand_in), "" if nothing."""
+    pairs = dict.fromkeys((s, params.read_as(s)) for _, s, _ in combos if params.read_as(s) != s)
+    if not pairs:
+        return ""
+    read = _join_and([f"{s} read from the runs of {t}" for s, t in pairs])
+    return f"stand-in (results.stand_in): {read}"
+
+
+def _join_and(items: Sequence[str]) -> str:
+    items = list(items)
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
 def evaluate_claims(
     runs: Mapping[RunKey, pd.DataFrame],
     params: ClaimParams,
@@ -976,32 +1067,38 @@ def evaluate_claims(
     """Test ``claims`` (default :data:`CLAIMS`) on ``runs``: one row per claim and graph
     (the graphs of its rule, and those of its ``paper`` scope even if the sweep lacks
     them), in the claims' order, with the columns of
-    :data:`rliac.formats.result_tables.CLAIMS_COLUMNS`. Deterministic: equal inputs give
-    equal tables. :class:`DataError` if a run ends before ``params.horizon_s``."""
+    :data:`rliac.formats.result_tables.CLAIMS_COLUMNS`. With ``params.stand_in``, every
+    arm of a strategy that has a stand-in is read from the stand-in's runs with the
+    same motivation, and the row's statistic says so; an arm whose stand-in's runs
+    the sweep lacks makes the row ``not tested``, naming them. Deterministic: equal
+    inputs give equal tables. :class:`DataError` if a run ends before
+    ``params.horizon_s``."""
     claims = CLAIMS if claims is None else list(claims)
     ids = [c.id for c in claims]
     if len(set(ids)) != len(ids):
         raise ValueError(f"claims: duplicate id(s) {sorted({i for i in ids if ids.count(i) > 1})}")
-    sweep = Sweep(runs, params.horizon_s)
+    sweep = Sweep(runs, params.horizon_s, params.stand_in)
     rows = []
     for claim in claims:
         graphs = graph_order([*claim.graphs(sweep.graphs, params), *claim.paper])
         for graph in graphs:
             scope = PAPER if graph in claim.paper else EXTENSION
-            missing = [c for c in claim.runs(graph, params) if not sweep.has(c)]
-            reason = "no runs for " + ", ".join("/".join(c) for c in missing) if missing else ""
+            needed = claim.runs(graph, params)
+            reason = _missing(sweep, needed)
             if not reason:
                 try:
                     out = claim.test(sweep, graph, params, claim_rng(params, claim.id, graph))
                 except NotTested as e:
                     reason = str(e)
+            read = _stand_in_note(needed, params)
             if reason:
                 rows.append(
                     _row(
                         claim,
                         graph,
                         scope,
-                        statistic=f"{claim.statistic}; not tested, {reason}",
+                        statistic=f"{claim.statistic}; not tested, {reason}"
+                        + (f"; {read}" if read else ""),
                         effect=math.nan,
                         ci_low=math.nan,
                         ci_high=math.nan,
@@ -1017,7 +1114,7 @@ def evaluate_claims(
                     claim,
                     graph,
                     scope,
-                    statistic=claim.statistic + (f"; {out.note}" if out.note else ""),
+                    statistic="; ".join(x for x in (claim.statistic, out.note, read) if x),
                     effect=float(out.effect),
                     ci_low=float(out.ci_low),
                     ci_high=float(out.ci_high),

@@ -116,6 +116,7 @@ def claim_params(
         bootstrap=int(results["bootstrap"]),
         seed=int(seed),
         corridor_region_share=shares,
+        stand_in=dict(results.get("stand_in") or {}),
     )
 
 
@@ -141,6 +142,11 @@ def claims_job(
     table = evaluate_claims(runs, params)
     logger.info("graded %d claim rows in %.1f s", len(table), time.perf_counter() - t0)
     sentences = verdict_sentences(table)
+    stand_in = "".join(
+        f" The claims' arms of {named} are read from the runs of {read} (results.stand_in); "
+        "the statistic of each row that reads them says so."
+        for named, read in params.stand_in
+    )
     write_claims(out_tsv, table)
     conf = f"{100 * params.confidence:g} %"
     write_table_html(
@@ -156,7 +162,7 @@ def claims_job(
             f"the opposite is (p_contra < {params.alpha:g}), and is inconclusive "
             f"otherwise or with fewer than {params.min_seeds} seeds; 'much' and 'close "
             f"to' claims use the margin {params.margin:g}. The statistic column says how "
-            "each claim is tested."
+            "each claim is tested." + stand_in
         ),
         highlight="verdict",
         intro=sentences,
@@ -176,6 +182,8 @@ def claims_job(
             row.p_value,
             row.p_contra,
         )
+    for named, read in params.stand_in:
+        logger.info("stand-in: the claims read %s's arms from the runs of %s", named, read)
     for sentence in sentences:
         logger.info("%s", sentence)
 
