@@ -28,14 +28,15 @@ import re
 from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import jsonschema
 import yaml
-from jsonschema import Draft202012Validator, validators
 
 from rliac.errors import ConfigError
 from rliac.formats.frames import Intrinsics
+
+if TYPE_CHECKING:
+    import jsonschema
 
 SCHEMA_RESOURCE = "config.schema.yaml"
 
@@ -61,13 +62,20 @@ def load_schema() -> dict[str, Any]:
     return copy.deepcopy(_parsed_schema(str(path), path.stat().st_mtime_ns))
 
 
+#: PyYAML's safe loader, in C where libyaml is there (the same document, ten times faster:
+#: every exploration run reads the schema).
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 @functools.lru_cache(maxsize=4)
 def _parsed_schema(path: str, mtime_ns: int) -> dict[str, Any]:
     with open(path, encoding="utf-8") as fh:
-        return yaml.safe_load(fh)
+        return yaml.load(fh, Loader=_SAFE_LOADER)
 
 
 def _with_defaults(validator_class):  # the recipe of the jsonschema FAQ, as snakemake uses it
+    from jsonschema import validators
+
     validate_properties = validator_class.VALIDATORS["properties"]
 
     def set_defaults(validator, properties, instance, schema):
@@ -103,7 +111,9 @@ def describe_validation_error(
 ) -> str:
     """One clear sentence naming the offending key (after ``key_prefix``, if given), what
     is wrong and what is allowed."""
-    error = jsonschema.exceptions.best_match([error]) if error.context else error
+    from jsonschema.exceptions import best_match
+
+    error = best_match([error]) if error.context else error
     key = key_of(error, key_prefix)
     if error.validator == "additionalProperties":
         allowed = ", ".join(sorted(error.schema.get("properties", {})))
@@ -133,6 +143,8 @@ def validate_config(
 
 def _validate(instance: Any, schema: dict[str, Any], source: str, key_prefix: str) -> None:
     """Fill ``schema``'s defaults into ``instance`` and raise the first error, if any."""
+    from jsonschema import Draft202012Validator
+
     validator = _with_defaults(Draft202012Validator)(schema)
     errors = sorted(validator.iter_errors(instance), key=lambda e: list(e.absolute_path))
     if errors:
@@ -375,6 +387,20 @@ def check_consistency(config: dict[str, Any], source: str = "config") -> None:
             )
     _check_building(config, source)
     _check_registered(config, source)
+    stand_in = config.get("results", {}).get("stand_in") or {}
+    known = _registries(source)[0] if stand_in else {}
+    for named, read in stand_in.items():
+        key = f"results.stand_in.{named}"
+        for what, name in (("key", named), ("value for", read)):
+            if name not in known:
+                raise ConfigError(
+                    f"{source}: invalid {what} '{key}': unknown strategy {name!r} (known: "
+                    f"{', '.join(sorted(known))})"
+                )
+        if named == read:
+            raise ConfigError(
+                f"{source}: invalid value for '{key}': a strategy cannot stand in for itself"
+            )
     fig6 = config.get("results", {}).get("fig6")
     if fig6:
         sim = config["simulation"]

@@ -1,6 +1,9 @@
 """One function per learning / exploration rule: read the inputs, compute, write.
 
-Called by the workflow scripts and by the ``rliac`` command alike.
+Called by the workflow scripts and by the ``rliac`` command alike.  Every exploration
+run is a process of its own, so this module imports only what :func:`simulate_job`
+needs: the building (its schema's defaults, its figure) is imported by the job that
+draws the graph.
 """
 
 from __future__ import annotations
@@ -11,7 +14,6 @@ from typing import Any
 
 import numpy as np
 
-from rliac.building import build_graph, default_building, plot_graph
 from rliac.errors import ConfigError, DataError
 from rliac.explore.simulate import SimulationParams, prepare, simulate
 from rliac.formats.cache import SALIENT, UNKNOWN, read_cache
@@ -85,6 +87,8 @@ def graph_job(
     """Build, check, write and draw the navigation graph of one corridor variant;
     ``learn_time_s`` (``simulation.learn_time_s``, the schema's default 1 s) is the
     learn action's time that the graph records."""
+    from rliac.building import build_graph, default_building, plot_graph
+
     logger = logger or log
     tables = _tables(frames_paths, centroids_paths)
     spec = default_building(rooms, corridors)

@@ -41,8 +41,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.io
-from PIL import Image, UnidentifiedImageError
 
 from rliac.atomic import atomic_path
 from rliac.errors import ConfigError, DataError
@@ -448,6 +446,8 @@ def _open_image(path: PathLike, what: str) -> tuple[np.ndarray, str, str]:
         Pixel layout in the file (``"RGB;16B"`` for 16-bit RGB, which Pillow
         silently reduces to 8-bit ``"RGB"``).
     """
+    from PIL import Image, UnidentifiedImageError  # here: most importers read no image
+
     path = Path(path)
     if not path.is_file():
         raise DataError(f"{path}: {what} file does not exist")
@@ -572,6 +572,8 @@ def write_rgb(path: PathLike, rgb: np.ndarray) -> None:
     rgb = np.asarray(rgb)
     if rgb.dtype != np.uint8 or rgb.ndim != 3 or rgb.shape[2] != 3:
         raise ValueError(f"write_rgb: expected (H, W, 3) uint8, got {rgb.shape} {rgb.dtype}")
+    from PIL import Image
+
     image = Image.fromarray(np.ascontiguousarray(rgb))
     with atomic_path(path) as tmp:
         image.save(tmp, format="PNG", compress_level=PNG_COMPRESS_LEVEL)
@@ -599,6 +601,8 @@ def write_depth(path: PathLike, depth_mm: np.ndarray) -> None:
             f"write_depth: expected (H, W) uint16 millimetres, got {depth_mm.shape} "
             f"{depth_mm.dtype}"
         )
+    from PIL import Image
+
     native = np.ascontiguousarray(depth_mm, dtype=np.dtype("<u2"))
     image = Image.fromarray(native)
     if image.mode != "I;16":
@@ -679,6 +683,8 @@ def read_boxes(mat_path: PathLike) -> list[list[Box]]:
         If the file is missing, not a MAT file, lacks ``bboxes``, or a cell is not
         a struct array with the expected fields and integral coordinates.
     """
+    import scipy.io  # here: most importers read no labels
+
     mat_path = Path(mat_path)
     if not mat_path.is_file():
         raise DataError(f"{mat_path}: labels file does not exist")
@@ -720,6 +726,8 @@ def write_boxes(mat_path: PathLike, boxes: list[list[Box]]) -> None:
     ``category`` (char) and ``instance, top, bottom, left, right`` (double), MAT v5
     with compression, as in the original dataset.
     """
+    import scipy.io
+
     dtype = [(name, object) for name in _BOX_FIELDS]
     cells = np.empty((1, len(boxes)), dtype=object)
     for i, frame_boxes in enumerate(boxes):

@@ -55,12 +55,17 @@ class RegionTable:
     centroids: pd.DataFrame  # CENTROID_COLUMNS
 
     def train_frames(self, region: int) -> list[int]:
-        f = self.frames
-        return f.loc[(f.region == region) & (f.role == "train"), "frame"].tolist()
+        return self._frames(region, "train")
 
     def eval_frames(self, region: int) -> list[int]:
+        return self._frames(region, "eval")
+
+    def _frames(self, region: int, role: str) -> list[int]:
+        """The frames of ``region`` with ``role``, in table order (on the columns' arrays:
+        a simulation asks for every region's)."""
         f = self.frames
-        return f.loc[(f.region == region) & (f.role == "eval"), "frame"].tolist()
+        keep = (f["region"].to_numpy() == region) & (f["role"].to_numpy() == role)
+        return f["frame"].to_numpy()[keep].tolist()
 
 
 def write_regions(frames_path: PathLike, centroids_path: PathLike, table: RegionTable) -> None:

@@ -1,0 +1,180 @@
+"""What an exploration job imports: every run is a process of its own, so the simulate
+job's import chain stays free of what only other jobs need (the building and its figure,
+image and MAT readers, the MCAP cache's protobuf, jsonschema until a section is checked)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+import rliac.config as rc
+
+SRC = Path(__file__).resolve().parents[1] / "src"
+
+HEAVY = (
+    "jsonschema",
+    "PIL",
+    "scipy.io",
+    "matplotlib",
+    "google.protobuf",
+    "mcap_protobuf",
+    "foxglove_schemas_protobuf",
+    "rliac.building",
+)
+"""Modules no exploration job needs (its MCAP log is written with ``mcap.writer`` and
+JSON schemas, no protobuf)."""
+
+
+def _loaded_after(code: str) -> list[str]:
+    """The modules of :data:`HEAVY` loaded after ``code`` runs in a fresh interpreter."""
+    probe = (
+        f"{code}\nimport json, sys\nprint(json.dumps([m for m in {HEAVY!r} if m in sys.modules]))"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", probe],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, PYTHONPATH=str(SRC)),
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def test_the_simulate_scripts_imports_load_none_of_the_heavy_modules():
+    # what workflow/scripts/simulate.py imports
+    code = "from rliac.explore.jobs import simulate_job\nfrom rliac.logs import run_script"
+    assert _loaded_after(code) == []
+
+
+def test_the_light_modules_stay_light():
+    assert _loaded_after("import rliac.formats.cache") == []  # the mask encoding
+    assert _loaded_after("import rliac.formats.frames") == []  # Intrinsics
+    assert _loaded_after("import rliac.config") == []
+
+
+def test_the_heavy_modules_still_come_when_used(tmp_path):
+    """Moved imports still happen where they are needed (the graph job's building:
+    tests/test_graph_job.py)."""
+    import rliac.formats.cache as cache
+
+    assert cache.FrameInfo.DESCRIPTOR.full_name == "rliac.FrameInfo"
+    assert cache.FeatureMap.DESCRIPTOR.full_name == "rliac.FeatureMap"
+    with pytest.raises(AttributeError, match="no attribute 'Nothing'"):
+        cache.Nothing  # noqa: B018
+    from rliac.formats.frames import read_rgb, write_rgb
+
+    rgb = np.arange(4 * 5 * 3, dtype=np.uint8).reshape(4, 5, 3)
+    write_rgb(tmp_path / "a.png", rgb)
+    assert np.array_equal(read_rgb(tmp_path / "a.png"), rgb)
+
+
+# --- one whole job in a fresh process ------------------------------------------------------
+
+
+def _tiny_inputs(dest: Path) -> dict:
+    """Two rooms and a corridor, 2 regions each, in a row; learnable random samples."""
+    from rliac.formats.graph import graph_from_dict, write_graph
+    from rliac.formats.regions import RegionTable, write_regions
+    from rliac.formats.samples import Samples, write_samples
+
+    rng = np.random.default_rng(0)
+    n, cells = 8, 16
+    paths: dict = {"frames": [], "centroids": [], "samples": []}
+    for seq in ("ra_1", "corr_1", "rb_1"):
+        feats = rng.integers(0, 256, (n, cells, 39), dtype=np.uint8)
+        truth = np.where(feats[:, :, 0] > 160, 255, 0).astype(np.uint8)
+        truth[:] = 0 if seq == "corr_1" else truth
+        role = "corridor" if seq == "corr_1" else "room"
+        frames = np.arange(1, n + 1)
+        write_samples(
+            dest / f"{seq}.npz",
+            Samples(frames, feats, truth.copy(), truth, {"sequence": seq, "role": role}),
+        )
+        f = pd.DataFrame(
+            {
+                "sequence": seq,
+                "frame": frames,
+                "region": (frames > n // 2).astype(int),
+                "role": np.where(frames % 4 == 0, "eval", "train"),
+            }
+        )
+        c = pd.DataFrame(
+            {
+                "sequence": seq,
+                "region": [0, 1],
+                "x_m": [0.0, 1.0],
+                "y_m": [0.0, 0.0],
+                "theta_rad": [0.0, 0.0],
+                "frames": [4, 4],
+                "train_frames": [3, 3],
+                "eval_frames": [1, 1],
+            }
+        )
+        write_regions(dest / f"{seq}_regions.tsv", dest / f"{seq}_centroids.tsv", RegionTable(f, c))
+        paths["frames"].append(str(dest / f"{seq}_regions.tsv"))
+        paths["centroids"].append(str(dest / f"{seq}_centroids.tsv"))
+        paths["samples"].append(str(dest / f"{seq}.npz"))
+    order = [("ra_1", 0, 0), ("ra_1", 1, 0), ("corr_1", 0, 2), ("corr_1", 1, 2)]
+    order += [("rb_1", 0, 1), ("rb_1", 1, 1)]
+    regions = []
+    for i, (seq, region, learner) in enumerate(order):
+        nb = {"up": None, "down": None, "left": i - 1 if i else None}
+        nb["right"] = i + 1 if i + 1 < len(order) else None
+        tt = {k: (4.0 if v is not None else None) for k, v in nb.items()}
+        regions.append(
+            {
+                "id": i,
+                "learner": learner,
+                "corridor": seq == "corr_1",
+                "centroid": [float(i), 0.0],
+                "neighbours": nb,
+                "travel_time_s": {**tt, "stay": 2.0},
+                "frames": {"sequence": seq, "region": region},
+            }
+        )
+    learners = [
+        {"id": 0, "name": "ra", "corridor": False},
+        {"id": 1, "name": "rb", "corridor": False},
+        {"id": 2, "name": "corridor", "corridor": True},
+    ]
+    graph = {"regions": regions, "learners": learners, "variant": "short"}
+    graph |= {"speed_m_s": 0.25, "learn_time_s": 1.0, "meta": {}}
+    paths["graph"] = str(dest / "graph.json")
+    write_graph(paths["graph"], graph_from_dict(graph))
+    return paths
+
+
+def test_a_whole_simulate_job_loads_none_of_the_heavy_modules(tmp_path):
+    """A real run, reading its inputs and writing its table and MCAP log, as the rule
+    runs it (the params are the schema's defaults, a short budget and a small forest)."""
+    paths = _tiny_inputs(tmp_path)
+    out = {"table": str(tmp_path / "seed0.tsv"), "log": str(tmp_path / "seed0.mcap")}
+    code = f"""
+from rliac.explore.jobs import simulate_job
+p = {paths!r}
+for strategy in ("rnd", "rliac_backward"):
+    simulate_job(p["graph"], p["frames"], p["centroids"], p["samples"], strategy, "progress",
+                 0, {{"time_budget_s": 40.0}}, {out["table"]!r}, {out["log"]!r},
+                 learner={{"n_estimators": 4, "trees_per_update": 2}},
+                 progress={{}}, planner={{"episodes": 20, "horizon_s": 50.0}})
+"""
+    assert _loaded_after(code) == ["jsonschema"]  # the run checks its sections
+    table = pd.read_csv(out["table"], sep="\t")
+    assert table.time_s.iloc[-1] >= 40.0 and (table.action == "learn").any()
+    assert Path(out["log"]).read_bytes()[:8] == b"\x89MCAP0\r\n"
+
+
+def test_the_schema_reads_the_same_with_the_c_loader():
+    path = rc.schema_path()
+    with open(path, encoding="utf-8") as fh:
+        pure = yaml.load(fh, Loader=yaml.SafeLoader)
+    assert json.dumps(rc.load_schema()) == json.dumps(pure)
