@@ -396,3 +396,194 @@ def test_forest_fed_a_frame_twice_keeps_the_distinct_rows_once(rng):
     u = f._buf_u_[: f.n_buffer_]
     np.testing.assert_array_equal(f._distinct_.X[u], f.buffer_X_)
     np.testing.assert_array_equal(f._distinct_.y[u], f.buffer_y_)
+
+
+def _random_weighted_case(rng: np.random.Generator):
+    """A random distinct-row table for the weighted kernel: value ranges from two
+    levels to all 256 (ties between thresholds, constant features, rows that repeat
+    the same features with either label), weights from 0 to 6."""
+    n = int(rng.choice([1, 2, 5, 20, 70, 200, 600]))
+    d = int(rng.integers(1, 8))
+    levels = rng.choice([2, 4, 17, 256], size=d)
+    X = np.stack([rng.integers(0, lv, n) * (255 // max(lv - 1, 1)) for lv in levels], axis=1)
+    X = X.astype(np.uint8)
+    if n > 4 and rng.random() < 0.5:
+        X[rng.integers(0, n, n // 3)] = X[0]  # the same features on several rows
+    if rng.random() < 0.3:
+        X[:, int(rng.integers(d))] = int(rng.integers(256))  # a constant feature
+    score = X[:, 0].astype(float) + rng.normal(0, 60, n)
+    y = (score > np.quantile(score, rng.uniform(0.1, 0.9))).astype(np.int8)
+    w = rng.integers(1, 7, n).astype(np.int32)
+    if rng.random() < 0.3:
+        w[rng.random(n) < 0.3] = 0  # rows of idx that count for nothing
+        w[0] = max(w[0], 1)
+    return X, y, w
+
+
+def test_weighted_kernel_grows_the_reference_tree_on_random_inputs():
+    """Every path of the weighted kernel (row-by-row scan of small nodes, histograms,
+    subtractions, a root histogram given by the caller) grows the tree the general
+    kernel grows on the rows repeated by their weights, on many random tables."""
+    from rliac.explore.learner import (
+        _build_hist_tree,
+        _build_hist_tree_all,
+        _fill_hist,
+        _grow_weighted,
+        _hist_space,
+    )
+
+    rng = np.random.default_rng(2024)
+    n_nodes = []
+    for case in range(160):
+        X, y, w = _random_weighted_case(rng)
+        n, d = X.shape
+        idx = np.arange(n, dtype=np.int64)
+        max_depth = int(rng.choice([1, 2, 4, 10, -1]))
+        mss = int(rng.choice([2, 3, 10, 40]))
+        seed = int(rng.integers(2**31 - 1))
+        ref = _build_hist_tree(X, y, np.repeat(idx, w), max_depth, d, mss, seed)
+        n_nodes.append(len(ref[0]))
+        for small_rows in (0, 1, 8, 64, n):
+            got = _build_hist_tree_all(X, y, w, idx.copy(), max_depth, mss, seed, small_rows)
+            assert got[4] == ref[4], (case, small_rows)
+            for u, v in zip(ref[:4], got[:4], strict=True):
+                np.testing.assert_array_equal(u, v, err_msg=f"case {case}, {small_rows}")
+        hist = _hist_space(d, max_depth)
+        _fill_hist(X, y, w, idx, 0, n, hist[0])
+        short = np.zeros(1)  # a reciprocal table too short: the kernel makes its own
+        got = _grow_weighted(X, y, w, idx.copy(), max_depth, mss, seed, hist, True, 8, short)
+        for u, v in zip(ref[:4], got[:4], strict=True):
+            np.testing.assert_array_equal(u, v, err_msg=f"case {case}, root given")
+    assert max(n_nodes) > 60 and min(n_nodes) == 1  # deep trees and single leaves
+
+
+def test_root_histogram_of_the_buffer_minus_the_left_out_rows():
+    """The root histogram the forest gives the kernel (the buffer's minus the left-out
+    rows') is the one counted from the drawn rows."""
+    from rliac.explore.learner import _fill_hist, _hist_add, _hist_add_weighted
+
+    rng = np.random.default_rng(5)
+    X = rng.integers(0, 256, (500, 7), dtype=np.uint8)
+    y = (rng.random(500) < 0.4).astype(np.int8)
+    ids = rng.integers(0, 500, 3000).astype(np.int32)  # a buffer of repeated rows
+    buffer = np.zeros((7, 256), np.int64)
+    _hist_add(X, y, ids, 1, buffer)
+    count = np.bincount(ids, minlength=500)
+    left_out = np.bincount(ids[rng.choice(3000, 600, replace=False)], minlength=500)
+    w = (count - left_out).astype(np.int32)
+    root = buffer.copy()
+    _hist_add_weighted(X, y, np.flatnonzero(left_out), left_out, -1, root)
+    expected = np.empty_like(root)
+    _fill_hist(X, y, w, np.flatnonzero(w), 0, int(np.count_nonzero(w)), expected)
+    np.testing.assert_array_equal(root, expected)
+    n_f0 = np.bincount(X[:, 0], weights=w, minlength=256)
+    np.testing.assert_array_equal(expected[0] & 0xFFFFFFFF, n_f0)
+    np.testing.assert_array_equal(
+        expected[0] >> 32, np.bincount(X[:, 0], weights=w * y, minlength=256)
+    )
+
+
+@pytest.mark.parametrize("buffer_size", [None, 700])
+def test_distinct_rows_count_the_buffer_and_its_histogram(rng, buffer_size):
+    """The distinct-row table's counts and packed histogram follow the buffer through
+    appends, repeated frames and reservoir replacements."""
+    f = OnlineRandomForest(
+        n_estimators=4, trees_per_update=2, buffer_size=buffer_size, random_state=0
+    )
+    frames = [make_batch(rng, 150) for _ in range(4)]
+    for step in range(10):
+        f.partial_fit(*frames[step % 3 if step < 6 else 3])
+        dist = f._distinct_
+        u = f._buf_u_[: f.n_buffer_]
+        np.testing.assert_array_equal(dist.count, np.bincount(u, minlength=dist.n))
+        Xb, yb = f.buffer_X_, f.buffer_y_
+        for j in range(D):
+            n_j = np.bincount(Xb[:, j], minlength=256)
+            s_j = np.bincount(Xb[yb == 1, j], minlength=256)
+            np.testing.assert_array_equal(dist.hist[j], n_j + (s_j << 32))
+    assert f.n_samples_seen_ == 1500 and f.n_buffer_ == (buffer_size or 1500)
+
+
+@pytest.mark.parametrize("subsample", [1.0, 0.8, 0.3])
+def test_forest_trees_are_the_reference_trees_of_their_draws(rng, subsample):
+    """Replaying the forest's draws: every tree is the one the general kernel grows on
+    the buffer samples drawn for it (repeated frames, root histograms from the buffer,
+    small nodes scanned row by row: none of it changes a tree)."""
+    import copy as copy_module
+
+    from rliac.explore.learner import _SEED_HIGH, _build_hist_tree
+
+    f = OnlineRandomForest(
+        n_estimators=6, trees_per_update=2, subsample=subsample, max_depth=8, random_state=3
+    )
+    frames = [make_batch(rng, 120) for _ in range(3)]
+    for step in range(7):
+        g = copy_module.deepcopy(getattr(f, "random_state_", None))
+        f.partial_fit(*frames[step % 3])
+        if g is None:
+            g = np.random.default_rng(3)
+            chosen = np.arange(6)
+        else:
+            chosen = np.sort(g.choice(6, 2, replace=False))
+        np.testing.assert_array_equal(f.last_updated_, chosen)
+        n = f.n_buffer_
+        m = min(n, max(1, int(round(subsample * n))))
+        for k in chosen:
+            seed = int(g.integers(_SEED_HIGH))
+            if m == n:
+                idx = np.arange(n)
+            elif 2 * m < n:
+                idx = np.sort(g.choice(n, m, replace=False))
+            else:
+                keep = np.ones(n, dtype=bool)
+                keep[g.choice(n, n - m, replace=False, shuffle=False)] = False
+                idx = np.flatnonzero(keep)
+            ref = _build_hist_tree(f.buffer_X_, f.buffer_y_, idx.astype(np.int64), 8, D, 10, seed)
+            tree = f.estimators_[k]
+            assert tree.depth == ref[4]
+            for u, v in zip(
+                ref[:4], (tree.children, tree.feature, tree.threshold, tree.salient), strict=True
+            ):
+                np.testing.assert_array_equal(u, v)
+
+
+def test_vote_cache_compares_the_whole_content(rng):
+    """Two sample sets that agree on every byte of the cache key but one: each gets its
+    own votes, and the cache's byte count is that of its entries."""
+    from rliac.explore.learner import _entry_bytes
+
+    train = make_batch(rng, 2000)
+    cached = small_forest(max_depth=None).partial_fit(*train)
+    plain = small_forest(max_depth=None, vote_cache=0).partial_fit(*train)
+    a = make_batch(rng, 2000)[0]
+    b = a.copy()
+    b.reshape(-1)[1] ^= 0xFF  # the key samples every few bytes from the first
+    for X in (a, b, a, b):
+        np.testing.assert_array_equal(cached.tree_votes(X), plain.tree_votes(X))
+    assert len(cached._vote_cache_) == 1  # one key: each replaced the other
+    batch = make_batch(rng, 300)
+    cached.partial_fit(*batch)
+    plain.partial_fit(*batch)
+    for X in (b, a, a[:1000], a):
+        np.testing.assert_array_equal(cached.tree_votes(X), plain.tree_votes(X))
+    assert len(cached._vote_cache_) == 2
+    assert cached._cache_bytes_ == sum(_entry_bytes(e) for e in cached._vote_cache_.values())
+
+
+def test_hist_votes_are_those_of_a_walk_of_the_trees(rng):
+    """The compiled vote (packed nodes, cached per-tree votes and their running sum)
+    counts the trees whose leaf, reached by following ``children`` from the root, is
+    salient."""
+    f = small_forest(max_depth=None, n_estimators=7).partial_fit(*make_batch(rng, 800))
+    X = np.concatenate([make_batch(rng, 300)[0], f.buffer_X_[:50]])
+    for _ in range(3):
+        expected = np.zeros(len(X), np.int64)
+        for tree in f.estimators_:
+            node = np.zeros(len(X), np.int64)
+            for _ in range(tree.depth):
+                right = X[np.arange(len(X)), tree.feature[node]] > tree.threshold[node]
+                node = tree.children[node, right.astype(np.int64)]
+            expected += tree.salient[node]
+        assert max(t.depth for t in f.estimators_) > 6
+        np.testing.assert_array_equal(f.tree_votes(X), expected)
+        f.partial_fit(*make_batch(rng, 200))

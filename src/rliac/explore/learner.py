@@ -62,9 +62,11 @@ that setting.
 Prediction walks all trees in compiled code, level by level over the samples (about
 3 ms for 30 trees x 4000 samples); for scikit-learn trees it gives exactly the votes of
 the trees' own ``predict``.  The per-tree votes on recently seen sample sets are
-cached (``vote_cache``, keyed by content: shape, CRC-32 and Adler-32), so predicting
-again on the same frames after an update, as the backward evaluation does for every
-region, only walks the ``trees_per_update`` retrained trees.
+cached (``vote_cache``: keyed by the shape and about 2 kB of evenly spaced bytes, used
+only if the whole content is the same, which a comparison with a stored copy checks
+at memory speed), with their sum, so predicting again on the same frames after an
+update, as the backward evaluation does for every region, only walks the
+``trees_per_update`` retrained trees.
 
 The class follows scikit-learn's estimator contract (parameters stored unchanged by
 ``__init__``, fitted attributes ending in ``_``, a ``random_state``), so
@@ -77,7 +79,7 @@ gives identical predictions.
 
 from __future__ import annotations
 
-import zlib
+import threading
 from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -112,6 +114,9 @@ CLASSES = np.array([0, 1])
 
 _SEED_HIGH = 2**31 - 1
 _CACHE_MAX_BYTES = 2**28
+_KEY_BYTES = 2048
+"""About this many bytes of a sample set, evenly spaced, key the vote cache (an entry is
+used only if the whole content is the same)."""
 
 
 # --------------------------------------------------------------------- kernels
@@ -259,48 +264,229 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
     )
 
 
+_LOW32 = 0xFFFFFFFF
+"""Mask of the sample count in a packed histogram bin (the salient count is above)."""
+
+_SMALL_ROWS = 64
+"""Nodes of at most this many distinct rows are scanned row by row, not by histogram."""
+
+_SUB_ROWS = 200
+"""Rows a histogram subtraction costs, about: a child's histogram is its parent's minus
+its sibling's when the sibling has that many rows fewer than the child."""
+
+# De Bruijn sequence and table: the index of the lowest set bit of a uint64 ``b`` is
+# _DEBRUIJN_INDEX[(b * _DEBRUIJN) >> 58] when ``b`` has exactly one bit set.
+_DEBRUIJN = np.uint64(0x03F79D71B4CB0A89)
+_DEBRUIJN_INDEX = np.zeros(64, np.int64)
+for _bit in range(64):
+    _DEBRUIJN_INDEX[((1 << _bit) * 0x03F79D71B4CB0A89 % 2**64) >> 58] = _bit
+del _bit
+
+
 @numba.njit(cache=True, nogil=True)
-def _fill_hist(Xb, y, w, idx, start, end, hn, hp):
-    """Histograms of every feature over rows ``idx[start:end]``, row ``s`` counted
-    ``w[s]`` times: counts ``hn`` and salient counts ``hp``, both (d, 256) int32
-    (overwritten)."""
+def _fill_hist(Xb, y, w, idx, start, end, h):
+    """Packed histograms of every feature over rows ``idx[start:end]``, row ``s``
+    counted ``w[s]`` times.
+
+    ``h`` (d, 256) int64 is overwritten: bin ``b`` of feature ``f`` holds
+    ``n + (n_salient << 32)``, its number of samples and of salient samples (both
+    below 2**31), so that one addition counts both and sums and differences of
+    histograms stay exact bin by bin.
+    """
     d = Xb.shape[1]
-    hn[:, :] = 0
-    hp[:, :] = 0
+    h[:, :] = 0
     for i in range(start, end):
         s = idx[i]
-        c = w[s]
-        if y[s]:
-            for f in range(d):
-                b = Xb[s, f]
-                hn[f, b] += c
-                hp[f, b] += c
-        else:
-            for f in range(d):
-                hn[f, Xb[s, f]] += c
+        c = np.int64(w[s])
+        c += (c * y[s]) << 32
+        for f in range(d):
+            h[f, Xb[s, f]] += c
 
 
 @numba.njit(cache=True, nogil=True)
-def _build_hist_tree_all(Xb, y, w, idx, max_depth, min_samples_split, seed):
-    """:func:`_build_hist_tree` with every feature a candidate at every node, faster,
-    on weighted rows.
+def _hist_add(Xb, y, rows, sign, h):
+    """``h += sign x`` the packed histogram (see :func:`_fill_hist`) of rows ``rows``
+    (int, a row listed twice counts twice) of ``Xb`` (n, d) uint8 with labels ``y``."""
+    d = Xb.shape[1]
+    one = np.int64(sign)
+    salient = one << 32
+    for i in range(rows.shape[0]):
+        s = rows[i]
+        c = one + salient if y[s] else one
+        for f in range(d):
+            h[f, Xb[s, f]] += c
 
-    Row ``s`` of ``Xb`` stands for ``w[s]`` (int32, >= 1 for every row of ``idx``)
-    identical samples: the tree is the one ``_build_hist_tree(..., max_features=d,
-    ...)`` grows on ``idx`` with each row repeated ``w[s]`` times (the same splits,
-    the same random feature order for ties), since every choice depends only on the
-    class counts of the histogram bins; a buffer full of repeated frames is grown on
-    its distinct rows.  Histograms of all features are filled at once: one pass over
-    a node's rows reads each row's features contiguously, and of two children that
-    will both be split, only the one with fewer rows has its histograms counted, the
-    other one's being its parent's minus its sibling's.
+
+@numba.njit(cache=True, nogil=True)
+def _hist_add_weighted(Xb, y, rows, weights, sign, h):
+    """``h += sign x`` the packed histogram of rows ``rows`` of ``Xb``, row ``s``
+    counted ``weights[s]`` times."""
+    d = Xb.shape[1]
+    for i in range(rows.shape[0]):
+        s = rows[i]
+        c = np.int64(sign) * weights[s]
+        c += (c * y[s]) << 32
+        for f in range(d):
+            h[f, Xb[s, f]] += c
+
+
+@numba.njit(cache=True, nogil=True)
+def _kept_rows(Xb, y, u, out, count, buffer_hist, root):
+    """Weights of the distinct rows of a draw of all buffer samples but ``out``.
+
+    ``u`` (int32) maps buffer samples to distinct rows, ``count`` (n,) int64 counts
+    each row's samples in the buffer and ``buffer_hist`` is their packed histogram.
+    Returns ``(w, rows, ready)``: ``w`` (n,) int64 the drawn copies of each row,
+    ``rows`` (int64) those drawn, and whether ``root`` (d, 256) int64 now holds their
+    packed histogram, the buffer's minus the left-out rows' (done when fewer rows are
+    left out than drawn; else ``root`` is untouched).
+    """
+    n = count.shape[0]
+    left_out = np.zeros(n, np.int64)
+    for i in range(out.shape[0]):
+        left_out[u[out[i]]] += 1
+    w = count - left_out
+    n_rows = 0
+    n_out = 0
+    for s in range(n):
+        n_rows += w[s] > 0
+        n_out += left_out[s] > 0
+    rows = np.empty(n_rows, np.int64)
+    out_rows = np.empty(n_out, np.int64)
+    n_rows = 0
+    n_out = 0
+    for s in range(n):
+        if w[s] > 0:
+            rows[n_rows] = s
+            n_rows += 1
+        if left_out[s] > 0:
+            out_rows[n_out] = s
+            n_out += 1
+    ready = n_out < n_rows
+    if ready:
+        root[:, :] = buffer_hist
+        _hist_add_weighted(Xb, y, out_rows, left_out, -1, root)
+    return w, rows, ready
+
+
+@numba.njit(cache=True, nogil=True)
+def _subtract_hist(a, b, out):
+    """``out = a - b`` on (d, 256) int64 histograms (``out`` may be ``a``)."""
+    for f in range(a.shape[0]):
+        for v in range(256):
+            out[f, v] = a[f, v] - b[f, v]
+
+
+@numba.njit(cache=True, nogil=True)
+def _scan_hist(row, m, p, inv, best, bv, best_nl, best_pl, occupied):
+    """The best split of one feature from its packed histogram ``row`` (256,) int64.
+
+    Every threshold ``v`` between the smallest and the largest occupied bin, in
+    increasing order, scores ``(pl^2 + ql^2) / nl + (pr^2 + qr^2) / nr`` (``nl``,
+    ``pl``, ``ql``: samples, salient and non-salient samples at or below ``v``;
+    ``r``: above); one beating ``best`` strictly replaces it (an empty bin repeats
+    the score before it, so only occupied bins are scored: their indices are first
+    gathered into ``occupied`` (256,) int64 without a branch per bin).  Returns
+    ``(best, bv, best_nl, best_pl, found)``.
+    """
+    found = False
+    lo = 0
+    while row[lo] == 0:
+        lo += 1
+    hi = 255
+    while row[hi] == 0:
+        hi -= 1
+    n_occupied = 0
+    for v in range(lo, hi):
+        occupied[n_occupied] = v
+        n_occupied += row[v] != 0
+    acc = 0
+    for t in range(n_occupied):
+        v = occupied[t]
+        acc += row[v]
+        nl = acc & _LOW32
+        pl = acc >> 32
+        nr = m - nl
+        pr = p - pl
+        ql = nl - pl
+        qr = nr - pr
+        score = (pl * pl + ql * ql) * inv[nl] + (pr * pr + qr * qr) * inv[nr]
+        if score > best:
+            best = score
+            bv = v
+            best_nl = nl
+            best_pl = pl
+            found = True
+    return best, bv, best_nl, best_pl, found
+
+
+@numba.njit(cache=True, nogil=True)
+def _scan_rows(Xb, f, rows, counts, n_rows, m, p, inv, best, bv, best_nl, best_pl, table, words):
+    """:func:`_scan_hist` of feature ``f`` over the rows themselves: ``rows[:n_rows]``
+    of ``Xb`` with packed counts ``counts[:n_rows]`` (int64, all > 0).
+
+    The occupied values are marked in a 256-bit set and visited in increasing order,
+    so a node of ``r`` rows costs ``O(r)``, not ``O(256)``; the scores, their order and
+    the strict comparison are those of :func:`_scan_hist`, so the result is the same.
+    ``table`` (256,) int64 must be zero; it is left zero; ``words`` (4,) uint64 is
+    scratch.
+    """
+    found = False
+    words[:] = 0
+    for t in range(n_rows):
+        b = Xb[rows[t], f]
+        table[b] += counts[t]
+        words[b >> 6] |= np.uint64(1) << np.uint64(b & 63)
+    acc = 0
+    for q in range(4):
+        word = words[q]
+        while word != 0:
+            low = word & (~word + np.uint64(1))
+            word ^= low
+            v = 64 * q + _DEBRUIJN_INDEX[(low * _DEBRUIJN) >> np.uint64(58)]
+            acc += table[v]
+            table[v] = 0
+            nl = acc & _LOW32
+            if nl == m:
+                continue  # the largest value: nothing above it
+            pl = acc >> 32
+            nr = m - nl
+            pr = p - pl
+            ql = nl - pl
+            qr = nr - pr
+            score = (pl * pl + ql * ql) * inv[nl] + (pr * pr + qr * qr) * inv[nr]
+            if score > best:
+                best = score
+                bv = v
+                best_nl = nl
+                best_pl = pl
+                found = True
+    return best, bv, best_nl, best_pl, found
+
+
+@numba.njit(cache=True, nogil=True)
+def _grow_weighted(
+    Xb, y, w, idx, max_depth, min_samples_split, seed, hist, root_ready, small_rows, inv
+):
+    """The kernel of :func:`_build_hist_tree_all`, on a caller's histogram space.
+
+    ``hist`` (k, d, 256) int64, ``k >= 3``: slot 0 holds the histogram of the node
+    being split when it had to be counted (the root's, already filled by the caller
+    when ``root_ready``: ``_fill_hist(Xb, y, w, idx, 0, len(idx), hist[0])``), slot 1
+    a sibling's on the way to a subtraction, slots 2.. those of pending nodes.  Nodes
+    of at most ``small_rows`` rows are scanned row by row (:func:`_scan_rows`), the
+    others from their histograms (:func:`_scan_hist`): the same splits either way.
+    ``inv`` is a table of :func:`_reciprocals` (computed here if shorter than the
+    total weight plus one).
     """
     state = np.uint64(seed)
     n = idx.shape[0]
     d = Xb.shape[1]
     total = 0
+    salient_total = 0
     for i in range(n):
         total += w[idx[i]]
+        salient_total += y[idx[i]] * w[idx[i]]
     cap = 2 * n - 1
     if max_depth >= 0 and max_depth < 30:
         cap = min(cap, 2 ** (max_depth + 1) - 1)
@@ -313,23 +499,32 @@ def _build_hist_tree_all(Xb, y, w, idx, max_depth, min_samples_split, seed):
     st_end = np.empty(cap, np.int64)
     st_depth = np.empty(cap, np.int64)
     st_slot = np.empty(cap, np.int64)
-    # Histogram slots: pending nodes keep theirs; the last slot is a scratch one.
-    n_slots = min(cap, 2 * max_depth + 4) if max_depth >= 0 else min(cap, 64)
-    scratch = n_slots
-    hn = np.zeros((n_slots + 1, d, 256), np.int32)
-    hp = np.zeros((n_slots + 1, d, 256), np.int32)
-    free = np.empty(n_slots, np.int64)
-    for k in range(n_slots):
-        free[k] = n_slots - 1 - k
-    n_free = n_slots
+    st_m = np.empty(cap, np.int64)
+    st_p = np.empty(cap, np.int64)
+    right_rows = np.empty(n, np.int64)
+    scratch = 0
+    sibling = 1
+    n_free = 0
+    free = np.empty(hist.shape[0] - 2, np.int64)
+    for k in range(hist.shape[0] - 1, 1, -1):
+        free[n_free] = k
+        n_free += 1
     feats = np.arange(d)
-    inv = _reciprocals(total)
+    if inv.shape[0] <= total:
+        inv = _reciprocals(total)
+    rows = np.empty(min(n, small_rows), np.int64)
+    counts = np.empty(min(n, small_rows), np.int64)
+    table = np.zeros(256, np.int64)
+    occupied = np.empty(256, np.int64)
+    words = np.empty(4, np.uint64)
     sp = 1
     st_node[0] = 0
     st_start[0] = 0
     st_end[0] = n
     st_depth[0] = 0
-    st_slot[0] = -1
+    st_slot[0] = scratch if root_ready else -1
+    st_m[0] = total
+    st_p[0] = salient_total
     n_nodes = 1
     tree_depth = 0
     while sp > 0:
@@ -339,25 +534,32 @@ def _build_hist_tree_all(Xb, y, w, idx, max_depth, min_samples_split, seed):
         end = st_end[sp]
         depth = st_depth[sp]
         slot = st_slot[sp]
+        owned = slot > sibling  # a pending node's slot, to give back
         children[node, 0] = node
         children[node, 1] = node
         if depth > tree_depth:
             tree_depth = depth
-        m = 0
-        p = 0
-        for i in range(start, end):
-            c = w[idx[i]]
-            m += c
-            p += y[idx[i]] * c
+        m = st_m[sp]  # samples and salient samples of the node
+        p = st_p[sp]
         salient[node] = 1 if 2 * p > m else 0
         if (max_depth >= 0 and depth >= max_depth) or m < min_samples_split or p == 0 or p == m:
-            if 0 <= slot < scratch:
+            if owned:
                 free[n_free] = slot
                 n_free += 1
             continue
-        if slot < 0:
+        direct = end - start <= small_rows
+        n_rows = 0
+        if direct:
+            for i in range(start, end):
+                s = idx[i]
+                c = np.int64(w[s])
+                if c > 0:
+                    rows[n_rows] = s
+                    counts[n_rows] = c + ((c * y[s]) << 32)
+                    n_rows += 1
+        elif slot < 0:
             slot = scratch
-            _fill_hist(Xb, y, w, idx, start, end, hn[slot], hp[slot])
+            _fill_hist(Xb, y, w, idx, start, end, hist[slot])
         best = -1.0
         bf = -1
         bv = 0
@@ -370,87 +572,88 @@ def _build_hist_tree_all(Xb, y, w, idx, max_depth, min_samples_split, seed):
             feats[j] = feats[r]
             feats[r] = t
             f = feats[j]
-            row_n = hn[slot, f]
-            row_p = hp[slot, f]
-            lo = 0
-            while row_n[lo] == 0:
-                lo += 1
-            hi = 255
-            while row_n[hi] == 0:
-                hi -= 1
-            if lo == hi:
-                continue
-            nl = 0
-            pl = 0
-            for v in range(lo, hi):
-                c = row_n[v]
-                if c == 0:
-                    continue
-                nl += c
-                pl += row_p[v]
-                nr = m - nl
-                pr = p - pl
-                ql = nl - pl
-                qr = nr - pr
-                score = (pl * pl + ql * ql) * inv[nl] + (pr * pr + qr * qr) * inv[nr]
-                if score > best:
-                    best = score
-                    bf = f
-                    bv = v
-                    best_pl = pl
-                    best_nl = nl
+            if direct:
+                best, bv, best_nl, best_pl, found = _scan_rows(
+                    Xb, f, rows, counts, n_rows, m, p, inv, best, bv, best_nl, best_pl, table, words
+                )
+            else:
+                best, bv, best_nl, best_pl, found = _scan_hist(
+                    hist[slot, f], m, p, inv, best, bv, best_nl, best_pl, occupied
+                )
+            if found:
+                bf = f
         if bf < 0:
-            if slot < scratch:
+            if owned:
                 free[n_free] = slot
                 n_free += 1
             continue
+        # rows going left first, without a branch per row (a stable partition)
         i = start
-        k = end - 1
-        while i <= k:
-            if Xb[idx[i], bf] <= bv:
-                i += 1
-            else:
-                t = idx[i]
-                idx[i] = idx[k]
-                idx[k] = t
-                k -= 1
+        n_right = 0
+        for t in range(start, end):
+            s = idx[t]
+            go_right = Xb[s, bf] > bv
+            idx[i] = s
+            right_rows[n_right] = s
+            i += 1 - go_right
+            n_right += go_right
+        for t in range(n_right):
+            idx[i + t] = right_rows[t]
         left = n_nodes
         n_nodes += 2
         children[node, 0] = left
         children[node, 1] = left + 1
         feature[node] = bf
         threshold[node] = bv
-        # Histograms of the children that will be split in turn.
-        m_l = best_nl
-        m_r = m - best_nl
-        p_l = best_pl
-        p_r = p - best_pl
-        deep = max_depth < 0 or depth + 1 < max_depth
-        need_l = deep and m_l >= min_samples_split and 0 < p_l < m_l
-        need_r = deep and m_r >= min_samples_split and 0 < p_r < m_r
+        # Histograms of the children that will be split from one (the others are
+        # scanned row by row, or leaves).
         slot_l = -1
         slot_r = -1
-        needed = 1 if slot < scratch else 2
-        if need_l and need_r and n_free >= needed:
-            small = n_free - 1
-            s_small = free[small]
-            n_free -= 1
-            if slot < scratch:
-                s_large = slot
-            else:
-                s_large = free[n_free - 1]
+        if not direct:
+            deep = max_depth < 0 or depth + 1 < max_depth
+            r_l = i - start
+            r_r = end - i
+            m_r = m - best_nl
+            p_r = p - best_pl
+            need_l = deep and r_l > small_rows and best_nl >= min_samples_split
+            need_l = need_l and 0 < best_pl < best_nl
+            need_r = deep and r_r > small_rows and m_r >= min_samples_split and 0 < p_r < m_r
+            if need_l and need_r and n_free >= (1 if owned else 2):
+                # count the smaller child; the larger one's is its parent's minus it
                 n_free -= 1
-            if i - start <= end - i:
-                _fill_hist(Xb, y, w, idx, start, i, hn[s_small], hp[s_small])
-                slot_l, slot_r = s_small, s_large
-            else:
-                _fill_hist(Xb, y, w, idx, i, end, hn[s_small], hp[s_small])
-                slot_l, slot_r = s_large, s_small
-            for f in range(d):
-                for b in range(256):
-                    hn[s_large, f, b] = hn[slot, f, b] - hn[s_small, f, b]
-                    hp[s_large, f, b] = hp[slot, f, b] - hp[s_small, f, b]
-        elif slot < scratch:
+                s_small = free[n_free]
+                if owned:
+                    s_large = slot
+                    owned = False
+                else:
+                    n_free -= 1
+                    s_large = free[n_free]
+                if r_l <= r_r:
+                    _fill_hist(Xb, y, w, idx, start, i, hist[s_small])
+                    slot_l, slot_r = s_small, s_large
+                else:
+                    _fill_hist(Xb, y, w, idx, i, end, hist[s_small])
+                    slot_l, slot_r = s_large, s_small
+                _subtract_hist(hist[slot], hist[s_small], hist[s_large])
+            elif need_l != need_r and (owned or n_free >= 1):
+                # one child: its parent's minus its sibling's, if the sibling is cheaper
+                r_need = r_l if need_l else r_r
+                r_other = r_r if need_l else r_l
+                if r_other + _SUB_ROWS < r_need:
+                    if owned:
+                        s_need = slot
+                        owned = False
+                    else:
+                        n_free -= 1
+                        s_need = free[n_free]
+                    if need_l:
+                        _fill_hist(Xb, y, w, idx, i, end, hist[sibling])
+                        slot_l = s_need
+                    else:
+                        _fill_hist(Xb, y, w, idx, start, i, hist[sibling])
+                        slot_r = s_need
+                    _subtract_hist(hist[slot], hist[sibling], hist[s_need])
+        if owned:
             free[n_free] = slot
             n_free += 1
         st_node[sp] = left + 1
@@ -458,12 +661,16 @@ def _build_hist_tree_all(Xb, y, w, idx, max_depth, min_samples_split, seed):
         st_end[sp] = end
         st_depth[sp] = depth + 1
         st_slot[sp] = slot_r
+        st_m[sp] = m - best_nl
+        st_p[sp] = p - best_pl
         sp += 1
         st_node[sp] = left
         st_start[sp] = start
         st_end[sp] = i
         st_depth[sp] = depth + 1
         st_slot[sp] = slot_l
+        st_m[sp] = best_nl
+        st_p[sp] = best_pl
         sp += 1
     return (
         children[:n_nodes].copy(),
@@ -471,6 +678,66 @@ def _build_hist_tree_all(Xb, y, w, idx, max_depth, min_samples_split, seed):
         threshold[:n_nodes].copy(),
         salient[:n_nodes].copy(),
         tree_depth,
+    )
+
+
+def _hist_slots(max_depth: int) -> int:
+    """Histogram slots of :func:`_grow_weighted` (a deeper pending node counts its own)."""
+    return 2 + (2 * max_depth + 4 if max_depth >= 0 else 64)
+
+
+_WORKSPACE = threading.local()
+
+
+def _hist_space(d: int, max_depth: int) -> np.ndarray:
+    """This thread's histogram space for :func:`_grow_weighted`, reused from tree to
+    tree: (slots, d, 256) int64 (its content is scratch)."""
+    shape = (_hist_slots(max_depth), d, 256)
+    space = getattr(_WORKSPACE, "hist", None)
+    if space is None or space.shape != shape:
+        space = _WORKSPACE.hist = np.empty(shape, np.int64)
+    return space
+
+
+def _reciprocal_table(n: int) -> np.ndarray:
+    """This thread's :func:`_reciprocals` table, at least up to ``1 / n``, reused from
+    tree to tree (grown by doubling; the same values whatever its length)."""
+    table = getattr(_WORKSPACE, "inv", None)
+    if table is None or table.shape[0] <= n:
+        size = max(n, 2 * (0 if table is None else table.shape[0] - 1), 1024)
+        table = _WORKSPACE.inv = _reciprocals(size)
+    return table
+
+
+def _build_hist_tree_all(Xb, y, w, idx, max_depth, min_samples_split, seed, small_rows=None):
+    """:func:`_build_hist_tree` with every feature a candidate at every node, faster,
+    on weighted rows.
+
+    Row ``s`` of ``Xb`` stands for ``w[s]`` (int32, >= 0; a row of weight 0 counts for
+    nothing) identical samples: the tree is the one ``_build_hist_tree(..., max_features=d,
+    ...)`` grows on ``idx`` with each row repeated ``w[s]`` times (the same splits,
+    the same random feature order for ties), since every choice depends only on the
+    class counts of the histogram bins; a buffer full of repeated frames is grown on
+    its distinct rows.  A node with many rows is scanned from histograms of all its
+    features (packed: :func:`_fill_hist`), filled at once (one pass over its rows
+    reads each row's features contiguously); of two children that will both be split,
+    only the one with fewer rows has its histograms counted, the other one's being its
+    parent's minus its sibling's.  A node of at most ``small_rows`` rows (default
+    ``_SMALL_ROWS``) is scanned over its rows' values instead of 256 bins per
+    feature.  Returns the arrays of :func:`_build_hist_tree`.
+    """
+    return _grow_weighted(
+        Xb,
+        y,
+        w,
+        idx,
+        max_depth,
+        min_samples_split,
+        seed,
+        _hist_space(Xb.shape[1], max_depth),
+        False,
+        _SMALL_ROWS if small_rows is None else small_rows,
+        _reciprocal_table(int(w[idx].sum())),
     )
 
 
@@ -492,6 +759,69 @@ def _add_votes(X, left, feature, threshold, salient, depth, votes, node):
             node[i] = left[k] + (X[i, feature[k]] > threshold[k])
     for i in range(n):
         votes[i] += salient[node[i]]
+
+
+@numba.njit(cache=True, nogil=True, boundscheck=False)
+def _replace_votes(X, left, feature, threshold, salient, depth, votes, total, node):
+    """``total += new - votes``, then ``votes = new``: the salient leaf of each row
+    (:func:`_add_votes`) as one tree's new votes in a running sum over trees."""
+    n = X.shape[0]
+    for i in range(n):
+        node[i] = 0
+    for _ in range(depth):
+        for i in range(n):
+            k = node[i]
+            node[i] = left[k] + (X[i, feature[k]] > threshold[k])
+    for i in range(n):
+        v = np.int32(salient[node[i]])
+        total[i] += v - votes[i]
+        votes[i] = v
+
+
+@numba.njit(cache=True, nogil=True, boundscheck=False)
+def _walk_packed(X, code, depth, node):
+    """``node`` = the leaf of each row of ``X`` in a tree of packed nodes: ``code[k] =
+    left + (feature << 32) + (threshold << 48)`` (int64, uint8 threshold; one load per
+    step instead of three, see :func:`_add_votes` for the walk)."""
+    n = X.shape[0]
+    for i in range(n):
+        node[i] = 0
+    for _ in range(depth):
+        for i in range(n):
+            c = code[node[i]]
+            node[i] = np.int32(c & 0xFFFFFFFF) + (X[i, (c >> 32) & 0xFFFF] > (c >> 48))
+
+
+@numba.njit(cache=True, nogil=True, boundscheck=False)
+def _add_votes_packed(X, code, salient, depth, votes, node):
+    """:func:`_add_votes` on a tree of packed nodes (:func:`_walk_packed`)."""
+    _walk_packed(X, code, depth, node)
+    for i in range(X.shape[0]):
+        votes[i] += salient[node[i]]
+
+
+@numba.njit(cache=True, nogil=True, boundscheck=False)
+def _replace_votes_packed(X, code, salient, depth, votes, total, node):
+    """:func:`_replace_votes` on a tree of packed nodes (:func:`_walk_packed`)."""
+    _walk_packed(X, code, depth, node)
+    for i in range(X.shape[0]):
+        v = np.int32(salient[node[i]])
+        total[i] += v - votes[i]
+        votes[i] = v
+
+
+def _tree_add_votes(X: np.ndarray, compact: tuple, votes: np.ndarray, node: np.ndarray) -> None:
+    """``votes += `` the votes of one compact tree (packed or not) on ``X``."""
+    if len(compact) == 3:
+        _add_votes_packed(X, *compact, votes, node)
+    else:
+        _add_votes(X, *compact, votes, node)
+
+
+def _entry_bytes(entry: tuple) -> int:
+    """Bytes held by one entry of the vote cache: stamps, votes, their sum, the samples."""
+    stamps, per_tree, total, content = entry
+    return stamps.nbytes + per_tree.nbytes + total.nbytes + len(content)
 
 
 # ----------------------------------------------------------------------- trees
@@ -564,8 +894,15 @@ def _compact_sklearn_tree(tree: Any) -> tuple:
 
 
 def _compact_hist_tree(tree: HistTree) -> tuple:
+    """A ``"hist"`` tree for :func:`_walk_packed`: ``(code, salient, depth)``; with more
+    than 2**16 features, the arrays of :func:`_add_votes` instead."""
     left = np.ascontiguousarray(tree.children[:, 0])
-    return left, tree.feature, tree.threshold, tree.salient, tree.depth
+    if tree.feature.size and int(tree.feature.max()) >= 2**16:
+        return left, tree.feature, tree.threshold, tree.salient, tree.depth
+    code = left.astype(np.int64)
+    code |= tree.feature.astype(np.int64) << 32
+    code |= tree.threshold.astype(np.int64) << 48
+    return code, tree.salient, tree.depth
 
 
 # ----------------------------------------------------------------- parameters
@@ -668,7 +1005,10 @@ class _DistinctRows:
     a tree grown on ``(distinct rows, how often each was drawn)`` is the tree grown on
     the drawn rows themselves (:func:`_build_hist_tree_all`), at the cost of the
     distinct rows only.  Ids are given in order of first appearance (within one batch:
-    in the order of the rows' bytes).
+    in the order of the rows' bytes).  The table also counts the buffer's copies of
+    each row (``count``, kept by :meth:`add` and :meth:`remove`) and their packed
+    histogram (``hist``, see :func:`_fill_hist`): a tree drawn from most of the buffer
+    gets its root's histograms as the buffer's minus those of the rows left out.
     """
 
     def __init__(self, d: int) -> None:
@@ -676,27 +1016,46 @@ class _DistinctRows:
         self.X = np.empty((1024, d), np.uint8)
         self.y = np.empty(1024, np.int8)
         self.n = 0
+        self._count = np.zeros(1024, np.int64)
+        self.hist = np.zeros((d, 256), np.int64)
+
+    @property
+    def count(self) -> np.ndarray:
+        """(n,) int64: copies of each distinct row in the buffer."""
+        return self._count[: self.n]
+
+    def add(self, ids: np.ndarray) -> None:
+        """Count one more buffered copy of each row of ``ids`` (int32; repeats count)."""
+        self._count[: self.n] += np.bincount(ids, minlength=self.n)
+        _hist_add(self.X, self.y, ids, 1, self.hist)
+
+    def remove(self, ids: np.ndarray) -> None:
+        """Count one buffered copy less of each row of ``ids``."""
+        self._count[: self.n] -= np.bincount(ids, minlength=self.n)
+        _hist_add(self.X, self.y, ids, -1, self.hist)
 
     def ids(self, X: np.ndarray, y: np.ndarray) -> np.ndarray:
         """(n,) int32 ids of rows ``X`` (n, d) uint8 with labels ``y`` (n,) int8."""
-        keys = np.empty((X.shape[0], X.shape[1] + 1), np.uint8)
-        keys[:, :-1] = X
-        keys[:, -1] = y
-        rows = keys.view(np.dtype((np.void, keys.shape[1]))).ravel()
+        packed = np.empty((X.shape[0], X.shape[1] + 1), np.uint8)
+        packed[:, :-1] = X
+        packed[:, -1] = y
+        rows = packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
         distinct, first, inverse = np.unique(rows, return_index=True, return_inverse=True)
-        ids = np.empty(len(distinct), np.int32)
+        keys = distinct.tolist()
         table = self._ids
-        for j, key in enumerate(distinct.tolist()):
-            i = table.get(key)
-            if i is None:
-                i = table[key] = self.n
-                if self.n == len(self.y):
-                    self.X = np.concatenate([self.X, np.empty_like(self.X)])
-                    self.y = np.concatenate([self.y, np.empty_like(self.y)])
-                self.X[i] = X[first[j]]
-                self.y[i] = y[first[j]]
-                self.n += 1
-            ids[j] = i
+        ids = np.fromiter((table.get(key, -1) for key in keys), np.int32, len(keys))
+        new = np.flatnonzero(ids < 0)
+        if new.size:  # new rows get the next ids, in the order of their bytes
+            start, stop = self.n, self.n + new.size
+            ids[new] = np.arange(start, stop, dtype=np.int32)
+            table.update(zip([keys[j] for j in new.tolist()], range(start, stop), strict=True))
+            while stop > len(self.y):
+                self.X = np.concatenate([self.X, np.empty_like(self.X)])
+                self.y = np.concatenate([self.y, np.empty_like(self.y)])
+                self._count = np.concatenate([self._count, np.zeros_like(self._count)])
+            self.X[start:stop] = X[first[new]]
+            self.y[start:stop] = y[first[new]]
+            self.n = stop
         return ids[inverse.ravel()]
 
 
@@ -997,13 +1356,15 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         cap = self.buffer_size
         n_buf = self.n_buffer_
         n_direct = n_new if cap is None else max(0, min(n_new, cap - n_buf))
-        u = self._distinct_.ids(X, y) if self._distinct_ is not None else None
+        distinct = self._distinct_
+        u = distinct.ids(X, y) if distinct is not None else None
         if n_direct:
             self._reserve(n_buf + n_direct)
             self._buf_X_[n_buf : n_buf + n_direct] = X[:n_direct]
             self._buf_y_[n_buf : n_buf + n_direct] = y[:n_direct]
             if u is not None:
                 self._buf_u_[n_buf : n_buf + n_direct] = u[:n_direct]
+                distinct.add(u[:n_direct])
             n_buf += n_direct
         if n_direct < n_new:
             # Algorithm R: the sample of global index k replaces slot j ~ U{0..k} if j < cap.
@@ -1018,7 +1379,9 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
                 self._buf_X_[dst[last]] = X[src[last]]
                 self._buf_y_[dst[last]] = y[src[last]]
                 if u is not None:
+                    distinct.remove(self._buf_u_[dst[last]])
                     self._buf_u_[dst[last]] = u[src[last]]
+                    distinct.add(u[src[last]])
         self.n_buffer_ = n_buf
         self.n_samples_seen_ = seen + n_new
 
@@ -1056,41 +1419,36 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         n = self.n_buffer_
         m = min(n, max(1, int(round(self.subsample * n))))
         seed = int(rng.integers(_SEED_HIGH))
+        out = None  # the left-out samples, when they are drawn instead of the kept ones
         if m == n:
             idx = np.arange(n)
         elif 2 * m < n:
             idx = np.sort(rng.choice(n, m, replace=False))
         else:  # cheaper: draw the n - m left-out samples
-            keep = np.ones(n, dtype=bool)
-            keep[rng.choice(n, n - m, replace=False, shuffle=False)] = False
-            idx = np.flatnonzero(keep)
+            out = rng.choice(n, n - m, replace=False, shuffle=False)
+            idx = None
         d = self.n_features_in_
+        if self._kind_ == "hist" and _n_candidates(self.max_features, d) >= d:
+            tree = self._grow_distinct(idx, out, seed)
+            compact = _compact_hist_tree(tree)
+            self.estimators_[k] = tree
+            self._compact_[k] = compact
+            return
+        if idx is None:
+            keep = np.ones(n, dtype=bool)
+            keep[out] = False
+            idx = np.flatnonzero(keep)
         if self._kind_ == "hist":
             max_depth = -1 if self.max_depth is None else int(self.max_depth)
-            n_candidates = _n_candidates(self.max_features, d)
-            if n_candidates >= d:
-                # grown on the distinct rows drawn, each weighted by how often it was
-                distinct = self._distinct_
-                w = np.bincount(self._buf_u_[idx], minlength=distinct.n).astype(np.int32)
-                arrays = _build_hist_tree_all(
-                    distinct.X,
-                    distinct.y,
-                    w,
-                    np.flatnonzero(w),
-                    max_depth,
-                    int(self.min_samples_split),
-                    seed,
-                )
-            else:
-                arrays = _build_hist_tree(
-                    self._buf_X_,
-                    self._buf_y_,
-                    idx.astype(np.int64),
-                    max_depth,
-                    n_candidates,
-                    int(self.min_samples_split),
-                    seed,
-                )
+            arrays = _build_hist_tree(
+                self._buf_X_,
+                self._buf_y_,
+                idx.astype(np.int64),
+                max_depth,
+                _n_candidates(self.max_features, d),
+                int(self.min_samples_split),
+                seed,
+            )
             tree = HistTree(*arrays[:4], depth=int(arrays[4]))
             compact = _compact_hist_tree(tree)
         else:
@@ -1107,6 +1465,44 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
             compact = _compact_sklearn_tree(tree)
         self.estimators_[k] = tree
         self._compact_[k] = compact
+
+    def _grow_distinct(self, idx: np.ndarray | None, out: np.ndarray | None, seed: int) -> HistTree:
+        """A ``"hist"`` tree of all candidate features on buffer samples ``idx`` (or all
+        but ``out``), grown on their distinct rows, each weighted by how often it was
+        drawn.  The root's histograms are the buffer's minus those of the rows left out
+        when those are fewer than the rows drawn (the same counts, fewer to add)."""
+        distinct = self._distinct_
+        max_depth = -1 if self.max_depth is None else int(self.max_depth)
+        hist = _hist_space(self.n_features_in_, max_depth)
+        if idx is not None and len(idx) < self.n_buffer_:
+            w = np.bincount(self._buf_u_[idx], minlength=distinct.n)
+            rows = np.flatnonzero(w)
+            ready = False
+        else:
+            empty = np.zeros(0, np.int64)
+            w, rows, ready = _kept_rows(
+                distinct.X,
+                distinct.y,
+                self._buf_u_,
+                empty if out is None else out,
+                distinct.count,
+                distinct.hist,
+                hist[0],
+            )
+        arrays = _grow_weighted(
+            distinct.X,
+            distinct.y,
+            w.astype(np.int32, copy=False),
+            rows,
+            max_depth,
+            int(self.min_samples_split),
+            seed,
+            hist,
+            ready,
+            _SMALL_ROWS,
+            _reciprocal_table(self.n_buffer_),  # the total weight is at most this
+        )
+        return HistTree(*arrays[:4], depth=int(arrays[4]))
 
     # -------------------------------------------------------------- prediction
     def _check_predict_X(self, X: Any) -> np.ndarray:
@@ -1131,9 +1527,9 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
     def tree_votes(self, X: np.ndarray) -> np.ndarray:
         """Number of trees voting salient for each sample.
 
-        With ``vote_cache > 0`` the per-tree votes on ``X`` are remembered (keyed by a
-        hash of its content), and a later call on the same samples only evaluates the
-        trees retrained since: re-evaluating the stored frames of the regions after an
+        With ``vote_cache > 0`` the per-tree votes on ``X`` are remembered (with a copy
+        of its content, compared in full), and a later call on the same samples only
+        evaluates the trees retrained since: re-evaluating the stored frames of the regions after an
         update costs ``trees_per_update`` trees instead of ``n_estimators``.  Results
         are identical with and without the cache.
 
@@ -1164,27 +1560,37 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         if not self.vote_cache or n_trees * n > _CACHE_MAX_BYTES // 4:
             votes = np.zeros(n, dtype=np.int32)
             for k in range(n_trees):
-                _add_votes(Xp, *self._compact_[k], votes, node)
+                _tree_add_votes(Xp, self._compact_[k], votes, node)
             return votes
         cache = self._vote_cache_
-        data = Xp.data if Xp.flags.c_contiguous else np.ascontiguousarray(Xp).data
-        key = (Xp.shape, Xp.dtype.str, zlib.crc32(data), zlib.adler32(data))
+        flat = Xp.reshape(-1)
+        key = (Xp.shape, Xp.dtype.str, flat[:: max(1, flat.size // _KEY_BYTES)].tobytes())
+        content = Xp.tobytes()
         entry = cache.pop(key, None)
-        if entry is None:
+        if entry is not None and entry[3] != content:
+            self._cache_bytes_ -= _entry_bytes(entry)
+            entry = None  # another sample set of the same key: replaced
+        added = entry is None
+        if added:
             per_tree = np.zeros((n_trees, n), dtype=np.int32)
+            total = np.zeros(n, dtype=np.int32)
             stale = np.arange(n_trees)
         else:
-            stamps, per_tree = entry
+            stamps, per_tree, total, _ = entry
             stale = np.flatnonzero(stamps != self._stamps_)
-            per_tree[stale] = 0
-        for k in stale:
-            _add_votes(Xp, *self._compact_[int(k)], per_tree[k], node)
-        cache[key] = (self._stamps_.copy(), per_tree)
-        self._cache_bytes_ += 0 if entry is not None else per_tree.nbytes
+        for k in stale.tolist():
+            compact = self._compact_[k]
+            if len(compact) == 3:  # packed nodes (see _compact_hist_tree)
+                _replace_votes_packed(Xp, *compact, per_tree[k], total, node)
+            else:
+                _replace_votes(Xp, *compact, per_tree[k], total, node)
+        entry = (self._stamps_.copy(), per_tree, total, content)
+        cache[key] = entry
+        self._cache_bytes_ += _entry_bytes(entry) if added else 0
         while len(cache) > self.vote_cache or self._cache_bytes_ > _CACHE_MAX_BYTES:
-            _, (_, old) = cache.popitem(last=False)
-            self._cache_bytes_ -= old.nbytes
-        return per_tree.sum(axis=0, dtype=np.int32)
+            _, old = cache.popitem(last=False)
+            self._cache_bytes_ -= _entry_bytes(old)
+        return total.copy()
 
     def saliency(self, X: np.ndarray) -> np.ndarray:
         """Fraction of trees voting salient.
