@@ -28,11 +28,12 @@ import json
 import os
 import subprocess
 import sys
-import tarfile
 import tempfile
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_simulation import REPO, _export  # noqa: E402
+
 N_FEATURES = 39
 SAMPLES = 256
 REGIONS = 6
@@ -87,20 +88,6 @@ def _worker(frames: int, labelled: int) -> None:
             histories[r][k % 10] = frame(r)
             pooled[r] = np.concatenate([X for X, _ in histories[r]])
     print(json.dumps({"fit_s": fit_s, "predict_s": predict_s, "votes": digest.hexdigest()}))
-
-
-def _export(rev: str, dest: Path) -> Path:
-    """The package of git revision ``rev`` under ``dest``; returns its ``src``."""
-    data = subprocess.run(
-        ["git", "-C", str(REPO), "archive", "--format=tar", rev, "src"],
-        check=True,
-        capture_output=True,
-    ).stdout
-    tar_path = dest / "rev.tar"
-    tar_path.write_bytes(data)
-    with tarfile.open(tar_path) as tar:
-        tar.extractall(dest, filter="tar")
-    return dest / "src"
 
 
 def _measure(src: Path | None, frames: int, labelled: int) -> dict:
