@@ -26,13 +26,12 @@ import argparse
 import hashlib
 import json
 import os
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_simulation import REPO, _export  # noqa: E402
+from bench_simulation import _export, run_worker  # noqa: E402
 
 N_FEATURES = 39
 SAMPLES = 256
@@ -96,10 +95,7 @@ def _measure(src: Path | None, frames: int, labelled: int) -> dict:
         env["PYTHONPATH"] = str(src)
     cmd = [sys.executable, __file__, "--worker", "--frames", str(frames)]
     cmd += ["--labelled", str(labelled)]
-    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=REPO)
-    if proc.returncode != 0:
-        raise SystemExit(f"benchmark worker failed ({src or 'this checkout'}):\n{proc.stderr}")
-    return json.loads(proc.stdout.strip().splitlines()[-1])
+    return run_worker(cmd, env, src)
 
 
 def main() -> None:

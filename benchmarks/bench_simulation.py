@@ -140,6 +140,12 @@ def _measure(src: Path | None, args: argparse.Namespace, strategies: list[str]) 
             value = src.parent / DEFAULT_CONFIG  # the revision's own defaults
         if value is not None:
             cmd += [f"--{key}", str(value)]
+    return run_worker(cmd, env, src)
+
+
+def run_worker(cmd: list[str], env: dict[str, str], src: Path | None) -> dict:
+    """Run a benchmark worker ``cmd`` from the checkout; its last stdout line, as JSON.
+    ``src``: the package it runs (None: this checkout's), named if it fails."""
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=REPO)
     if proc.returncode != 0:
         raise SystemExit(f"benchmark worker failed ({src or 'this checkout'}):\n{proc.stderr}")
