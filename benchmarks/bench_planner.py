@@ -10,15 +10,18 @@ matrix, greedy action):
 ``baseline``     the paper's mode written as a plain Python loop (lists, ``random``), the
                  same episodes, horizon and Eq. 6 updates; it runs ``--baseline-episodes``
                  episodes (default 20) and its time is scaled to 1000 episodes;
-``paper``        ``mode="paper"``: 1000 episodes x 3600 s, compiled with numba (goal 5 ms);
+``paper``        ``mode="paper"``: 1000 episodes x 3600 s, compiled with numba (goal 5 ms),
+                 stopped once Q has settled on every reachable pair (the default);
+``paper_full``   the same, every episode simulated in full (``settle=False``): the same
+                 Q to the bit, the cost of the walk alone after Q settles;
 ``exact``        ``mode="exact"``: value iteration on the same equations (goal 0.2 ms);
 ``time_aware``   ``mode="time_aware"``: the semi-MDP extension, value iteration.
 
 numba is warmed up (and its cache filled) before timing.  The variants run in
 interleaved passes; each prints the median and best pass, from wall-clock and CPU time,
-and its speed as a multiple of the baseline's; for ``paper`` and ``baseline`` the Eq. 6
-updates per decision and the time per update are printed too.  The load average is
-printed because the machine may be shared.  Run as
+and its speed as a multiple of the baseline's; for ``paper``, ``paper_full`` and
+``baseline`` the actions simulated per decision and the time per action are printed
+too.  The load average is printed because the machine may be shared.  Run as
 ``python benchmarks/bench_planner.py [--decisions N] [--passes P] [--baseline-episodes E]``.
 """
 
@@ -108,17 +111,19 @@ def main() -> None:
     scale = base_params.episodes / args.baseline_episodes
     planners = {
         "paper": Planner(nb, tt, base_params, seed=0),
+        "paper_full": Planner(nb, tt, base_params, seed=0, settle=False),
         "exact": Planner(nb, tt, PlannerParams(mode="exact")),
         "time_aware": Planner(nb, tt, PlannerParams(mode="time_aware")),
     }
     counts = {
         "paper": args.decisions,
+        "paper_full": args.decisions,
         "exact": 50 * args.decisions,
         "time_aware": 50 * args.decisions,
         "baseline": max(1, args.decisions // 10),
     }
     nb_l, tt_l = nb.tolist(), tt.tolist()
-    updates: dict[str, list[int]] = {"paper": [], "baseline": []}
+    updates: dict[str, list[int]] = {"paper": [], "paper_full": [], "baseline": []}
 
     def run(name: str, count: int) -> None:
         for i in range(count):
@@ -131,8 +136,8 @@ def main() -> None:
                 updates["baseline"].append(u)
             else:
                 planners[name].act(s, lp)
-                if name == "paper":
-                    updates["paper"].append(planners["paper"].last_updates)
+                if name in updates:
+                    updates[name].append(planners[name].last_updates)
 
     t0 = time.perf_counter()
     for name in planners:  # warm-up: numba compilation or cache load
@@ -159,7 +164,7 @@ def main() -> None:
         f"{'variant':<11} {'wall med':>10} {'wall best':>10} {'cpu med':>10} "
         f"{'cpu best':>10} {'x baseline':>11}  goal"
     )
-    for name in ("baseline", "paper", "exact", "time_aware"):
+    for name in ("baseline", "paper", "paper_full", "exact", "time_aware"):
         wall = [w for w, _ in times[name]]
         cpu = [c for _, c in times[name]]
         med = statistics.median(cpu)
@@ -169,14 +174,14 @@ def main() -> None:
             f"{name:<11} {statistics.median(wall) * 1e3:8.3f}ms {min(wall) * 1e3:8.3f}ms "
             f"{med * 1e3:8.3f}ms {min(cpu) * 1e3:8.3f}ms {base_cpu / med:10.0f}x  {verdict}"
         )
-    for name in ("baseline", "paper"):
+    for name in ("baseline", "paper", "paper_full"):
         per_decision = statistics.mean(updates[name])
         if name == "baseline":
             per_decision *= scale
         cpu = statistics.median(c for _, c in times[name])
         print(
-            f"{name}: {per_decision:,.0f} Eq. 6 updates per decision "
-            f"(1000 episodes), {cpu / per_decision * 1e9:.1f} ns per update (cpu)"
+            f"{name}: {per_decision:,.0f} simulated actions per decision "
+            f"(of 1000 episodes), {cpu / per_decision * 1e9:.1f} ns per action (cpu)"
         )
 
 

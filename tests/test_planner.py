@@ -175,9 +175,52 @@ def test_the_compiled_episodes_make_every_assignment_to_the_bit(case):
     seed = int(rng.integers(2**62))
     args = (nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon, greedy, seed)
     q_ref, updates_ref = _every_assignment(*args)
-    q, updates = _paper_kernel(*args)
+    q, updates = _paper_kernel(*args, False)
     assert updates == updates_ref
     np.testing.assert_array_equal(q.view(np.int64), q_ref.view(np.int64))
+    # stopped once every pair an episode could visit is assigned and none is stale
+    q_settled, simulated = _paper_kernel(*args, True)
+    assert simulated <= updates_ref
+    np.testing.assert_array_equal(q_settled.view(np.int64), q_ref.view(np.int64))
+
+
+def test_settled_episodes_stop_early_with_the_same_q_to_the_bit():
+    # At the paper's scale a decision's Q settles within a few episodes; the kernel then
+    # stops (every pair an episode could reach is assigned, none stale).  The Q matrix
+    # must be that of all the episodes, to the bit: graphs far larger than the horizon
+    # can cross (some regions never reached), zero-cost moves with a step cap,
+    # epsilon-greedy behaviour, zero and negative rewards.
+    stopped = paper_like = 0
+    for case in range(40):
+        rng = np.random.default_rng(500 + case)
+        n = int(rng.integers(2, 60))
+        nb, tt = random_graph(rng, n)
+        if case % 5 == 1:
+            tt[rng.random(tt.shape) < 0.3] = 0.0
+        lp = random_reward(rng, n)
+        if case % 7 == 2:
+            lp[rng.random(n) < 0.5] = 0.0
+        nb6 = np.column_stack([nb, np.arange(n)]).astype(np.int64)
+        cost6 = np.column_stack([tt, np.ones(n)])
+        r6 = np.zeros((n, 6))
+        r6[:, LEARN] = lp
+        greedy = case % 4 == 0
+        epsilon = 0.5 if greedy else 1.0
+        horizon = float(rng.choice([30.0, 200.0, 3600.0, 3600.0]))
+        cap = int(rng.choice([5, 10_000, 10_000]))
+        gamma = float(rng.choice([0.1, 0.3, 0.9]))
+        start = int(rng.integers(n))
+        seed = int(rng.integers(2**62))
+        args = (nb6, cost6, r6, start, gamma, 300, horizon, cap, epsilon, greedy, seed)
+        q_full, every = _paper_kernel(*args, False)
+        q, simulated = _paper_kernel(*args, True)
+        np.testing.assert_array_equal(q.view(np.int64), q_full.view(np.int64))
+        assert simulated <= every
+        if not greedy and horizon == 3600.0 and cap == 10_000:  # the paper's settings
+            paper_like += 1
+            stopped += simulated < every
+    assert paper_like >= 8
+    assert stopped >= 0.75 * paper_like, f"{stopped} of {paper_like} decisions stopped early"
 
 
 def test_exact_matches_shortest_path_closed_form():
@@ -358,7 +401,7 @@ def test_epsilon_greedy_behaviour():
     nb, tt = random_graph(rng, 20)
     lp = random_reward(rng, 20)
     params = PlannerParams(behaviour="epsilon_greedy", epsilon_behaviour=0.5)
-    planner = Planner(nb, tt, params, seed=3)
+    planner = Planner(nb, tt, params, seed=3, settle=False)
     q_exact = exact_q(nb, lp, 0.1)
     for s in range(20):
         if distinct_gap(q_exact[s]) > 1e-6:
@@ -374,17 +417,17 @@ def test_step_cap_stops_zero_cost_loops():
     params = PlannerParams(
         behaviour="epsilon_greedy", epsilon_behaviour=0.0, episodes=3, horizon_s=100.0
     )
-    planner = Planner(nb, tt, params, seed=0)
+    planner = Planner(nb, tt, params, seed=0, settle=False)
     planner.q_values(0, np.array([-1.0, -1.0]))
     assert planner.last_updates == 3 * 100  # default cap: horizon / learn time
-    capped = Planner(nb, tt, dataclasses.replace(params, max_steps_per_episode=7))
+    capped = Planner(nb, tt, dataclasses.replace(params, max_steps_per_episode=7), settle=False)
     capped.q_values(0, np.array([-1.0, -1.0]))
     assert capped.last_updates == 3 * 7
 
 
 def test_episode_length_follows_the_horizon():
     nb, tt = chain(3)  # every move 8 s, learn 1 s: uniform actions average 41/6 s
-    planner = Planner(nb, tt, PlannerParams(episodes=200), seed=0)
+    planner = Planner(nb, tt, PlannerParams(episodes=200), seed=0, settle=False)
     planner.q_values(1, np.ones(3))
     per_episode = planner.last_updates / 200
     assert abs(per_episode - 3600 / (41 / 6)) < 10

@@ -90,15 +90,22 @@ of decisions is therefore deterministic for a given seed.
 
 Cost
 ----
-A ``"paper"`` decision simulates one action per Eq. 6 update: about ``episodes *
-horizon_s / (mean action cost)``, i.e. 4-8 10^5 actions with 4-16 s moves and uniform
-actions.  Q settles after a few episodes (a few thousand assignments that change
-anything, ``gamma = 0.1``); after that an action only walks the graph (draw the action,
-look up the next region, advance the clock) and checks that the pair it updates is not
-stale.  About 2.7 ns per action on one core, 2 ms per decision
-(``benchmarks/bench_planner.py``), the same Q to the bit as making every assignment.  The
-walk is a chain of dependent loads; with the uniform behaviour it does not depend on Q
-and is unrolled two steps at a time.  The exact modes take tens of microseconds.
+A ``"paper"`` decision's episodes simulate about ``episodes * horizon_s / (mean action
+cost)`` actions, i.e. 4-8 10^5 with 4-16 s moves and uniform actions.  Q settles after a
+few episodes (a few thousand assignments that change anything, ``gamma = 0.1``); after
+that an action only walks the graph (draw the action, look up the next region, advance
+the clock) and checks that the pair it updates is not stale.  And once every pair an
+episode could reach within the horizon has been assigned and none is stale, no
+assignment can change Q any more: the episodes stop there (``settle``, the default).
+The Q matrix is the one all the episodes give, to the bit (tested against the loop that
+makes every assignment of every episode), and the random numbers the rest would have
+drawn are used by nothing else, since every decision seeds its own stream; so the runs
+are the same, byte for byte.  A decision then simulates a few thousand actions instead
+of a few hundred thousand (``benchmarks/bench_planner.py``).  When some reachable pair
+is never visited (a region at the edge of the horizon, or an episode cap of a few
+actions), every episode runs in full, at about 2.7 ns per action on one core.  The walk
+is a chain of dependent loads; with the uniform behaviour it does not depend on Q and is
+unrolled two steps at a time.  The exact modes take tens of microseconds.
 
 Greedy action and ties (Eq. 7)
 ------------------------------
@@ -346,10 +353,12 @@ def _predecessors(nb6):
 
 
 @numba.njit(cache=True, inline="always")
-def _assign(p, Q, V, r, nxt, stale, ptr, pred, gamma):
-    """Eq. 6 on the flat pair ``p = s * 6 + a``: ``Q[p] = r[p] + gamma * V[s2]``, then
-    ``V[s]`` follows, and a change of ``V[s]`` makes every pair leading to ``s`` stale."""
+def _assign(p, Q, V, r, nxt, stale, ptr, pred, gamma, reach, n_stale):
+    """Eq. 6 on the stale flat pair ``p = s * 6 + a``: ``Q[p] = r[p] + gamma * V[s2]``,
+    then ``V[s]`` follows, and a change of ``V[s]`` makes every pair leading to ``s``
+    stale.  Returns ``n_stale`` kept up to date: the stale pairs with ``reach`` 1."""
     stale[p] = False
+    n_stale -= reach[p]
     q = r[p] + gamma * V[nxt[p] // 6]
     if not _same(q, Q[p]):
         Q[p] = q
@@ -358,7 +367,65 @@ def _assign(p, Q, V, r, nxt, stale, ptr, pred, gamma):
         if not _same(v, V[s]):
             V[s] = v
             for i in range(ptr[s], ptr[s + 1]):
-                stale[pred[i]] = True
+                j = pred[i]
+                if not stale[j]:
+                    stale[j] = True
+                    n_stale += reach[j]
+    return n_stale
+
+
+@numba.njit(cache=True)
+def _reachable_pairs(nb6, cost6, start, horizon, cap):
+    """1 for every flat pair an episode from ``start`` could visit, 0 for the others.
+
+    A pair ``(s, a)`` is taken only while the clock is below ``horizon`` and fewer than
+    ``cap`` actions were taken, so only if the fastest way to ``s`` (Dijkstra on the
+    costs) takes less than ``horizon`` and the shortest one (in actions) fewer than
+    ``cap``.  The two need not be one path, so the set may hold pairs no episode can
+    reach, never the other way round; and the fastest time is compared with a margin of
+    ``1e-9`` of the horizon against the rounding of the episodes' running sum.
+    """
+    n = nb6.shape[0]
+    inf = np.inf
+    dist = np.full(n, inf)
+    done = np.zeros(n, np.bool_)
+    dist[start] = 0.0
+    for _ in range(n):
+        u = -1
+        best = inf
+        for s in range(n):
+            if not done[s] and dist[s] < best:
+                best = dist[s]
+                u = s
+        if u < 0:
+            break
+        done[u] = True
+        for a in range(6):
+            v = nb6[u, a]
+            d = dist[u] + cost6[u, a]
+            if d < dist[v]:
+                dist[v] = d
+    hops = np.full(n, -1, np.int64)
+    hops[start] = 0
+    queue = np.empty(n, np.int64)
+    queue[0] = start
+    head, tail = 0, 1
+    while head < tail:
+        u = queue[head]
+        head += 1
+        for a in range(6):
+            v = nb6[u, a]
+            if hops[v] < 0:
+                hops[v] = hops[u] + 1
+                queue[tail] = v
+                tail += 1
+    slack = 1e-9 * abs(horizon)
+    reach = np.zeros(6 * n, np.int64)
+    for s in range(n):
+        if dist[s] < horizon + slack and 0 <= hops[s] < cap:
+            for a in range(6):
+                reach[s * 6 + a] = 1
+    return reach
 
 
 @numba.njit(cache=True, inline="always")
@@ -368,8 +435,10 @@ def _uniform_action(z):
 
 
 @numba.njit(cache=True)
-def _paper_kernel(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon, greedy, seed):
-    """Q matrix and number of updates of ``episodes`` simulated episodes from ``start``.
+def _paper_kernel(
+    nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon, greedy, seed, settle=True
+):
+    """Q matrix and number of simulated actions of ``episodes`` episodes from ``start``.
 
     ``nb6``, ``cost6`` and ``r6`` are ``(S, 6)``: next region, cost in seconds and
     reward of the five moves and learn.  The random numbers come from splitmix64
@@ -381,17 +450,35 @@ def _paper_kernel(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon,
     already there is skipped: ``stale[s, a]`` is False once ``Q[s, a]`` was assigned
     from the current ``V[s2]`` and turns True again only when ``V[s2]`` changes.  Once
     Q has settled on the pairs visited so far, an action is the walk alone (draw, next
-    region, clock) until a pair is visited for the first time.  The Q matrix is the
-    one that making every assignment gives, to the bit (tested against that loop).
-    With the uniform behaviour the walk does not depend on Q; it is unrolled by two
-    steps with a table of two-step successors so that the chain of dependent loads is
-    half as long.
+    region, clock) until a pair is visited for the first time.
+
+    With ``settle`` (the default), the episodes stop as soon as every pair an episode
+    could visit (:func:`_reachable_pairs`) has been assigned and none is stale: from
+    then on every assignment would write the bits already there, so the rest of the
+    episodes cannot change Q, and the random numbers they would draw are used by
+    nothing else (each decision seeds its own stream).  The Q matrix is the one that
+    making every assignment of every episode gives, to the bit (tested against that
+    loop); the count returned is that of the actions simulated, all of them without
+    ``settle``.  With the uniform behaviour the walk does not depend on Q; it is
+    unrolled by two steps with a table of two-step successors so that the chain of
+    dependent loads is half as long.
     """
     n = nb6.shape[0]
     Q = np.zeros(6 * n)
     V = np.zeros(n)  # V[s] = _row_max(Q, 6 s), kept in step with Q
     stale = np.ones(6 * n, np.bool_)
     ptr, pred = _predecessors(nb6)
+    if settle:
+        reach = _reachable_pairs(nb6, cost6, start, horizon, cap)
+    else:  # never all assigned: unreachable pairs stay stale
+        reach = np.ones(6 * n, np.int64)
+    n_stale = np.int64(0)
+    for p in range(6 * n):
+        n_stale += reach[p]
+    # with settle off, an unreachable pair keeps n_stale above 0; with it on, a pair
+    # that cannot be visited counts for nothing
+    if not settle:
+        n_stale += 1
     nxt = np.empty(6 * n, np.int64)  # 6 * the region a pair leads to: its row in Q
     cost = np.empty(6 * n)
     r = np.empty(6 * n)
@@ -402,6 +489,8 @@ def _paper_kernel(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon,
             r[s * 6 + a] = r6[s, a]
     state = np.uint64(seed)
     updates = 0
+    if n_stale == 0:  # no pair can be visited
+        return Q.reshape((n, 6)), updates
     if greedy:
         Q2 = Q.reshape((n, 6))  # a view of Q
         for _ in range(episodes):
@@ -417,11 +506,16 @@ def _paper_kernel(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon,
                 else:
                     p = b + _greedy_nb(Q2, b // 6)
                 if stale[p]:
-                    _assign(p, Q, V, r, nxt, stale, ptr, pred, gamma)
+                    n_stale = _assign(p, Q, V, r, nxt, stale, ptr, pred, gamma, reach, n_stale)
+                    if n_stale == 0:
+                        k += 1
+                        break
                 t += cost[p]
                 b = nxt[p]
                 k += 1
             updates += k
+            if n_stale == 0:
+                break
         return Q.reshape((n, 6)), updates
     two = np.empty(8 * 6 * n, np.int64)  # two[8 p + a]: the row after pair p, then action a
     for p in range(6 * n):
@@ -442,19 +536,23 @@ def _paper_kernel(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon,
             p2 = nxt[p1] + a2
             b = two[8 * p1 + a2]
             if stale[p1]:
-                _assign(p1, Q, V, r, nxt, stale, ptr, pred, gamma)
+                n_stale = _assign(p1, Q, V, r, nxt, stale, ptr, pred, gamma, reach, n_stale)
             t += cost[p1]
             k += 1
+            if n_stale == 0:
+                break
             if not (t < horizon and k < cap):
                 state = state - GOLDEN
                 break
             if stale[p2]:
-                _assign(p2, Q, V, r, nxt, stale, ptr, pred, gamma)
+                n_stale = _assign(p2, Q, V, r, nxt, stale, ptr, pred, gamma, reach, n_stale)
             t += cost[p2]
             k += 1
-            if not (t < horizon and k < cap):
+            if n_stale == 0 or not (t < horizon and k < cap):
                 break
         updates += k
+        if n_stale == 0:
+            break
     return Q.reshape((n, 6)), updates
 
 
@@ -471,6 +569,8 @@ def paper_q(
     state: int,
     params: PlannerParams,
     seed: int,
+    *,
+    settle: bool = True,
 ) -> tuple[np.ndarray, int]:
     """Q matrix of the paper's method from simulated episodes started in ``state``.
 
@@ -487,12 +587,15 @@ def paper_q(
         ``episodes``, ``horizon_s``, ``gamma``, behaviour and step cap.
     seed : int
         Seed in ``[0, 2**63)`` of the episodes' random numbers.
+    settle : bool
+        Stop once Q has settled on every pair the episodes could visit (the same Q to
+        the bit; :func:`_paper_kernel`), or simulate every episode in full.
 
     Returns
     -------
     Q : (S, 6) float64 array
     updates : int
-        Number of Eq. 6 updates (simulated actions) made.
+        Number of simulated actions (Eq. 6 updates, made or skipped as settled).
     """
     cap = params.max_steps_per_episode
     if cap is None:
@@ -513,6 +616,7 @@ def paper_q(
         eps,
         greedy,
         np.int64(seed),
+        bool(settle),
     )
     return q, int(updates)
 
@@ -686,6 +790,10 @@ class Planner:
         ``rng``, not both; with neither, the Generator draws fresh OS entropy.
     rng : numpy.random.Generator or None
         Generator to use instead of a seed (it is used, not copied).
+    settle : bool
+        ``"paper"`` mode: stop a decision's episodes once Q has settled on every pair
+        they could visit (the default; the same Q to the bit, see :func:`_paper_kernel`),
+        or simulate every episode in full (``False``: slower, for tests and benchmarks).
 
     Raises
     ------
@@ -703,9 +811,11 @@ class Planner:
         *,
         seed: int | None = None,
         rng: np.random.Generator | None = None,
+        settle: bool = True,
     ) -> None:
         if seed is not None and rng is not None:
             raise ValueError("give seed or rng, not both")
+        self.settle = bool(settle)
         self.params = PlannerParams() if params is None else params
         if not isinstance(self.params, PlannerParams):
             raise TypeError(f"params must be a PlannerParams, got {type(self.params).__name__}")
@@ -719,7 +829,7 @@ class Planner:
         elif p.mode == "time_aware":
             g = float(p.gamma_per_s)
             self._disc6 = _six(self.neighbours, g**self.travel_time_s, g**p.learn_time_s)[1]
-        self.last_updates = 0  # Eq. 6 updates of the last "paper" decision
+        self.last_updates = 0  # simulated actions of the last "paper" decision
 
     def _check(self, state: Any, reward: Any) -> tuple[int, np.ndarray]:
         if isinstance(state, bool) or not isinstance(state, int | np.integer):
@@ -767,7 +877,7 @@ class Planner:
         p = self.params
         if p.mode == "paper":
             seed = int(self.rng.integers(0, 2**63 - 1, dtype=np.int64))
-            q, updates = paper_q(self._nb6, self._cost6, r, state, p, seed)
+            q, updates = paper_q(self._nb6, self._cost6, r, state, p, seed, settle=self.settle)
             self.last_updates = int(updates)
             return q
         return _solve(self._nb6, self._disc6, r)
