@@ -39,6 +39,15 @@ def test_default_experiment_is_paper_scale():
     assert cfg["synthetic"]["corridor_sequences"] >= 1
 
 
+def test_odometry_threads_zero_means_every_core():
+    # the odometry's own parameters take 0 (no limit); the schema must let it through
+    from rliac.perception.odometry import OdometryParams
+
+    cfg = rc.validate_config({"experiment": "x", "odometry": {"threads": 0}})
+    assert cfg["odometry"]["threads"] == 0
+    assert OdometryParams.from_config(cfg["odometry"]).threads == 0
+
+
 def test_defaults_are_not_shared_between_configs():
     a = rc.validate_config({"experiment": "a"})
     a["synthetic"]["rooms"] = 2
@@ -63,6 +72,7 @@ def test_defaults_are_not_shared_between_configs():
             "match",
         ),
         ({"results": {"stand_in": {"rnd": 3}}}, "results.stand_in.rnd", "not of type"),
+        ({"odometry": {"threads": -1}}, "odometry.threads", "minimum"),
     ],
 )
 def test_bad_values_name_the_key(patch, key, words):

@@ -267,7 +267,7 @@ properties:
         items: {type: string, enum: [hybrid, point_to_plane, intensity]}
         default: [point_to_plane, intensity]
       max_skipped_frames: {type: integer, minimum: 0, default: 2}
-      threads: {type: integer, minimum: 1, default: 1}
+      threads: {type: integer, minimum: 0, default: 1}
   groundtruth:
     type: object
     additionalProperties: false
