@@ -353,8 +353,9 @@ def test_all_features_kernel_grows_the_reference_tree(rng, max_depth):
     y = ((X[:, 0].astype(int) + 40 * X[:, 3] + rng.integers(0, 60, 3000)) > 250).astype(np.int8)
     idx = np.sort(rng.choice(3000, 2400, replace=False)).astype(np.int64)
     for seed in range(8):
-        a = _build_hist_tree(X, y, idx.copy(), max_depth, X.shape[1], 10, seed)
-        b = _build_hist_tree_all(X, y, np.ones(len(X), np.int32), idx.copy(), max_depth, 10, seed)
+        ones = np.ones(len(X), np.int32)
+        a = _build_hist_tree(X, y, ones, idx.copy(), max_depth, X.shape[1], 10, seed)
+        b = _build_hist_tree_all(X, y, ones, idx.copy(), max_depth, 10, seed)
         assert a[4] == b[4] and len(a[0]) > 5
         for u, v in zip(a[:4], b[:4], strict=True):
             np.testing.assert_array_equal(u, v)
@@ -377,7 +378,8 @@ def test_weighted_kernel_on_distinct_rows_grows_the_tree_of_the_repeated_rows(rn
         idx = np.sort(rng.choice(len(X), 3200, replace=False)).astype(np.int64)
         w = np.bincount(rows[idx], minlength=300).astype(np.int32)
         assert w.max() > 5  # really repeated
-        a = _build_hist_tree(X, y, idx.copy(), max_depth, X.shape[1], 10, seed)
+        ones = np.ones(len(X), np.int32)
+        a = _build_hist_tree(X, y, ones, idx.copy(), max_depth, X.shape[1], 10, seed)
         b = _build_hist_tree_all(base, y_base, w, np.flatnonzero(w), max_depth, 10, seed)
         assert a[4] == b[4] and len(a[0]) > 5
         for u, v in zip(a[:4], b[:4], strict=True):
@@ -441,7 +443,8 @@ def test_weighted_kernel_grows_the_reference_tree_on_random_inputs():
         max_depth = int(rng.choice([1, 2, 4, 10, -1]))
         mss = int(rng.choice([2, 3, 10, 40]))
         seed = int(rng.integers(2**31 - 1))
-        ref = _build_hist_tree(X, y, np.repeat(idx, w), max_depth, d, mss, seed)
+        ones = np.ones(n, np.int32)
+        ref = _build_hist_tree(X, y, ones, np.repeat(idx, w), max_depth, d, mss, seed)
         n_nodes.append(len(ref[0]))
         for small_rows in (0, 1, 8, 64, n):
             got = _build_hist_tree_all(X, y, w, idx.copy(), max_depth, mss, seed, small_rows)
@@ -454,6 +457,13 @@ def test_weighted_kernel_grows_the_reference_tree_on_random_inputs():
         got = _grow_weighted(X, y, w, idx.copy(), max_depth, mss, seed, hist, True, 8, short)
         for u, v in zip(ref[:4], got[:4], strict=True):
             np.testing.assert_array_equal(u, v, err_msg=f"case {case}, root given")
+        # a few random candidates per node: the weighted rows against their copies
+        k = int(rng.integers(1, d + 1))
+        sampled = _build_hist_tree(X, y, ones, np.repeat(idx, w), max_depth, k, mss, seed)
+        got = _build_hist_tree(X, y, w, idx[::-1].copy(), max_depth, k, mss, seed)
+        assert got[4] == sampled[4], case
+        for u, v in zip(sampled[:4], got[:4], strict=True):
+            np.testing.assert_array_equal(u, v, err_msg=f"case {case}, {k} candidates")
     assert max(n_nodes) > 60 and min(n_nodes) == 1  # deep trees and single leaves
 
 
@@ -504,19 +514,27 @@ def test_distinct_rows_count_the_buffer_and_its_histogram(rng, buffer_size):
     assert f.n_samples_seen_ == 1500 and f.n_buffer_ == (buffer_size or 1500)
 
 
+@pytest.mark.parametrize("max_features", [None, 3])
 @pytest.mark.parametrize("subsample", [1.0, 0.8, 0.3])
-def test_forest_trees_are_the_reference_trees_of_their_draws(rng, subsample):
+def test_forest_trees_are_the_reference_trees_of_their_draws(rng, subsample, max_features):
     """Replaying the forest's draws: every tree is the one the general kernel grows on
-    the buffer samples drawn for it (repeated frames, root histograms from the buffer,
-    small nodes scanned row by row: none of it changes a tree)."""
+    the buffer samples drawn for it, each sample once (repeated frames, trees grown on
+    distinct rows with weights, root histograms from the buffer, small nodes scanned row
+    by row: none of it changes a tree), with every feature or 3 random ones per node."""
     import copy as copy_module
 
     from rliac.explore.learner import _SEED_HIGH, _build_hist_tree
 
     f = OnlineRandomForest(
-        n_estimators=6, trees_per_update=2, subsample=subsample, max_depth=8, random_state=3
+        n_estimators=6,
+        trees_per_update=2,
+        subsample=subsample,
+        max_depth=8,
+        max_features=max_features,
+        random_state=3,
     )
     frames = [make_batch(rng, 120) for _ in range(3)]
+    candidates = D if max_features is None else max_features
     for step in range(7):
         g = copy_module.deepcopy(getattr(f, "random_state_", None))
         f.partial_fit(*frames[step % 3])
@@ -538,7 +556,10 @@ def test_forest_trees_are_the_reference_trees_of_their_draws(rng, subsample):
                 keep = np.ones(n, dtype=bool)
                 keep[g.choice(n, n - m, replace=False, shuffle=False)] = False
                 idx = np.flatnonzero(keep)
-            ref = _build_hist_tree(f.buffer_X_, f.buffer_y_, idx.astype(np.int64), 8, D, 10, seed)
+            ones = np.ones(n, np.int32)
+            ref = _build_hist_tree(
+                f.buffer_X_, f.buffer_y_, ones, idx.astype(np.int64), 8, candidates, 10, seed
+            )
             tree = f.estimators_[k]
             assert tree.depth == ref[4]
             for u, v in zip(

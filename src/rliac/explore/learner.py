@@ -9,10 +9,10 @@ score in [0, 1].  :class:`OnlineRandomForest` follows the authors' implementatio
 * every sample ever given to :meth:`OnlineRandomForest.partial_fit` is kept in a
   sample buffer (optionally capped with reservoir sampling, see ``buffer_size``); a
   frame learnt again adds its samples again (the buffer weighs it twice).  A ``"hist"``
-  tree is grown on the distinct rows of its draw, each weighted by how often it was
-  drawn, which gives the tree of the rows themselves (every split depends only on
-  class counts) at the cost of the distinct rows: a robot that learns the same frames
-  over and over grows its trees on a tenth of its buffer;
+  tree (with any ``max_features``) is grown on the distinct rows of its draw, each
+  weighted by how often it was drawn, which gives the tree of the rows themselves
+  (every split depends only on class counts) at the cost of the distinct rows: a robot
+  that learns the same frames over and over grows its trees on a tenth of its buffer;
 * the **first** update trains all ``n_estimators`` trees, each on its own random
   ``subsample`` fraction of the buffer drawn without replacement (as the authors'
   code does; not a bootstrap).  As in the authors' code, the first update waits
@@ -130,10 +130,14 @@ def _reciprocals(n):
 
 
 @numba.njit(cache=True, nogil=True)
-def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, seed):
+def _build_hist_tree(Xb, y, w, idx, max_depth, max_features, min_samples_split, seed):
     """Grow one tree on binned features (uint8) with best Gini splits.
 
-    ``idx`` (int64, the training rows) is reordered in place.  Returns
+    ``idx`` (int64, the training rows) is reordered in place; row ``s`` counts ``w[s]``
+    times (int), so that a tree grown on distinct rows weighted by their copies is the
+    tree grown on the copies themselves: every count (samples, salient samples,
+    histogram bins) is the same integer, and the rows' order within a node changes
+    nothing.  Returns
     ``children`` (n_nodes, 2) int32 (a leaf points to itself), ``feature`` int32 (0 at
     leaves), ``threshold`` uint8 (go right if bin > threshold; 255 at leaves),
     ``salient`` uint8 (the leaf's vote, majority class, 0 on a tie) and the depth.
@@ -142,7 +146,10 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
     state = np.uint64(seed)
     n = idx.shape[0]
     d = Xb.shape[1]
-    cap = 2 * n - 1
+    total = 0
+    for i in range(n):
+        total += w[idx[i]]
+    cap = max(2 * n - 1, 1)  # a split separates rows, so at most 2 n - 1 nodes
     if max_depth >= 0 and max_depth < 30:
         cap = min(cap, 2 ** (max_depth + 1) - 1)
     children = np.empty((cap, 2), np.int32)
@@ -154,7 +161,7 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
     st_end = np.empty(cap, np.int64)
     st_depth = np.empty(cap, np.int64)
     feats = np.arange(d)
-    inv = _reciprocals(n)
+    inv = _reciprocals(total)
     hn = np.zeros(256, np.int64)
     hp = np.zeros(256, np.int64)
     sp = 1
@@ -174,10 +181,12 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
         children[node, 1] = node
         if depth > tree_depth:
             tree_depth = depth
-        m = end - start
+        m = 0
         p = 0
         for i in range(start, end):
-            p += y[idx[i]]
+            s = idx[i]
+            m += w[s]
+            p += w[s] * y[s]
         salient[node] = 1 if 2 * p > m else 0
         if (max_depth >= 0 and depth >= max_depth) or m < min_samples_split or p == 0 or p == m:
             continue
@@ -199,8 +208,8 @@ def _build_hist_tree(Xb, y, idx, max_depth, max_features, min_samples_split, see
             for i in range(start, end):
                 s = idx[i]
                 b = Xb[s, f]
-                hn[b] += 1
-                hp[b] += y[s]
+                hn[b] += w[s]
+                hp[b] += w[s] * y[s]
             lo = 0
             while hn[lo] == 0:
                 lo += 1
@@ -1428,8 +1437,11 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
             out = rng.choice(n, n - m, replace=False, shuffle=False)
             idx = None
         d = self.n_features_in_
-        if self._kind_ == "hist" and _n_candidates(self.max_features, d) >= d:
-            tree = self._grow_distinct(idx, out, seed)
+        if self._kind_ == "hist":
+            if _n_candidates(self.max_features, d) >= d:
+                tree = self._grow_distinct(idx, out, seed)
+            else:
+                tree = self._grow_distinct_sampled(idx, out, seed)
             compact = _compact_hist_tree(tree)
             self.estimators_[k] = tree
             self._compact_[k] = compact
@@ -1438,33 +1450,50 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
             keep = np.ones(n, dtype=bool)
             keep[out] = False
             idx = np.flatnonzero(keep)
-        if self._kind_ == "hist":
-            max_depth = -1 if self.max_depth is None else int(self.max_depth)
-            arrays = _build_hist_tree(
-                self._buf_X_,
-                self._buf_y_,
-                idx.astype(np.int64),
-                max_depth,
-                _n_candidates(self.max_features, d),
-                int(self.min_samples_split),
-                seed,
-            )
-            tree = HistTree(*arrays[:4], depth=int(arrays[4]))
-            compact = _compact_hist_tree(tree)
-        else:
-            max_features = self.max_features
-            if _is_int(max_features):
-                max_features = min(int(max_features), d)
-            tree = _SKLEARN_TREES[self._kind_](
-                max_depth=self.max_depth,
-                max_features=max_features,
-                min_samples_split=self.min_samples_split,
-                random_state=seed,
-            )
-            tree.fit(self._buf_X_[idx], self._buf_y_[idx], check_input=False)
-            compact = _compact_sklearn_tree(tree)
+        max_features = self.max_features
+        if _is_int(max_features):
+            max_features = min(int(max_features), d)
+        tree = _SKLEARN_TREES[self._kind_](
+            max_depth=self.max_depth,
+            max_features=max_features,
+            min_samples_split=self.min_samples_split,
+            random_state=seed,
+        )
+        tree.fit(self._buf_X_[idx], self._buf_y_[idx], check_input=False)
         self.estimators_[k] = tree
-        self._compact_[k] = compact
+        self._compact_[k] = _compact_sklearn_tree(tree)
+
+    def _drawn_weights(self, idx: np.ndarray | None, out: np.ndarray | None) -> np.ndarray:
+        """(n_distinct,) int64: the copies of each distinct row among buffer samples
+        ``idx``, or among all buffer samples but ``out``."""
+        distinct = self._distinct_
+        if idx is not None:
+            return np.bincount(self._buf_u_[idx], minlength=distinct.n)
+        w = distinct.count.copy()
+        if out is not None:
+            w -= np.bincount(self._buf_u_[out], minlength=distinct.n)
+        return w
+
+    def _grow_distinct_sampled(
+        self, idx: np.ndarray | None, out: np.ndarray | None, seed: int
+    ) -> HistTree:
+        """A ``"hist"`` tree of ``max_features`` random candidates per node
+        (:func:`_build_hist_tree`) on buffer samples ``idx`` (or all but ``out``), grown
+        on their distinct rows, each weighted by how often it was drawn: the tree grown
+        on the drawn samples themselves, at the cost of the distinct rows."""
+        distinct = self._distinct_
+        w = self._drawn_weights(idx, out)
+        arrays = _build_hist_tree(
+            distinct.X,
+            distinct.y,
+            w,
+            np.flatnonzero(w),
+            -1 if self.max_depth is None else int(self.max_depth),
+            _n_candidates(self.max_features, self.n_features_in_),
+            int(self.min_samples_split),
+            seed,
+        )
+        return HistTree(*arrays[:4], depth=int(arrays[4]))
 
     def _grow_distinct(self, idx: np.ndarray | None, out: np.ndarray | None, seed: int) -> HistTree:
         """A ``"hist"`` tree of all candidate features on buffer samples ``idx`` (or all
