@@ -147,6 +147,29 @@ def _every_assignment(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsi
     return q, updates
 
 
+def _kernel_case(rng, n, *, zero_costs, zero_rewards, greedy, horizons, caps, episodes):
+    """Arguments of :func:`_paper_kernel` for a random graph of ``n`` regions: some free
+    moves and some zero rewards if asked, uniform or epsilon-greedy (0.5) behaviour, a
+    horizon and a step cap drawn from the given choices."""
+    nb, tt = random_graph(rng, n)
+    if zero_costs:
+        tt[rng.random(tt.shape) < 0.3] = 0.0
+    lp = random_reward(rng, n)
+    if zero_rewards:
+        lp[rng.random(n) < 0.5] = 0.0
+    nb6 = np.column_stack([nb, np.arange(n)]).astype(np.int64)
+    cost6 = np.column_stack([tt, np.ones(n)])
+    r6 = np.zeros((n, 6))
+    r6[:, LEARN] = lp
+    epsilon = 0.5 if greedy else 1.0
+    horizon = float(rng.choice(horizons))
+    cap = int(rng.choice(caps))
+    gamma = float(rng.choice([0.1, 0.3, 0.9]))
+    start = int(rng.integers(n))
+    seed = int(rng.integers(2**62))
+    return (nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon, greedy, seed)
+
+
 @pytest.mark.parametrize("case", range(24))
 def test_the_compiled_episodes_make_every_assignment_to_the_bit(case):
     # The kernel skips assignments that would write the bits already there and walks two
@@ -155,25 +178,16 @@ def test_the_compiled_episodes_make_every_assignment_to_the_bit(case):
     # moves (the step cap binds), episodes that end after an odd or even number of steps.
     rng = np.random.default_rng(100 + case)
     n = int(rng.integers(2, 13))
-    nb, tt = random_graph(rng, n)
-    if case % 4 == 1:
-        tt[rng.random(tt.shape) < 0.3] = 0.0
-    lp = random_reward(rng, n)
-    if case % 6 == 2:
-        lp[rng.random(n) < 0.5] = 0.0
-    nb6 = np.column_stack([nb, np.arange(n)]).astype(np.int64)
-    cost6 = np.column_stack([tt, np.ones(n)])
-    r6 = np.zeros((n, 6))
-    r6[:, LEARN] = lp
-    greedy = case % 3 == 0
-    epsilon = 0.5 if greedy else 1.0
-    horizon = float(rng.choice([0.5, 1.0, 7.0, 60.0, 400.0]))
-    cap = int(rng.choice([1, 2, 3, 50, 10_000]))
-    gamma = float(rng.choice([0.1, 0.3, 0.9]))
-    episodes = int(rng.integers(1, 40))
-    start = int(rng.integers(n))
-    seed = int(rng.integers(2**62))
-    args = (nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon, greedy, seed)
+    args = _kernel_case(
+        rng,
+        n,
+        zero_costs=case % 4 == 1,
+        zero_rewards=case % 6 == 2,
+        greedy=case % 3 == 0,
+        horizons=[0.5, 1.0, 7.0, 60.0, 400.0],
+        caps=[1, 2, 3, 50, 10_000],
+        episodes=int(rng.integers(1, 40)),
+    )
     q_ref, updates_ref = _every_assignment(*args)
     q, updates = _paper_kernel(*args, False)
     assert updates == updates_ref
@@ -193,29 +207,21 @@ def test_settled_episodes_stop_early_with_the_same_q_to_the_bit():
     stopped = paper_like = 0
     for case in range(40):
         rng = np.random.default_rng(500 + case)
-        n = int(rng.integers(2, 60))
-        nb, tt = random_graph(rng, n)
-        if case % 5 == 1:
-            tt[rng.random(tt.shape) < 0.3] = 0.0
-        lp = random_reward(rng, n)
-        if case % 7 == 2:
-            lp[rng.random(n) < 0.5] = 0.0
-        nb6 = np.column_stack([nb, np.arange(n)]).astype(np.int64)
-        cost6 = np.column_stack([tt, np.ones(n)])
-        r6 = np.zeros((n, 6))
-        r6[:, LEARN] = lp
-        greedy = case % 4 == 0
-        epsilon = 0.5 if greedy else 1.0
-        horizon = float(rng.choice([30.0, 200.0, 3600.0, 3600.0]))
-        cap = int(rng.choice([5, 10_000, 10_000]))
-        gamma = float(rng.choice([0.1, 0.3, 0.9]))
-        start = int(rng.integers(n))
-        seed = int(rng.integers(2**62))
-        args = (nb6, cost6, r6, start, gamma, 300, horizon, cap, epsilon, greedy, seed)
+        args = _kernel_case(
+            rng,
+            int(rng.integers(2, 60)),
+            zero_costs=case % 5 == 1,
+            zero_rewards=case % 7 == 2,
+            greedy=case % 4 == 0,
+            horizons=[30.0, 200.0, 3600.0, 3600.0],
+            caps=[5, 10_000, 10_000],
+            episodes=300,
+        )
         q_full, every = _paper_kernel(*args, False)
         q, simulated = _paper_kernel(*args, True)
         np.testing.assert_array_equal(q.view(np.int64), q_full.view(np.int64))
         assert simulated <= every
+        horizon, cap, greedy = args[6], args[7], args[9]
         if not greedy and horizon == 3600.0 and cap == 10_000:  # the paper's settings
             paper_like += 1
             stopped += simulated < every
