@@ -115,7 +115,11 @@ def test_trajectory_matches_truth(data, results, name):
 def test_half_resolution(data, name):
     seq = data[1][name]
     res = estimate_trajectory(seq.frames, SPEC.intrinsics, HALF)
-    assert res.n_ok == len(seq.frames) - 1
+    # At half resolution one step may fail the success test on some processors (Open3D's
+    # vector code rounds differently: on an AMD Zen 3, 18 of room1_1's 19 steps succeed,
+    # all 19 on an Intel Xeon); the frame is then skipped and bridged by the next step,
+    # and the trajectory must still be accurate.
+    assert res.n_ok >= len(seq.frames) - 2
     errors = tq.trajectory_errors(res.poses, seq.truth)
     assert errors.ate_rmse_m < ATE_HALF_MAX_M
     assert errors.rot_max_deg < ROT_HALF_MAX_DEG

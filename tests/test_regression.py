@@ -137,7 +137,8 @@ def test_refresh_and_check_commands(ci_summary, tmp_path, capsys):
     assert json.loads(platform_file.read_text())["fingerprint"] == regression.fingerprint()
     capsys.readouterr()
     assert main(["regression", "check", str(ci_summary), "--expected", str(out)]) == 0
-    assert capsys.readouterr().out.startswith("exact check (the platform the values were")
+    text = capsys.readouterr().out
+    assert text.startswith("exact check (the platform the values of expected.tsv were made on")
 
     # the same values in a summary with other bytes (a column that is not checked)
     summary = pd.read_csv(ci_summary, sep="\t", dtype=str, keep_default_na=False)
@@ -171,3 +172,40 @@ def test_check_without_platform_file_is_a_tolerance_check(ci_summary, tmp_path):
     shutil.copy(EXPECTED, tmp_path / "ci_summary.tsv")
     check = regression.check_files(ci_summary, tmp_path / "ci_summary.tsv")
     assert check.mode == "tolerance" and "no platform file" in check.why
+
+
+def test_the_values_made_on_this_platform_are_chosen_among_several(ci_summary, tmp_path, capsys):
+    # the main file made elsewhere (another CPU, a value moved far beyond the tolerance)
+    main_file = tmp_path / "ci_summary.tsv"
+    assert main(["regression", "refresh", str(ci_summary), "--expected", str(main_file)]) == 0
+    expected = regression.read_expected(main_file)
+    expected.loc[0, "auc"] += 0.25
+    expected.to_csv(main_file, sep="\t", index=False, lineterminator="\n", float_format="%.10g")
+    record = json.loads(regression.platform_path(main_file).read_text())
+    record["fingerprint"]["llvm_cpu"] = "another-cpu"
+    regression.platform_path(main_file).write_text(json.dumps(record))
+    check = regression.check_files(ci_summary, main_file)
+    assert check.mode == "tolerance" and any("auc" in p for p in check.problems)
+
+    # a variant made on yet another platform is not taken
+    stranger = tmp_path / "ci_summary@stranger.tsv"
+    shutil.copy(main_file, stranger)
+    regression.platform_path(main_file).rename(regression.platform_path(stranger))
+    assert regression.platform_variants(main_file) == [main_file, stranger]
+    assert regression.check_files(ci_summary, main_file).mode == "tolerance"
+
+    # the values of this platform, beside it: an exact check against them
+    here = tmp_path / "ci_summary@here.tsv"
+    assert main(["regression", "refresh", str(ci_summary), "--expected", str(here)]) == 0
+    assert regression.platform_variants(main_file) == [main_file, here, stranger]
+    check = regression.check_files(ci_summary, main_file)
+    assert check.mode == "exact" and check.problems == [], check.problems
+    assert "ci_summary@here.tsv" in check.why
+    capsys.readouterr()
+    assert main(["regression", "check", str(ci_summary), "--expected", str(main_file)]) == 0
+    # a value of this platform's file moved: found exactly
+    moved = regression.read_expected(here)
+    moved.loc[1, "frames"] += 0.01
+    moved.to_csv(here, sep="\t", index=False, lineterminator="\n", float_format="%.10g")
+    check = regression.check_files(ci_summary, main_file)
+    assert check.mode == "exact" and any("frames" in p for p in check.problems)

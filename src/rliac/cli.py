@@ -594,9 +594,9 @@ def _cmd_regression(args) -> int:
     for line in check.problems:
         print(line)
     if check.problems:
-        print(f"{len(check.problems)} difference(s) from {args.expected}", file=sys.stderr)
+        print(f"{len(check.problems)} difference(s) from {check.expected}", file=sys.stderr)
         return 1
-    print(f"{args.summary} matches {args.expected}")
+    print(f"{args.summary} matches {check.expected}")
     return 0
 
 

@@ -19,10 +19,22 @@ Runs are deterministic on one platform, so the check has two modes:
     the expected table (:func:`tolerances`). Swapping two strategies' runs, or moving one
     row by the smallest gap between two strategies, is still a difference.
 
-Refresh the expected values after an intended change of behaviour::
+The bits of a run do depend on the platform: on an AMD Zen 3 processor the CI subset's
+runs differ from those made on an Intel one by more than any rounding (RND's runs differ,
+and their path depends on no floating-point value: the perception differs), so a
+tolerance check across such platforms fails. The same configuration's values can
+therefore be kept for several platforms: ``<stem>@<tag>.tsv`` beside the expected file,
+each with its own platform file (:func:`platform_variants`). The ``auto`` check is
+exact against the values made on this platform, whichever file holds them, and a
+tolerance check against the main file when none was made here.
+
+Refresh the expected values after an intended change of behaviour, on every platform
+that has some (the main file and each ``@<tag>`` one)::
 
     snakemake --cores 2 results/ci/tables/summary.tsv --configfile config/ci.yaml
     rliac regression refresh results/ci/tables/summary.tsv
+    rliac regression refresh results/ci/tables/summary.tsv \
+        --expected tests/regression/ci_summary@znver3.tsv
 """
 
 from __future__ import annotations
@@ -63,6 +75,15 @@ PACKAGES = (
 MODES = ("auto", "exact", "tolerance")
 
 DEFAULT_EXPECTED = Path("tests/regression/ci_summary.tsv")
+
+
+def platform_variants(expected_path: str | Path) -> list[Path]:
+    """The expected tables of ``expected_path`` made on each platform: the file itself,
+    then every ``<stem>@<tag><suffix>`` beside it (the same configuration's values made
+    on another platform, e.g. ``ci_summary@znver3.tsv``), sorted by name."""
+    expected_path = Path(expected_path)
+    others = expected_path.parent.glob(f"{expected_path.stem}@*{expected_path.suffix}")
+    return [expected_path, *sorted(others)]
 
 
 def platform_path(expected_path: str | Path) -> Path:
@@ -204,11 +225,13 @@ def compare(summary: pd.DataFrame, expected: pd.DataFrame, *, exact: bool) -> li
 
 @dataclass
 class Check:
-    """The outcome of :func:`check_files`: the mode used, why, and the differences."""
+    """The outcome of :func:`check_files`: the mode used, why, the differences, and the
+    expected file compared with (the one made on this platform, if some was)."""
 
     mode: str
     why: str
     problems: list[str] = field(default_factory=list)
+    expected: str = ""
 
 
 def check_files(summary_path: str | Path, expected_path: str | Path, mode: str = "auto") -> Check:
@@ -221,6 +244,13 @@ def check_files(summary_path: str | Path, expected_path: str | Path, mode: str =
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     summary = read_summary(summary_path)
+    if mode == "auto":  # the values made on this platform, if some are
+        here = fingerprint()
+        for variant in platform_variants(expected_path)[1:]:
+            other = read_platform(platform_path(variant))
+            if other is not None and not fingerprint_differences(other["fingerprint"], here):
+                expected_path = variant
+                break
     try:
         expected = read_expected(expected_path)
     except DataError as exc:
@@ -235,7 +265,7 @@ def check_files(summary_path: str | Path, expected_path: str | Path, mode: str =
             why = (
                 "another platform than the values' (" + "; ".join(diff) + ")"
                 if diff
-                else "the platform the values were made on"
+                else f"the platform the values of {Path(expected_path).name} were made on"
             )
     else:
         why = "asked for"
@@ -250,4 +280,4 @@ def check_files(summary_path: str | Path, expected_path: str | Path, mode: str =
     if mode == "tolerance":
         tol = tolerances(expected)
         why += "; tolerances " + ", ".join(f"{q} +- {tol[q]:.3g}" for q in CHECKED)
-    return Check(mode, why, problems)
+    return Check(mode, why, problems, str(expected_path))
