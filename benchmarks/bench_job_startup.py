@@ -42,9 +42,11 @@ SCRIPT = "workflow/scripts/simulate.py"
 IMPORTS = "from rliac.explore.jobs import simulate_job\nfrom rliac.logs import run_script"
 """What the workflow script imports (besides ``sys`` and ``pathlib``)."""
 
-FLOOR = "import numpy, numba, pandas, sklearn.base, sklearn.tree, sklearn.utils.validation"
-"""The third-party imports of the job that its own code cannot avoid (the learner is a
-scikit-learn estimator that can grow scikit-learn trees; numba runs the kernels)."""
+FLOOR = "import numpy, numba, pandas"
+"""The third-party imports of the job that its own code cannot avoid (numba runs the
+kernels; the run table is a pandas frame).  scikit-learn is not among them: the learner
+keeps scikit-learn's estimator contract without importing it (see
+``rliac.explore.learner``)."""
 
 
 def _config_worker(config: str, budget: float) -> None:

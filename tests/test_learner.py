@@ -56,6 +56,40 @@ def test_clone_and_get_params_round_trip(rng):
     assert c2.n_estimators == 5 and f.n_estimators == 8
 
 
+def test_estimator_contract_without_sklearn_base_classes(rng):
+    from sklearn.base import BaseEstimator, is_classifier
+    from sklearn.model_selection import cross_val_score
+
+    f = small_forest(tree="hist")
+    assert not isinstance(f, BaseEstimator)  # importing the learner must not need sklearn.base
+    assert is_classifier(f)
+    assert repr(OnlineRandomForest()) == "OnlineRandomForest()"
+    assert repr(f) == "OnlineRandomForest(n_estimators=8, max_depth=6, trees_per_update=3, random_state=0)"
+    with pytest.raises(ValueError, match="Invalid parameter 'n_trees'"):
+        f.set_params(n_trees=3)
+    X, y = make_batch(rng, n=400)
+    f.fit(X[:300], y[:300])
+    expected = np.mean(f.predict(X[300:]) == y[300:])
+    assert f.score(X[300:], y[300:]) == pytest.approx(expected)
+    assert 0.5 < expected <= 1.0
+    scores = cross_val_score(small_forest(), X, y, cv=3)
+    assert scores.shape == (3,) and np.all(scores > 0.5)
+
+
+def test_a_simulation_job_does_not_import_sklearn():
+    # every exploration run is a process of its own: scikit-learn (and the scipy.stats it
+    # pulls in) would cost each one 1.5-2.4 s of CPU for nothing
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, rliac.explore.jobs, rliac.explore.progress, rliac.explore.learner\n"
+        "print(sorted(m for m in sys.modules if m == 'sklearn' or m.startswith(('sklearn.', 'scipy.stats'))))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout
+
+
 def test_not_fitted_raises():
     f = small_forest()
     X = np.zeros((3, D), np.uint8)

@@ -69,8 +69,14 @@ update, as the backward evaluation does for every region, only walks the
 ``trees_per_update`` retrained trees.
 
 The class follows scikit-learn's estimator contract (parameters stored unchanged by
-``__init__``, fitted attributes ending in ``_``, a ``random_state``), so
-:func:`sklearn.base.clone` and ``get_params`` / ``set_params`` work.  All randomness
+``__init__``, fitted attributes ending in ``_``, a ``random_state``, ``get_params`` /
+``set_params``, classifier tags), so :func:`sklearn.base.clone`,
+:func:`sklearn.base.is_classifier` and scikit-learn's model selection work with it.  It
+does so without deriving from scikit-learn's base classes: importing scikit-learn costs a
+process 1.5-2.4 s of CPU (``sklearn.base`` imports ``scipy.stats``), and every
+exploration run of the workflow is a process of its own that needs none of it.
+scikit-learn is imported only where it is used: the ``"random"`` and ``"extra"`` trees,
+:class:`~sklearn.exceptions.NotFittedError` when it is raised, :meth:`score`, the tags.  All randomness
 (subsamples, the choice of retrained trees, the reservoir, every tree's own seed)
 comes from one :class:`numpy.random.Generator` built from ``random_state`` at the
 first update: the same data in the same order with the same integer ``random_state``
@@ -79,6 +85,7 @@ gives identical predictions.
 
 from __future__ import annotations
 
+import inspect
 import threading
 from collections import OrderedDict
 from collections.abc import Mapping
@@ -87,18 +94,6 @@ from typing import Any
 
 import numba
 import numpy as np
-from sklearn.base import BaseEstimator, ClassifierMixin
-from sklearn.exceptions import NotFittedError
-from sklearn.tree import DecisionTreeClassifier, ExtraTreeClassifier
-from sklearn.utils.validation import check_is_fitted
-
-try:
-    from sklearn.utils.validation import validate_data
-except ImportError:  # scikit-learn < 1.6
-
-    def validate_data(estimator, *args, **kwargs):
-        return estimator._validate_data(*args, **kwargs)
-
 
 from rliac.errors import ConfigError
 from rliac.explore._random import splitmix64 as _splitmix64
@@ -107,7 +102,31 @@ TREE_KINDS = ("hist", "random", "extra")
 ONE_CLASS_STARTS = ("wait", "train")
 """Values of ``tree``."""
 
-_SKLEARN_TREES = {"random": DecisionTreeClassifier, "extra": ExtraTreeClassifier}
+
+
+def _sklearn_tree(kind: str) -> type:
+    """The scikit-learn tree class of ``tree=kind`` (``"random"`` or ``"extra"``)."""
+    from sklearn.tree import DecisionTreeClassifier, ExtraTreeClassifier
+
+    return {"random": DecisionTreeClassifier, "extra": ExtraTreeClassifier}[kind]
+
+
+def __getattr__(name: str) -> Any:
+    # ``NotFittedError`` is scikit-learn's, imported when asked for (PEP 562)
+    if name == "NotFittedError":
+        from sklearn.exceptions import NotFittedError
+
+        return NotFittedError
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def is_not_fitted_error(exc: BaseException) -> bool:
+    """Whether ``exc`` is scikit-learn's :class:`~sklearn.exceptions.NotFittedError`,
+    without importing scikit-learn (if it is not imported, no such error exists)."""
+    import sys
+
+    module = sys.modules.get("sklearn.exceptions")
+    return module is not None and isinstance(exc, module.NotFittedError)
 
 CLASSES = np.array([0, 1])
 """Labels of the two classes: 0 = not salient, 1 = salient."""
@@ -1068,7 +1087,70 @@ class _DistinctRows:
         return ids[inverse.ravel()]
 
 
-class OnlineRandomForest(ClassifierMixin, BaseEstimator):
+class _EstimatorContract:
+    """scikit-learn's estimator contract for a classifier, kept without importing
+    scikit-learn: ``get_params`` / ``set_params`` over the constructor's parameters, a
+    ``repr`` listing those changed from their defaults, classifier tags and
+    :meth:`score` (scikit-learn is imported by the last two only)."""
+
+    _estimator_type = "classifier"
+
+    @classmethod
+    def _parameters(cls) -> dict[str, Any]:
+        """The constructor's parameters and their defaults, in signature order."""
+        return {
+            p.name: p.default
+            for p in inspect.signature(cls.__init__).parameters.values()
+            if p.name != "self" and p.kind is not p.VAR_KEYWORD
+        }
+
+    def get_params(self, deep: bool = True) -> dict[str, Any]:
+        """The constructor's parameters and their current values (``deep`` is accepted
+        for scikit-learn's interface: no parameter is an estimator)."""
+        return {name: getattr(self, name) for name in self._parameters()}
+
+    def set_params(self, **params: Any):
+        """Set constructor parameters; raises ValueError on an unknown name."""
+        valid = list(self._parameters())
+        for name, value in params.items():
+            if name not in valid:
+                raise ValueError(
+                    f"Invalid parameter {name!r} for estimator {type(self).__name__}. "
+                    f"Valid parameters are: {valid!r}."
+                )
+            setattr(self, name, value)
+        return self
+
+    def __repr__(self) -> str:
+        changed = []
+        for name, default in self._parameters().items():
+            value = getattr(self, name)
+            same = value is default or (
+                type(value) is type(default) and not isinstance(value, np.ndarray) and value == default
+            )
+            if not same:
+                changed.append(f"{name}={value!r}")
+        return f"{type(self).__name__}({', '.join(changed)})"
+
+    def __sklearn_tags__(self):
+        from sklearn.base import BaseEstimator, ClassifierMixin
+
+        class _Classifier(ClassifierMixin, BaseEstimator):
+            pass
+
+        tags = _Classifier().__sklearn_tags__()  # the installed version's classifier tags
+        tags.classifier_tags.multi_class = False
+        return tags
+
+    def score(self, X: np.ndarray, y: np.ndarray, sample_weight: Any = None) -> float:
+        """Mean accuracy of :meth:`predict` on ``X`` against ``y``
+        (:func:`sklearn.metrics.accuracy_score`)."""
+        from sklearn.metrics import accuracy_score
+
+        return float(accuracy_score(y, self.predict(X), sample_weight=sample_weight))
+
+
+class OnlineRandomForest(_EstimatorContract):
     """Binary random forest updated online by retraining a few trees per update.
 
     Parameters
@@ -1223,11 +1305,6 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
                 f"({self.n_estimators})"
             )
 
-    def __sklearn_tags__(self):
-        tags = super().__sklearn_tags__()
-        tags.classifier_tags.multi_class = False
-        return tags
-
     # ---------------------------------------------------------------- training
     def fit(self, X: np.ndarray, y: np.ndarray) -> OnlineRandomForest:
         """Forget everything, then train all trees on ``(X, y)`` (a first update).
@@ -1289,8 +1366,7 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
             and y_arr.dtype.kind in "iu"
         )
         if not fast:
-            dtype = "numeric" if self.tree == "hist" else np.float32
-            X_arr, y_arr = validate_data(self, X_arr, y_arr, reset=first, dtype=dtype)
+            X_arr, y_arr = self._check_fit_data(X_arr, y_arr, first)
         bad = (y_arr != 0) & (y_arr != 1)
         if bad.any():
             raise ValueError(f"labels must be 0 or 1, got {y_arr[bad][0]!r}")
@@ -1341,6 +1417,42 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         self.n_updates_ += 1
         self._stamps_[chosen] = self.n_updates_
         return self
+
+    def _check_fit_data(
+        self, X: np.ndarray, y: np.ndarray, first: bool
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Training data ``X`` (n, d) and ``y`` (n,) checked: numeric (float32 for
+        scikit-learn's trees), at least one sample, equal lengths, finite features and,
+        after the first update, ``n_features_in_`` columns; sets ``n_features_in_`` on
+        the first update."""
+        if X.dtype.kind == "c" or y.dtype.kind == "c":
+            raise ValueError("X and y must be real, got complex values")
+        if X.dtype.kind not in "biuf" or self.tree != "hist":
+            try:
+                X = X.astype(np.float64 if self.tree == "hist" else np.float32)
+            except (TypeError, ValueError):
+                raise ValueError(f"X must be numeric, got dtype {X.dtype}") from None
+        if y.dtype.kind not in "biuf":
+            try:
+                y = y.astype(np.float64)
+            except (TypeError, ValueError):
+                raise ValueError(f"y must hold the labels 0 and 1, got dtype {y.dtype}") from None
+        if X.shape[0] == 0:
+            raise ValueError(f"X has 0 samples (shape {X.shape}); at least 1 is required")
+        if X.shape[0] != y.shape[0]:
+            raise ValueError(
+                f"X and y have inconsistent numbers of samples: {X.shape[0]} and {y.shape[0]}"
+            )
+        if X.dtype.kind == "f" and not np.isfinite(X).all():
+            raise ValueError("X contains NaN or infinity")
+        if first:
+            self.n_features_in_ = X.shape[1]
+        elif X.shape[1] != self.n_features_in_:
+            raise ValueError(
+                f"X has {X.shape[1]} features, but {type(self).__name__} is expecting "
+                f"{self.n_features_in_} features as input"
+            )
+        return X, y
 
     def _prepare(self, X: np.ndarray) -> np.ndarray:
         """Validated ``X`` in the trees' input form: bins (uint8) or float32, C order."""
@@ -1453,7 +1565,7 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         max_features = self.max_features
         if _is_int(max_features):
             max_features = min(int(max_features), d)
-        tree = _SKLEARN_TREES[self._kind_](
+        tree = _sklearn_tree(self._kind_)(
             max_depth=self.max_depth,
             max_features=max_features,
             min_samples_split=self.min_samples_split,
@@ -1579,7 +1691,13 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         """
         if getattr(self, "waiting_", False):
             return np.zeros(self._check_predict_X(X).shape[0], dtype=np.int32)
-        check_is_fitted(self, "estimators_")
+        if not hasattr(self, "estimators_"):
+            from sklearn.exceptions import NotFittedError
+
+            raise NotFittedError(
+                f"This {type(self).__name__} instance is not fitted yet. Call 'partial_fit' "
+                "or 'fit' with appropriate arguments before using this estimator."
+            )
         Xp = self._prepare(self._check_predict_X(X))
         n = Xp.shape[0]
         n_trees = len(self._compact_)
@@ -1675,4 +1793,11 @@ class OnlineRandomForest(ClassifierMixin, BaseEstimator):
         return (self.saliency(X) >= 0.5).astype(np.int64)
 
 
-__all__ = ["CLASSES", "TREE_KINDS", "HistTree", "NotFittedError", "OnlineRandomForest"]
+__all__ = [
+    "CLASSES",
+    "TREE_KINDS",
+    "HistTree",
+    "NotFittedError",
+    "OnlineRandomForest",
+    "is_not_fitted_error",
+]

@@ -98,7 +98,6 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from sklearn.exceptions import NotFittedError
 
 from rliac.errors import ConfigError
 from rliac.explore.motivations import (
@@ -111,6 +110,7 @@ from rliac.explore.motivations import (
     get_motivation,
     register_motivation,
 )
+from rliac.explore.learner import is_not_fitted_error
 from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN
 
 MODES = ("forward", "backward")
@@ -304,7 +304,9 @@ def learner_saliency(learner: Any, X: np.ndarray) -> np.ndarray:
         return np.zeros(0)
     try:
         proba = np.asarray(learner.predict_proba(X), dtype=np.float64)
-    except NotFittedError:
+    except Exception as exc:
+        if not is_not_fitted_error(exc):
+            raise
         return np.zeros(n)
     if proba.ndim == 1:
         return proba

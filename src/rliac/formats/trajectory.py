@@ -26,7 +26,6 @@ import os
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from rliac.atomic import write_text
 from rliac.errors import DataError
@@ -77,6 +76,8 @@ def poses_to_tum_rows(poses: np.ndarray) -> np.ndarray:
     )
     if bad.size:
         raise ValueError(f"pose {bad[0]} does not have a proper rotation (R^T R != I or det <= 0)")
+    from scipy.spatial.transform import Rotation  # here: the cache's readers need none of it
+
     quat_xyzw = Rotation.from_matrix(rotations).as_quat(canonical=True)
     return np.concatenate([poses[:, :3, 3], quat_xyzw], axis=1)
 
@@ -108,6 +109,8 @@ def tum_rows_to_poses(rows: np.ndarray) -> np.ndarray:
     norms = np.linalg.norm(rows[:, 3:], axis=1)
     if np.any(~(norms > 1e-12)):
         raise ValueError(f"quaternion {int(np.flatnonzero(~(norms > 1e-12))[0])} has zero norm")
+    from scipy.spatial.transform import Rotation
+
     poses[:, :3, :3] = Rotation.from_quat(rows[:, 3:] / norms[:, None]).as_matrix()
     poses[:, :3, 3] = rows[:, :3]
     return poses
