@@ -64,7 +64,8 @@ def test_estimator_contract_without_sklearn_base_classes(rng):
     assert not isinstance(f, BaseEstimator)  # importing the learner must not need sklearn.base
     assert is_classifier(f)
     assert repr(OnlineRandomForest()) == "OnlineRandomForest()"
-    assert repr(f) == "OnlineRandomForest(n_estimators=8, max_depth=6, trees_per_update=3, random_state=0)"
+    changed = "n_estimators=8, max_depth=6, trees_per_update=3, random_state=0"
+    assert repr(f) == f"OnlineRandomForest({changed})"
     with pytest.raises(ValueError, match="Invalid parameter 'n_trees'"):
         f.set_params(n_trees=3)
     X, y = make_batch(rng, n=400)
@@ -84,7 +85,8 @@ def test_a_simulation_job_does_not_import_sklearn():
 
     code = (
         "import sys, rliac.explore.jobs, rliac.explore.progress, rliac.explore.learner\n"
-        "print(sorted(m for m in sys.modules if m == 'sklearn' or m.startswith(('sklearn.', 'scipy.stats'))))"
+        "print(sorted(m for m in sys.modules\n"
+        "             if m == 'sklearn' or m.startswith(('sklearn.', 'scipy.stats'))))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout

@@ -76,9 +76,9 @@ does so without deriving from scikit-learn's base classes: importing scikit-lear
 process 1.5-2.4 s of CPU (``sklearn.base`` imports ``scipy.stats``), and every
 exploration run of the workflow is a process of its own that needs none of it.
 scikit-learn is imported only where it is used: the ``"random"`` and ``"extra"`` trees,
-:class:`~sklearn.exceptions.NotFittedError` when it is raised, :meth:`score`, the tags.  All randomness
-(subsamples, the choice of retrained trees, the reservoir, every tree's own seed)
-comes from one :class:`numpy.random.Generator` built from ``random_state`` at the
+:class:`~sklearn.exceptions.NotFittedError` when it is raised, :meth:`score`, the tags.
+All randomness (subsamples, the choice of retrained trees, the reservoir, every tree's
+own seed) comes from one :class:`numpy.random.Generator` built from ``random_state`` at the
 first update: the same data in the same order with the same integer ``random_state``
 gives identical predictions.
 """
@@ -101,7 +101,6 @@ from rliac.explore._random import splitmix64 as _splitmix64
 TREE_KINDS = ("hist", "random", "extra")
 ONE_CLASS_STARTS = ("wait", "train")
 """Values of ``tree``."""
-
 
 
 def _sklearn_tree(kind: str) -> type:
@@ -127,6 +126,7 @@ def is_not_fitted_error(exc: BaseException) -> bool:
 
     module = sys.modules.get("sklearn.exceptions")
     return module is not None and isinstance(exc, module.NotFittedError)
+
 
 CLASSES = np.array([0, 1])
 """Labels of the two classes: 0 = not salient, 1 = salient."""
@@ -1126,7 +1126,9 @@ class _EstimatorContract:
         for name, default in self._parameters().items():
             value = getattr(self, name)
             same = value is default or (
-                type(value) is type(default) and not isinstance(value, np.ndarray) and value == default
+                type(value) is type(default)
+                and not isinstance(value, np.ndarray)
+                and value == default
             )
             if not same:
                 changed.append(f"{name}={value!r}")
@@ -1797,7 +1799,7 @@ __all__ = [
     "CLASSES",
     "TREE_KINDS",
     "HistTree",
-    "NotFittedError",
+    "NotFittedError",  # noqa: F822 (module __getattr__: imported from scikit-learn when asked)
     "OnlineRandomForest",
     "is_not_fitted_error",
 ]

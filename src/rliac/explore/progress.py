@@ -100,6 +100,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from rliac.errors import ConfigError
+from rliac.explore.learner import is_not_fitted_error
 from rliac.explore.motivations import (
     MOTIVATIONS,
     ErrorMotivation,
@@ -110,7 +111,6 @@ from rliac.explore.motivations import (
     get_motivation,
     register_motivation,
 )
-from rliac.explore.learner import is_not_fitted_error
 from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN
 
 MODES = ("forward", "backward")
