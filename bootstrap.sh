@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Set up the project's environment from environment.lock, then run something in it.
 #
-#   bash bootstrap.sh run [snakemake args...]   # the whole default reproduction and its
-#                                               # report, results/<experiment>/report.html
+#   bash bootstrap.sh run [snakemake args...]   # the whole default reproduction, its
+#                                               # ablation (config/ablation.yaml) and its
+#                                               # report, results/<experiment>/report.html;
+#                                               # with --configfile: that experiment only
 #   bash bootstrap.sh test [pytest args...]     # the test suite
 #   bash bootstrap.sh env                       # only set up .venv
 #
@@ -74,6 +76,15 @@ case "$cmd" in
   run)
     setup_env
     export PATH="$PWD/$venv/bin:$PATH"
+    # the default experiment and its ablation, unless the arguments name a configuration
+    own_config=no
+    for a in "$@"; do
+      case "$a" in --configfile|--configfiles|--configfile=*|--configfiles=*) own_config=yes ;; esac
+    done
+    if [ "$own_config" = no ]; then
+      set -- --configfile config/ablation.yaml "$@"
+      say "the default experiment and its ablation (config/ablation.yaml)"
+    fi
     snakemake --cores 2 "$@"
     # then the experiment's HTML report (not after a dry run, a lint or a report of its own)
     for a in "$@"; do

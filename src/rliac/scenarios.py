@@ -25,7 +25,12 @@ perception and the samples are the base experiment's.
 Only what differs is rerun. :data:`AFFECTS` says which runs each configuration key can
 change; a scenario reruns, under its own folder, the runs that one of its overridden
 keys affects (all of them with ``reruns: all``) and takes every other run from the
-base sweep (the same seed gives the same run). Its outputs::
+base sweep (the same seed gives the same run). A key of :data:`CONDITIONAL` is read by a
+run only under a condition that every run checks, whatever the key's value, and records
+in its log; a scenario run whose only overrides are such keys copies the base run of the
+same seed when the base run's log says none of them decided anything (the rerun would be
+that run, byte for byte; :func:`reuse_base_run`), and is simulated otherwise. Its
+outputs::
 
     results/<experiment>/scenarios/<name>/runs/<graph>/<strategy>/<motivation>/seed<k>.tsv
     results/<experiment>/scenarios/<name>/tables/claims.tsv
@@ -133,6 +138,19 @@ A strategy or motivation that is not one of rliac's own (a plugin) is conservati
 taken to be affected by every key whose runs are not :data:`NO_RUN`."""
 
 
+CONDITIONAL: tuple[str, ...] = ("learner.one_class_start", "progress.undefined_f1")
+"""Keys that a run of rliac's own strategies and motivations reads only under a
+condition: ``learner.one_class_start`` when a learner's first salient sample comes after
+its first update or in a first update without class 0 (until then both values predict 0
+everywhere), ``progress.undefined_f1`` when an F1 is undefined where the region's
+previous error is not 1 (the one case in which its values differ). Every run checks both
+conditions whatever the values and writes whether each was met to its log
+(:meth:`rliac.explore.environment.ExplorationEnv.decided_choices`, the run log's
+``rliac.decided`` record): a key that never decided anything in a run would have left
+that run exactly as it is with any other value. ``tests/test_scenarios.py`` reruns such
+runs with the other values and compares the bytes."""
+
+
 def runs_affected_by(key: str) -> Runs:
     """The runs the dotted configuration key ``key`` can change (:data:`AFFECTS`)."""
     for pattern, runs in AFFECTS:
@@ -155,22 +173,25 @@ def _own(cls: type) -> bool:
     return cls.__module__ in OWN_MODULES
 
 
-def affects(key: str, strategy: str, motivation: str) -> bool:
-    """Whether the configuration key ``key`` can change a run of ``strategy`` driven by
-    ``motivation`` (both registered names)."""
+def _classes(strategy: str, motivation: str) -> tuple[type, Any]:
     from rliac.explore.plugins import load_plugins
     from rliac.explore.progress import MOTIVATIONS
     from rliac.explore.strategies import STRATEGIES
 
+    load_plugins()
+    try:
+        return STRATEGIES[strategy], MOTIVATIONS[motivation]
+    except KeyError as exc:
+        raise ConfigError(f"scenarios: unknown strategy or motivation {exc.args[0]!r}") from None
+
+
+def affects(key: str, strategy: str, motivation: str) -> bool:
+    """Whether the configuration key ``key`` can change a run of ``strategy`` driven by
+    ``motivation`` (both registered names)."""
     runs = runs_affected_by(key)
     if runs is NO_RUN:
         return False
-    load_plugins()
-    try:
-        cls = STRATEGIES[strategy]
-        mot = MOTIVATIONS[motivation]
-    except KeyError as exc:
-        raise ConfigError(f"scenarios: unknown strategy or motivation {exc.args[0]!r}") from None
+    cls, mot = _classes(strategy, motivation)
     if not (_own(cls) and _own(mot)):
         return True  # a plugin: it may read any key
     return runs(cls, motivation)
@@ -261,6 +282,20 @@ class Scenario:
         if pair not in self._decided:
             self._decided[pair] = any(affects(k, strategy, motivation) for k in self.keys)
         return self._decided[pair]
+
+    def conditional_keys(self, strategy: str, motivation: str) -> list[str]:
+        """The keys whose record in the base run's log decides whether the scenario's
+        run of ``strategy`` with ``motivation`` is the base run (:data:`CONDITIONAL`):
+        the scenario's keys that affect the run, when the scenario reruns it, its
+        ``reruns`` is ``auto``, every such key is conditional and both the strategy and
+        the motivation are rliac's own; else ``[]`` (the run is simulated)."""
+        if self.reruns != "auto" or not self.reruns_run(strategy, motivation):
+            return []
+        keys = [k for k in self.keys if affects(k, strategy, motivation)]
+        if not all(k in CONDITIONAL for k in keys):
+            return []
+        cls, mot = _classes(strategy, motivation)
+        return keys if _own(cls) and _own(mot) else []
 
 
 def defined(config: Mapping[str, Any]) -> dict[str, Any]:
@@ -434,6 +469,42 @@ def scenario_runs(
     return out
 
 
+def reuse_base_run(
+    keys: Sequence[str],
+    base_table: str,
+    base_log: str,
+    out_table: str,
+    out_log: str,
+) -> tuple[bool, str]:
+    """Copy the base run to a scenario's run if none of ``keys`` (:data:`CONDITIONAL`)
+    decided anything in it, by the base run log's ``rliac.decided`` record.
+
+    Returns ``(copied, reason)``: whether the table and the log were copied (each
+    atomically) and a sentence for the job's log. Nothing is written when a key decided
+    something or the base log does not record it (a log of older code): the run is
+    then to be simulated.
+    """
+    import shutil
+
+    from rliac.atomic import atomic_path
+    from rliac.formats.runlog import read_run_decided
+
+    decided = read_run_decided(base_log)
+    unknown = [k for k in keys if k not in decided]
+    if unknown:
+        return False, f"{base_log} does not record whether {', '.join(unknown)} decided anything"
+    used = [k for k in keys if decided[k]]
+    if used:
+        return False, f"{', '.join(used)} decided something in the base run {base_log}"
+    for src, dst in ((base_table, out_table), (base_log, out_log)):
+        with atomic_path(dst) as tmp:
+            shutil.copyfile(src, tmp)
+    return True, (
+        f"{', '.join(keys)} decided nothing in the base run {base_table}: with any value "
+        "the run is that run; copied it"
+    )
+
+
 def rerun_combos(scenario: Scenario) -> list[tuple[str, str]]:
     """The (strategy, motivation) pairs of the sweep that the scenario reruns."""
     from rliac.config import sweep_combos
@@ -444,6 +515,7 @@ def rerun_combos(scenario: Scenario) -> list[tuple[str, str]]:
 __all__ = [
     "AFFECTS",
     "BASE",
+    "CONDITIONAL",
     "EVERY_RUN",
     "IAC_RUNS",
     "NAME_PATTERN",
@@ -466,6 +538,7 @@ __all__ = [
     "load_scenarios",
     "merge",
     "rerun_combos",
+    "reuse_base_run",
     "run_table",
     "runs_affected_by",
     "scenario_dir",

@@ -210,6 +210,23 @@ def scenario_section(wildcards, section):
     return scenario.config[section]
 
 
+def scenario_base_run(wildcards):
+    """The base run that a scenario's run is a copy of if the scenario's keys decided
+    nothing in it (rliac.scenarios.CONDITIONAL): its table and log; nothing when the run
+    is simulated in any case."""
+    keys = SCENARIOS[wildcards.scenario].conditional_keys(
+        wildcards.strategy, wildcards.motivation
+    )
+    if not keys:
+        return {}
+    run = (wildcards.graph, wildcards.strategy, wildcards.motivation, wildcards.seed)
+    runs = layout.runs_dir(config)
+    return {
+        "base_table": str(layout.run_path(runs, *run)),
+        "base_log": str(layout.run_path(runs, *run, ".mcap")),
+    }
+
+
 def scenario_run_inputs(wildcards):
     """Every run table the claims of a scenario read: its own, the base sweep's."""
     runs = rliac.scenarios.scenario_runs(SCENARIOS[wildcards.scenario], RESULTS)

@@ -3,9 +3,17 @@
 # the runs its overrides affect (the same job as `simulate`, with the scenario's merged
 # configuration), grades the claims on them and on the base sweep's other runs, and the
 # ablation puts the claims of the base experiment and of every scenario side by side.
+# A run whose only overrides are conditional keys (rliac.scenarios.CONDITIONAL) also
+# reads the base run: the job copies it when its log says those keys decided nothing.
 
 
 use rule simulate as simulate_scenario with:
+    input:
+        unpack(scenario_base_run),  # base_table, base_log, or nothing
+        graph=layout.graph_path(config, "{graph}"),
+        frames=layout.sequence_paths(config, "region_frames", SEQUENCE_NAMES),
+        centroids=layout.sequence_paths(config, "region_centroids", SEQUENCE_NAMES),
+        samples=layout.sequence_paths(config, "samples", SEQUENCE_NAMES),
     output:
         table=layout.run_path(layout.runs_dir(config, "{scenario}"), *RUN),
         log=layout.run_path(layout.runs_dir(config, "{scenario}"), *RUN, ".mcap"),
@@ -20,6 +28,9 @@ use rule simulate as simulate_scenario with:
         planner=lambda w: scenario_section(w, "planner"),
         # the scenario's own simulation_seed (config/stability.yaml changes only it)
         seed=lambda w: rliac.config.run_seed(SCENARIOS[w.scenario].config, int(w.seed)),
+        conditional=lambda w: SCENARIOS[w.scenario].conditional_keys(
+            w.strategy, w.motivation
+        ),
 
 
 use rule claims as scenario_claims with:

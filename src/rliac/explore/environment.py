@@ -536,6 +536,25 @@ class ExplorationEnv:
             row[f"frames_{name}"] = int(self.frames_by[L])
         return row
 
+    def decided_choices(self) -> dict[str, bool]:
+        """Whether each configuration choice that a run reads only under a condition
+        has decided anything so far (:data:`rliac.scenarios.CONDITIONAL`).
+
+        ``learner.one_class_start`` decides something only when a learner's first
+        salient sample comes after its first update, or in a first update without class
+        0 (:attr:`OnlineRandomForest.one_class_start_decided_`; before, both values
+        predict 0 everywhere); ``progress.undefined_f1`` only when an F1 is undefined
+        where the region's previous error is not 1.  Both conditions are checked
+        whatever the values, so a key that is False here would have left this run
+        exactly as it is with any other value.
+        """
+        return {
+            "learner.one_class_start": any(
+                getattr(lr, "one_class_start_decided_", False) for lr in self.learners
+            ),
+            "progress.undefined_f1": bool(self.tracker.undefined_f1_decided),
+        }
+
 
 __all__ = [
     "EPSILON_MOVES",

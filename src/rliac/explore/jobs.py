@@ -154,4 +154,10 @@ def simulate_job(
         logger=logger,
     )
     write_run_table(out_table, table)
-    write_run_log(out_log, table, records, [r.centroid for r in graph.regions])
+    write_run_log(
+        out_log,
+        table,
+        records,
+        [r.centroid for r in graph.regions],
+        decided=table.attrs.get("decided"),
+    )

@@ -1206,6 +1206,14 @@ class OnlineRandomForest(_EstimatorContract):
     waiting_ : bool
         True while the first update waits for both classes (``one_class_start="wait"``):
         no tree exists and every saliency is 0.
+    one_class_start_decided_ : bool
+        Whether ``one_class_start`` has decided anything.  While the buffer holds no
+        salient sample both values predict 0 everywhere (``"wait"`` has no tree,
+        ``"train"`` trees of class 0), so they part only when the first salient sample
+        enters the buffer after an update (``"train"`` has trained trees, ``"wait"``
+        none) or in a first update without class 0 (``"wait"`` waits, ``"train"`` trees
+        predict 1).  Set whatever the value: while False, a forest with the other value
+        would have predicted exactly the same, update after update.
     n_features_in_ : int
         Number of features of the samples.
     n_samples_seen_ : int
@@ -1391,12 +1399,18 @@ class OnlineRandomForest(_EstimatorContract):
             self._buf_y_ = np.empty(0, dtype=np.int8)
             self._buf_u_ = np.empty(0, dtype=np.int32)
             self._distinct_ = _DistinctRows(X_arr.shape[1]) if self.tree == "hist" else None
+            self.one_class_start_decided_ = False
+            self._salient_seen_ = False
         elif self.tree != self._kind_:
             raise ValueError(
                 f"tree was changed from {self._kind_!r} to {self.tree!r} after fitting; "
                 "call fit() to start again"
             )
         self._append(self._prepare(X_arr), y8)
+        if not self._salient_seen_ and np.any(y8 == 1) and np.any(self.buffer_y_ == 1):
+            self._salient_seen_ = True  # the first salient sample in the buffer
+            if not first or not np.any(self.buffer_y_ == 0):
+                self.one_class_start_decided_ = True
 
         rng = self.random_state_
         untrained = not hasattr(self, "estimators_")

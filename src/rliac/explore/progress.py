@@ -553,6 +553,11 @@ class ProgressTracker:
     regions : tuple
         Region ids in order.
     monitors : dict region -> RegionMonitor
+    undefined_f1_decided : bool
+        Whether ``undefined_f1`` has decided anything: an F1 was undefined where the
+        region's previous error was not 1, the one case in which ``"zero"`` and
+        ``"repeat"`` record different errors (set whatever the value; while False, a
+        tracker with the other value would have recorded exactly the same errors).
     """
 
     def __init__(
@@ -610,6 +615,7 @@ class ProgressTracker:
         self._rng = np.random.default_rng(random_state)
         self._pending: Hashable | None = None
         self._has_pending = False
+        self.undefined_f1_decided = False
 
     # ------------------------------------------------------------------ config
     CONFIG_KEYS: ClassVar[tuple[str, ...]] = (
@@ -693,10 +699,10 @@ class ProgressTracker:
         s = learner_saliency(learner, X)
         err = f1_error(s, labels, undefined=np.nan)
         if np.isnan(err):
-            if self.undefined_f1 == "repeat" and mon.errors:
-                err = mon.errors[-1]
-            else:
-                err = 1.0
+            previous = mon.errors[-1] if mon.errors else 1.0
+            if previous != 1.0:
+                self.undefined_f1_decided = True  # "zero" and "repeat" differ here only
+            err = previous if self.undefined_f1 == "repeat" else 1.0
         return err, frame_uncertainty(s, bounds, self.uncertainty_form)
 
     def before_update(

@@ -60,7 +60,9 @@ def simulate(
     """Run one exploration; return the run table and the planning records for the log.
 
     Each planning record is ``{"time_s", "region", "lp", "motivation"}``: what the
-    strategy saw when it made a plan.
+    strategy saw when it made a plan.  The table's ``attrs["decided"]`` says which of
+    the choices read only under a condition decided anything in the run
+    (:meth:`ExplorationEnv.decided_choices`; written to the run log).
     """
     logger = logger or log
     load_plugins()
@@ -122,4 +124,6 @@ def simulate(
         env.evaluator.error,
         env.evaluator.error_all_frames,
     )
-    return pd.DataFrame(rows), records
+    table = pd.DataFrame(rows)
+    table.attrs["decided"] = env.decided_choices()
+    return table, records

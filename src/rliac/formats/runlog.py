@@ -18,6 +18,11 @@ messages described by JSON schemas, on two channels:
     and the ``lp`` (learning progress) and ``motivation`` of every region, in region
     order, that the strategy saw.
 
+and one metadata record, ``rliac.decided`` (:data:`DECIDED_METADATA`): for each
+configuration choice that a run reads only under a condition
+(:data:`rliac.scenarios.CONDITIONAL`), ``"true"`` if it decided anything in the run,
+``"false"`` if the run would have been the same with any other value of it.
+
 Every message's log and publish times are its ``time_s`` in nanoseconds (simulated
 time), its sequence number its position on its channel.  Equal runs give
 byte-identical files.
@@ -28,18 +33,20 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from rliac.atomic import atomic_path
 from rliac.errors import DataError
 
 __all__ = [
+    "DECIDED_METADATA",
     "REGION_CHANNEL",
     "REGION_SCHEMA",
     "STATE_CHANNEL",
     "STATE_SCHEMA",
     "RunLog",
+    "read_run_decided",
     "read_run_log",
     "write_run_log",
 ]
@@ -50,6 +57,8 @@ STATE_CHANNEL = "/robot/state"
 """Topic of the robot's state after every action."""
 REGION_CHANNEL = "/progress/regions"
 """Topic of the regions' learning progress and motivation at every plan."""
+DECIDED_METADATA = "rliac.decided"
+"""Name of the metadata record saying which conditional choices decided anything."""
 
 STATE_SCHEMA: dict[str, Any] = {
     "type": "object",
@@ -89,6 +98,7 @@ def write_run_log(
     table,
     records: Iterable[Mapping[str, Any]],
     centroids: Sequence[tuple[float, float] | None],
+    decided: Mapping[str, bool] | None = None,
 ) -> None:
     """Write the log of one run atomically.
 
@@ -104,6 +114,10 @@ def write_run_log(
         (:func:`rliac.explore.simulate.simulate`), JSON-serialisable.
     centroids : sequence of (x, y) or None
         Centroid of every region of the graph (m), by region index.
+    decided : mapping of str to bool, optional
+        Which conditional choices decided anything in the run (the run table's
+        ``attrs["decided"]``, :func:`rliac.explore.simulate.simulate`); written as the
+        :data:`DECIDED_METADATA` record (none when not given).
     """
     from mcap.writer import CompressionType, Writer
 
@@ -143,6 +157,10 @@ def write_run_log(
             w.add_message(
                 ch_lp, log_time=t, publish_time=t, sequence=seq, data=json.dumps(rec).encode()
             )
+        if decided is not None:
+            w.add_metadata(
+                DECIDED_METADATA, {str(k): str(bool(v)).lower() for k, v in sorted(decided.items())}
+            )
         w.finish()
 
 
@@ -156,10 +174,13 @@ class RunLog:
         The messages of :data:`STATE_CHANNEL`, one per row of the run table.
     regions : list of dict
         The messages of :data:`REGION_CHANNEL`, one per plan.
+    decided : dict of str to bool
+        The :data:`DECIDED_METADATA` record ({} in a log without one).
     """
 
     states: list[dict[str, Any]]
     regions: list[dict[str, Any]]
+    decided: dict[str, bool] = field(default_factory=dict)
 
 
 def read_run_log(path: PathLike) -> RunLog:
@@ -189,4 +210,34 @@ def read_run_log(path: PathLike) -> RunLog:
         raise DataError(f"{path}: run log does not exist") from None
     except (McapError, ValueError, EOFError) as exc:
         raise DataError(f"{path}: not a readable run log ({exc})") from None
-    return RunLog(out[STATE_CHANNEL], out[REGION_CHANNEL])
+    return RunLog(out[STATE_CHANNEL], out[REGION_CHANNEL], read_run_decided(path))
+
+
+def read_run_decided(path: PathLike) -> dict[str, bool]:
+    """The :data:`DECIDED_METADATA` record of a run log ({} if it has none), read from
+    the file's summary without its messages.
+
+    Raises
+    ------
+    DataError
+        If the file is missing, is not a readable MCAP file, or the record holds a value
+        other than ``"true"`` / ``"false"`` (naming the file).
+    """
+    from mcap.exceptions import McapError
+    from mcap.reader import make_reader
+
+    out: dict[str, bool] = {}
+    try:
+        with open(path, "rb") as fh:
+            for record in make_reader(fh).iter_metadata():
+                if record.name != DECIDED_METADATA:
+                    continue
+                for key, value in record.metadata.items():
+                    if value not in ("true", "false"):
+                        raise ValueError(f"{DECIDED_METADATA}: {key} = {value!r}, not true/false")
+                    out[key] = value == "true"
+    except FileNotFoundError:
+        raise DataError(f"{path}: run log does not exist") from None
+    except (McapError, ValueError, EOFError) as exc:
+        raise DataError(f"{path}: not a readable run log ({exc})") from None
+    return out
