@@ -93,3 +93,44 @@ def job_counts(out: str) -> dict[str, int]:
         if len(parts) == 2 and parts[1].isdigit() and parts[0] not in ("total", "job"):
             counts[parts[0]] = int(parts[1])
     return counts
+
+
+@pytest.fixture(scope="module")
+def tiny_world():
+    """The small hand-made building of tests/test_simulate.py, prepared: ``(graph,
+    regions, evaluation)``."""
+    import numpy as np
+
+    from rliac.explore.simulate import prepare
+
+    from .test_simulate import _graph, _samples, _table
+
+    rng = np.random.default_rng(0)
+    samples = {
+        "ra_1": _samples("ra_1", rng, True),
+        "rb_1": _samples("rb_1", rng, True),
+        "corr_1": _samples("corr_1", rng, False),
+    }
+    g = _graph()
+    regions, evaluation = prepare(g, {s: _table(s) for s in samples}, samples)
+    return g, regions, evaluation
+
+
+def simulate_world(world, strategy: str, motivation: str, cfg: dict, seed: int):
+    """One run on a prepared world (:func:`tiny_world`) with the sections of the
+    validated configuration ``cfg``: ``(table, planning records)``."""
+    from rliac.explore.simulate import SimulationParams, simulate
+
+    g, regions, evaluation = world
+    return simulate(
+        g,
+        regions,
+        evaluation,
+        strategy,
+        motivation,
+        seed,
+        SimulationParams.from_config(cfg["simulation"]),
+        learner_config=cfg["learner"],
+        progress_config=cfg["progress"],
+        planner_config=cfg["planner"],
+    )

@@ -20,7 +20,7 @@ from rliac.explore.learner import OnlineRandomForest
 from rliac.explore.progress import ProgressTracker
 from rliac.formats.runlog import DECIDED_METADATA, read_run_decided, read_run_log, write_run_log
 
-from .conftest import REPO, copy_run, run_snakemake
+from .conftest import REPO, copy_run, run_snakemake, simulate_world
 
 ONE_CLASS_VALUES = ("wait", "train")
 UNDEFINED_F1_VALUES = ("zero", "repeat")
@@ -147,40 +147,8 @@ def test_undefined_f1_decides_only_after_an_error_other_than_1(frames, decided):
 # --- whole runs: a key that decided nothing changes nothing -------------------------------
 
 
-@pytest.fixture(scope="module")
-def tiny_world():
-    """The small hand-made building of tests/test_simulate.py."""
-    from rliac.explore.simulate import prepare
-
-    from .test_simulate import _graph, _samples, _table
-
-    rng = np.random.default_rng(0)
-    samples = {
-        "ra_1": _samples("ra_1", rng, True),
-        "rb_1": _samples("rb_1", rng, True),
-        "corr_1": _samples("corr_1", rng, False),
-    }
-    g = _graph()
-    regions, evaluation = prepare(g, {s: _table(s) for s in samples}, samples)
-    return g, regions, evaluation
-
-
 def _run(world, strategy, motivation, cfg):
-    from rliac.explore.simulate import SimulationParams, simulate
-
-    g, regions, evaluation = world
-    table, records = simulate(
-        g,
-        regions,
-        evaluation,
-        strategy,
-        motivation,
-        5,
-        SimulationParams.from_config(cfg["simulation"]),
-        learner_config=cfg["learner"],
-        progress_config=cfg["progress"],
-        planner_config=cfg["planner"],
-    )
+    table, records = simulate_world(world, strategy, motivation, cfg, 5)
     data = table.to_csv(float_format="%.17g") + json.dumps(records, sort_keys=True)
     return data, table.attrs["decided"]
 

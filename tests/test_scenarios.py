@@ -31,7 +31,7 @@ from rliac.analysis.ablation import (
 from rliac.errors import ConfigError, DataError
 from rliac.formats.result_tables import read_claims
 
-from .conftest import REPO, copy_run, job_counts, run_snakemake, tree_digest
+from .conftest import REPO, copy_run, job_counts, run_snakemake, simulate_world, tree_digest
 from .fake_runs import write_fake_sweep
 
 FIG7 = ["rnd", "iac", "rnd_learn", "rliac_forward", "rliac_backward"]
@@ -177,42 +177,11 @@ def test_a_plugin_strategy_is_affected_by_every_run_key(monkeypatch):
     assert not sc.affects("results.alpha", "plugin_x", "progress")
 
 
-@pytest.fixture(scope="module")
-def tiny_world():
-    """The small hand-made building of tests/test_simulate.py."""
-    from rliac.explore.simulate import prepare
-
-    from .test_simulate import _graph, _samples, _table
-
-    rng = np.random.default_rng(0)
-    samples = {
-        "ra_1": _samples("ra_1", rng, True),
-        "rb_1": _samples("rb_1", rng, True),
-        "corr_1": _samples("corr_1", rng, False),
-    }
-    g = _graph()
-    regions, evaluation = prepare(g, {s: _table(s) for s in samples}, samples)
-    return g, regions, evaluation
-
-
 def _run_bytes(world, path: Path, strategy: str, motivation: str, cfg: dict) -> bytes:
     """A run's table and planning records (what its TSV and MCAP hold), as bytes."""
-    from rliac.explore.simulate import SimulationParams, simulate
     from rliac.formats.runs import write_run_table
 
-    g, regions, evaluation = world
-    table, records = simulate(
-        g,
-        regions,
-        evaluation,
-        strategy,
-        motivation,
-        3,
-        SimulationParams.from_config(cfg["simulation"]),
-        learner_config=cfg["learner"],
-        progress_config=cfg["progress"],
-        planner_config=cfg["planner"],
-    )
+    table, records = simulate_world(world, strategy, motivation, cfg, 3)
     write_run_table(path, table)
     return path.read_bytes() + json.dumps(records, sort_keys=True).encode()
 

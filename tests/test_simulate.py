@@ -102,17 +102,8 @@ def _graph():
 
 
 @pytest.fixture(scope="module")
-def world():
-    rng = np.random.default_rng(0)
-    samples = {
-        "ra_1": _samples("ra_1", rng, True),
-        "rb_1": _samples("rb_1", rng, True),
-        "corr_1": _samples("corr_1", rng, False),
-    }
-    tables = {s: _table(s) for s in samples}
-    g = _graph()
-    regions, evaluation = prepare(g, tables, samples)
-    return g, regions, evaluation
+def world(tiny_world):
+    return tiny_world  # conftest.py: the building above, prepared
 
 
 PARAMS = SimulationParams(time_budget_s=120.0)
