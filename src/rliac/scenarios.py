@@ -147,7 +147,7 @@ previous error is not 1 (the one case in which its values differ). Every run che
 conditions whatever the values and writes whether each was met to its log
 (:meth:`rliac.explore.environment.ExplorationEnv.decided_choices`, the run log's
 ``rliac.decided`` record): a key that never decided anything in a run would have left
-that run exactly as it is with any other value. ``tests/test_scenarios.py`` reruns such
+that run exactly as it is with any other value. ``tests/test_conditional_choices.py`` reruns such
 runs with the other values and compares the bytes."""
 
 
