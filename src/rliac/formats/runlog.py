@@ -206,11 +206,26 @@ def read_run_log(path: PathLike) -> RunLog:
                 if not isinstance(value, dict):
                     raise ValueError(f"a message on {channel.topic} is not a JSON object")
                 out[channel.topic].append(value)
+            decided = _decided(reader)
     except FileNotFoundError:
         raise DataError(f"{path}: run log does not exist") from None
     except (McapError, ValueError, EOFError) as exc:
         raise DataError(f"{path}: not a readable run log ({exc})") from None
-    return RunLog(out[STATE_CHANNEL], out[REGION_CHANNEL], read_run_decided(path))
+    return RunLog(out[STATE_CHANNEL], out[REGION_CHANNEL], decided)
+
+
+def _decided(reader) -> dict[str, bool]:
+    """The :data:`DECIDED_METADATA` record of an open MCAP reader ({} if none);
+    ValueError on a value other than ``"true"`` / ``"false"``."""
+    out: dict[str, bool] = {}
+    for record in reader.iter_metadata():
+        if record.name != DECIDED_METADATA:
+            continue
+        for key, value in record.metadata.items():
+            if value not in ("true", "false"):
+                raise ValueError(f"{DECIDED_METADATA}: {key} = {value!r}, not true/false")
+            out[key] = value == "true"
+    return out
 
 
 def read_run_decided(path: PathLike) -> dict[str, bool]:
@@ -226,18 +241,10 @@ def read_run_decided(path: PathLike) -> dict[str, bool]:
     from mcap.exceptions import McapError
     from mcap.reader import make_reader
 
-    out: dict[str, bool] = {}
     try:
         with open(path, "rb") as fh:
-            for record in make_reader(fh).iter_metadata():
-                if record.name != DECIDED_METADATA:
-                    continue
-                for key, value in record.metadata.items():
-                    if value not in ("true", "false"):
-                        raise ValueError(f"{DECIDED_METADATA}: {key} = {value!r}, not true/false")
-                    out[key] = value == "true"
+            return _decided(make_reader(fh))
     except FileNotFoundError:
         raise DataError(f"{path}: run log does not exist") from None
     except (McapError, ValueError, EOFError) as exc:
         raise DataError(f"{path}: not a readable run log ({exc})") from None
-    return out
