@@ -26,6 +26,13 @@ include: "workflow/rules/scenarios.smk"
 include: "workflow/rules/qc.smk"
 
 
+# Exploration jobs run by the warm worker (rliac.worker: forked children of a server
+# that has loaded the simulation) when they run on this machine; RLIAC_WARM_WORKER=0
+# turns it off. Never on a cluster's nodes.
+onstart:
+    rliac.worker.configure_environment(workflow.local_exec)
+
+
 rule all:
     default_target: True
     input:

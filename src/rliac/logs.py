@@ -19,8 +19,11 @@ from rliac.errors import RliacError
 FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
 
 
-def configure(log_path: str | Path | None = None, level: int = logging.INFO) -> logging.Logger:
-    """Send the ``rliac`` loggers to ``log_path`` (appending) or to standard error."""
+def configure(
+    log_path: str | Path | None = None, level: int = logging.INFO, mode: str = "w"
+) -> logging.Logger:
+    """Send the ``rliac`` loggers to ``log_path`` (written afresh, or appended to with
+    ``mode="a"``) or to standard error."""
     root = logging.getLogger("rliac")
     root.setLevel(level)
     for h in list(root.handlers):
@@ -28,7 +31,7 @@ def configure(log_path: str | Path | None = None, level: int = logging.INFO) -> 
         h.close()
     if log_path is not None:
         Path(log_path).parent.mkdir(parents=True, exist_ok=True)
-        handler: logging.Handler = logging.FileHandler(log_path, mode="w", encoding="utf-8")
+        handler: logging.Handler = logging.FileHandler(log_path, mode=mode, encoding="utf-8")
     else:
         handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter(FORMAT, datefmt="%H:%M:%S"))

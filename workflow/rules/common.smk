@@ -11,6 +11,7 @@ import rliac.data.prepare
 import rliac.errors
 import rliac.layout as layout
 import rliac.scenarios
+import rliac.worker
 
 # the same validation as `rliac config check` (schema, defaults, consistency), in place
 try:

@@ -1,5 +1,6 @@
 """Snakemake adapter: one exploration run (or, for a scenario, a copy of the base run
-when the scenario's conditional keys decided nothing in it: rliac.scenarios)."""
+when the scenario's conditional keys decided nothing in it: rliac.scenarios), run by the
+warm worker when there is one (rliac.worker), else in this process."""
 
 import sys
 from pathlib import Path
@@ -25,24 +26,31 @@ def main(snakemake, logger):
         logger.info("%s", reason)
         if copied:
             return
-    from rliac.explore.jobs import simulate_job  # the simulation's imports, only when it runs
-
-    simulate_job(
-        snakemake.input.graph,
-        snakemake.input.frames,
-        snakemake.input.centroids,
-        snakemake.input.samples,
-        snakemake.wildcards.strategy,
-        snakemake.wildcards.motivation,
-        snakemake.params.seed,
-        dict(snakemake.params.simulation),
-        snakemake.output.table,
-        snakemake.output.log,
+    kwargs = dict(
+        graph_path=str(snakemake.input.graph),
+        frames_paths=[str(p) for p in snakemake.input.frames],
+        centroids_paths=[str(p) for p in snakemake.input.centroids],
+        samples_paths=[str(p) for p in snakemake.input.samples],
+        strategy=snakemake.wildcards.strategy,
+        motivation=snakemake.wildcards.motivation,
+        seed=int(snakemake.params.seed),
+        simulation=dict(snakemake.params.simulation),
+        out_table=str(snakemake.output.table),
+        out_log=str(snakemake.output.log),
         learner=dict(snakemake.params.learner),
         progress=dict(snakemake.params.progress),
         planner=dict(snakemake.params.planner),
-        logger=logger,
     )
+    from rliac.worker import submit  # the warm worker, when the workflow runs locally
+
+    status = submit("simulate", kwargs, snakemake.log[0] if len(snakemake.log) else None)
+    if status is not None:
+        if status:
+            raise SystemExit(status)
+        return
+    from rliac.explore.jobs import simulate_job  # the simulation's imports, only when it runs
+
+    simulate_job(**kwargs, logger=logger)
 
 
 run_script(snakemake, main)
