@@ -13,7 +13,10 @@ CPU time (user + system, of the whole process) of
 for this checkout and for the code of a baseline git revision (``--baseline``, default
 ``HEAD``: the last commit, exported with ``bench_simulation._export``), alternating the
 two so that both see the same load, and prints the medians, the ratios now / baseline and
-whether the two versions' outputs (run table and MCAP log) are byte-identical.  The
+whether the two versions' outputs (run table and MCAP log) are byte-identical.  With
+``--worker``, also (c) this checkout's whole job as the workflow runs it on this machine,
+by the warm worker (:mod:`rliac.worker`; the CPU of the job's process plus that of the
+worker's child, from the job's log), and whether its outputs are those of (b).  The
 inputs are the graph, region tables and samples of a finished experiment
 (``--results``/``--experiment``, e.g. ``--results /path/to/results``); without one it
 makes a tiny building of its own (3 rooms of 2 regions and a corridor, random learnable
@@ -22,6 +25,7 @@ compiled kernels exists (the cache lives beside each version's sources).
 
     python benchmarks/bench_job_startup.py [--results DIR] [--experiment default]
         [--graph short] [--strategy rnd] [--budget 100] [--repeats 5] [--baseline REV]
+        [--worker]
 """
 
 from __future__ import annotations
@@ -29,10 +33,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import resource
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -193,10 +199,11 @@ def _env(src: Path) -> dict[str, str]:
     return env
 
 
-def _child(cmd: list[str], src: Path) -> tuple[float, str]:
-    """Run ``cmd``; return its CPU seconds (user + system, whole process) and stdout."""
+def _child(cmd: list[str], src: Path, **env: str) -> tuple[float, str]:
+    """Run ``cmd`` (with the environment variables ``env`` added); return its CPU seconds
+    (user + system, whole process) and stdout."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    proc = subprocess.run(cmd, env=_env(src), capture_output=True, text=True, cwd=src.parent)
+    proc = subprocess.run(cmd, env=_env(src) | env, capture_output=True, text=True, cwd=src.parent)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
         raise SystemExit(f"benchmark child failed ({src}):\n{proc.stderr}")
@@ -234,6 +241,16 @@ class Version:
     def job(self) -> float:
         return _child([sys.executable, __file__, "--job-worker", str(self.spec)], self.src)[0]
 
+    def warm_job(self, sockets: Path) -> float | None:
+        """The job as the workflow runs it on this machine (``RLIAC_WARM_WORKER=1``): the
+        CPU of the job's process plus that of the warm worker's child (from the job's
+        log); None if no worker ran it (the first job starts the server)."""
+        env = {"RLIAC_WARM_WORKER": "1", "RLIAC_WARM_WORKER_DIR": str(sockets)}
+        cpu = _child([sys.executable, __file__, "--job-worker", str(self.spec)], self.src, **env)[0]
+        text = Path(self.out["log"]).with_name("simulate.log").read_text()
+        found = re.search(r"the warm worker's child used ([0-9.]+) s of CPU", text)
+        return None if found is None else cpu + float(found.group(1))
+
     def outputs(self) -> list[bytes]:
         return [Path(p).read_bytes() for p in self.out.values()]
 
@@ -262,6 +279,9 @@ def main() -> None:
     ap.add_argument("--budget", type=float, default=100.0, help="simulated seconds of the run")
     ap.add_argument("--repeats", type=int, default=5, help="measurements per version (median)")
     ap.add_argument("--baseline", default="HEAD", help="git revision")
+    ap.add_argument(
+        "--worker", action="store_true", help="also this checkout's job by the warm worker"
+    )
     ap.add_argument("--config-worker", help=argparse.SUPPRESS)
     ap.add_argument("--import-worker", help=argparse.SUPPRESS)
     ap.add_argument("--job-worker", help=argparse.SUPPRESS)
@@ -299,6 +319,19 @@ def main() -> None:
         ]
         for v in versions:  # numba's cache of each version's kernels, the page cache
             v.job()
+        sockets = tmp / "sockets"
+        sockets.mkdir(mode=0o700)
+        now = versions[1]
+        direct = now.outputs()
+        warm: list[float] = []
+        if args.worker:
+            for _ in range(40):  # the first job starts the server; then it warms up
+                if now.warm_job(sockets) is not None:
+                    break
+                time.sleep(0.25)
+            else:
+                raise SystemExit(f"no warm worker started (its log: {sockets})")
+            warm_same = now.outputs() == direct
         times = {v.name: {"imports": [], "job": []} for v in versions}
         floor: list[float] = []
         modules = {}
@@ -309,6 +342,10 @@ def main() -> None:
                 modules[v.name] = set(info["modules"])
                 times[v.name]["job"].append(v.job())
             floor.append(versions[1].imports(FLOOR)[0])
+            if args.worker:
+                cpu = now.warm_job(sockets)
+                if cpu is not None:
+                    warm.append(cpu)
         same = versions[0].outputs() == versions[1].outputs()
     print(
         f"{where}: {args.strategy} / {args.motivation}, seed {args.seed}, "
@@ -318,6 +355,14 @@ def main() -> None:
     for key, label in (("imports", "imports"), ("job", "whole job")):
         b, n = _median(times["baseline"][key]), _median(times["now"][key])
         print(f"{label:<10} {b:9.3f} {n:9.3f} {n / b:15.2f}")
+    if args.worker:
+        b, n = _median(times["baseline"]["job"]), _median(times["now"]["job"])
+        w = _median(warm)
+        print(
+            f"{'warm job':<10} {'':>9} {w:9.3f} {w / b:15.2f}   "
+            f"(now's job by the warm worker: its process + the child; {w / n:.2f} of now's "
+            f"whole job; outputs {'identical' if warm_same else 'DIFFER'})"
+        )
     print(f"{'floor':<10} {_median(floor):>9.3f}   ({FLOOR})")
     gone = _tops(modules["baseline"] - modules["now"])
     extra = _tops(modules["now"] - modules["baseline"])

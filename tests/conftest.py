@@ -9,6 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
@@ -134,3 +136,81 @@ def simulate_world(world, strategy: str, motivation: str, cfg: dict, seed: int):
         progress_config=cfg["progress"],
         planner_config=cfg["planner"],
     )
+
+
+@pytest.fixture
+def tiny_job_inputs(tmp_path) -> dict:
+    """The input files of an exploration job (``simulate_job``'s ``graph``, ``frames``,
+    ``centroids``, ``samples``) of a tiny building written to ``tmp_path / "inputs"``: two
+    rooms and a corridor, 2 regions each, in a row; learnable random samples."""
+    dest = tmp_path / "inputs"
+    dest.mkdir()
+    from rliac.formats.graph import graph_from_dict, write_graph
+    from rliac.formats.regions import RegionTable, write_regions
+    from rliac.formats.samples import Samples, write_samples
+
+    rng = np.random.default_rng(0)
+    n, cells = 8, 16
+    paths: dict = {"frames": [], "centroids": [], "samples": []}
+    for seq in ("ra_1", "corr_1", "rb_1"):
+        feats = rng.integers(0, 256, (n, cells, 39), dtype=np.uint8)
+        truth = np.where(feats[:, :, 0] > 160, 255, 0).astype(np.uint8)
+        truth[:] = 0 if seq == "corr_1" else truth
+        role = "corridor" if seq == "corr_1" else "room"
+        frames = np.arange(1, n + 1)
+        write_samples(
+            dest / f"{seq}.npz",
+            Samples(frames, feats, truth.copy(), truth, {"sequence": seq, "role": role}),
+        )
+        f = pd.DataFrame(
+            {
+                "sequence": seq,
+                "frame": frames,
+                "region": (frames > n // 2).astype(int),
+                "role": np.where(frames % 4 == 0, "eval", "train"),
+            }
+        )
+        c = pd.DataFrame(
+            {
+                "sequence": seq,
+                "region": [0, 1],
+                "x_m": [0.0, 1.0],
+                "y_m": [0.0, 0.0],
+                "theta_rad": [0.0, 0.0],
+                "frames": [4, 4],
+                "train_frames": [3, 3],
+                "eval_frames": [1, 1],
+            }
+        )
+        write_regions(dest / f"{seq}_regions.tsv", dest / f"{seq}_centroids.tsv", RegionTable(f, c))
+        paths["frames"].append(str(dest / f"{seq}_regions.tsv"))
+        paths["centroids"].append(str(dest / f"{seq}_centroids.tsv"))
+        paths["samples"].append(str(dest / f"{seq}.npz"))
+    order = [("ra_1", 0, 0), ("ra_1", 1, 0), ("corr_1", 0, 2), ("corr_1", 1, 2)]
+    order += [("rb_1", 0, 1), ("rb_1", 1, 1)]
+    regions = []
+    for i, (seq, region, learner) in enumerate(order):
+        nb = {"up": None, "down": None, "left": i - 1 if i else None}
+        nb["right"] = i + 1 if i + 1 < len(order) else None
+        tt = {k: (4.0 if v is not None else None) for k, v in nb.items()}
+        regions.append(
+            {
+                "id": i,
+                "learner": learner,
+                "corridor": seq == "corr_1",
+                "centroid": [float(i), 0.0],
+                "neighbours": nb,
+                "travel_time_s": {**tt, "stay": 2.0},
+                "frames": {"sequence": seq, "region": region},
+            }
+        )
+    learners = [
+        {"id": 0, "name": "ra", "corridor": False},
+        {"id": 1, "name": "rb", "corridor": False},
+        {"id": 2, "name": "corridor", "corridor": True},
+    ]
+    graph = {"regions": regions, "learners": learners, "variant": "short"}
+    graph |= {"speed_m_s": 0.25, "learn_time_s": 1.0, "meta": {}}
+    paths["graph"] = str(dest / "graph.json")
+    write_graph(paths["graph"], graph_from_dict(graph))
+    return paths

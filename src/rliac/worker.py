@@ -54,7 +54,8 @@ When it is used
 
 A job run by the worker shows, in Snakemake's benchmark file, the wall time of the
 job but only the client's CPU time and memory, not its child's (the child is the
-server's); the job's log says which process ran it.
+server's); the job's log says which process ran it and the child's CPU time and largest
+memory (which count the server's share before the fork, as for any forked process).
 """
 
 from __future__ import annotations
@@ -65,6 +66,7 @@ import hashlib
 import json
 import logging
 import os
+import resource
 import selectors
 import signal
 import socket
@@ -239,8 +241,8 @@ def submit(task: str, kwargs: Mapping[str, Any], log_path: str | None) -> int | 
             sys.stderr.flush()
             _send(conn, request, [1, 2])
             reply, _ = _recv(conn)
-        except (OSError, EOFError, ValueError):
-            return None  # no child was forked: run it here
+        except (OSError, EOFError, ValueError, TypeError):
+            return None  # no child was forked (or the arguments are not JSON): run it here
         if "pid" not in reply:
             return None  # refused
         pid = int(reply["pid"])
@@ -318,6 +320,12 @@ def _run_child(request: dict[str, Any], fds: list[int]) -> int:
         traceback.print_exc()
         return 1
     finally:
+        usage = resource.getrusage(resource.RUSAGE_SELF)
+        logger.info(
+            "the warm worker's child used %.2f s of CPU, %d MiB at most",
+            usage.ru_utime + usage.ru_stime,
+            usage.ru_maxrss // 1024,
+        )
         logging.shutdown()
     return 0
 
