@@ -5,6 +5,7 @@ the workflow runs its jobs on this machine."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -278,3 +279,55 @@ def test_arguments_json_cannot_carry_leave_the_job_to_its_own_process(
     assert worker.submit("simulate", kwargs, None) is None  # a set: not JSON
     assert not Path(kwargs["out_table"]).exists()
     assert worker.submit("no_such_task", _job(tiny_job_inputs, tmp_path / "b"), None) is None
+
+
+def _digest(world) -> str:
+    import hashlib
+
+    import numpy as np
+
+    graph, regions, evaluation = world
+    h = hashlib.sha256(repr(graph).encode())
+    for r in regions:
+        for X, labels in r.frames:
+            h.update(np.ascontiguousarray(X).tobytes() + np.ascontiguousarray(labels).tobytes())
+        for X, y in r.train:
+            h.update(np.ascontiguousarray(X).tobytes() + np.ascontiguousarray(y).tobytes())
+    for key in sorted(evaluation):
+        learner, X, truth = evaluation[key]
+        h.update(repr((key, learner)).encode() + X.tobytes() + truth.tobytes())
+    return h.hexdigest()
+
+
+def test_a_run_only_reads_the_inputs_it_is_given(tiny_job_inputs, tmp_path):
+    """What the server reads once and hands to every child: a run given it writes what a
+    run that reads its own files writes, and leaves it as it was."""
+    from rliac.explore.jobs import load_world, simulate_job
+
+    p = tiny_job_inputs
+    world = load_world(p["graph"], p["frames"], p["centroids"], p["samples"])
+    before = _digest(world)
+    for strategy, motivation in (("rliac_backward", "uncertainty"), ("iac", "progress")):
+        given = _job(p, tmp_path / f"given-{strategy}", strategy, motivation)
+        own = _job(p, tmp_path / f"own-{strategy}", strategy, motivation)
+        simulate_job(**given, world=world)
+        simulate_job(**own)
+        for key in ("out_table", "out_log"):
+            assert Path(given[key]).read_bytes() == Path(own[key]).read_bytes()
+    assert _digest(world) == before
+
+
+def test_the_server_reads_inputs_again_once_a_file_changed(server, tiny_job_inputs, tmp_path):
+    p = tiny_job_inputs
+    first = _job(p, tmp_path / "first")
+    assert worker.submit("simulate", first, None) == 0
+    graph = json.loads(Path(p["graph"]).read_text())
+    for region in graph["regions"]:
+        region["travel_time_s"]["stay"] = 3.0
+    Path(p["graph"]).write_text(json.dumps(graph))
+    by_worker = _job(p, tmp_path / "by-worker")
+    own = _job(p, tmp_path / "own")
+    assert worker.submit("simulate", by_worker, None) == 0
+    _direct(own)
+    assert Path(by_worker["out_table"]).read_bytes() == Path(own["out_table"]).read_bytes()
+    assert Path(by_worker["out_table"]).read_bytes() != Path(first["out_table"]).read_bytes()

@@ -23,7 +23,8 @@ How it works
     decides how many run at once), reaps them and sends each exit status to its
     client.  Before the first job of each kind (task, strategy, motivation and
     configuration) the server runs that job once itself on a short budget, into a
-    temporary folder, so that its children find every kernel loaded.
+    temporary folder, so that its children find every kernel loaded; and it reads each
+    set of input files once (:data:`INPUTS`), so that a child starts with them read.
 
 What a job can rely on
     - The child's outputs are written atomically like any job's (:mod:`rliac.atomic`).
@@ -76,6 +77,7 @@ import sys
 import tempfile
 import time
 import traceback
+from collections import OrderedDict
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -93,6 +95,20 @@ IDLE_S = 60.0
 
 TASKS: dict[str, tuple[str, str]] = {"simulate": ("rliac.explore.jobs", "simulate_job")}
 """Task name -> (module, function) the server imports and its children call."""
+
+INPUTS: dict[str, tuple[str, tuple[str, ...]]] = {
+    "simulate": (
+        "load_world",
+        ("graph_path", "frames_paths", "centroids_paths", "samples_paths"),
+    )
+}
+"""Task name -> (function of the task's module that reads its inputs, the arguments it
+takes): the server reads a job's inputs once, and passes what it read to the children
+of every later job with the same input files (``world=``), unchanged since (size,
+modification time and inode of each file)."""
+
+MAX_INPUTS = 4
+"""Sets of inputs the server keeps (the least recently used one is dropped)."""
 
 WARM_BUDGET_S = 60.0
 """Simulated seconds of the run by which the server loads a kind of job's kernels."""
@@ -290,7 +306,7 @@ def _terminate(signum, frame):  # noqa: ARG001
         raise SystemExit(128 + signum)
 
 
-def _run_child(request: dict[str, Any], fds: list[int]) -> int:
+def _run_child(request: dict[str, Any], fds: list[int], inputs: Any = None) -> int:
     """In the forked child: become the job (descriptors, folder, environment), run it."""
     os.dup2(fds[0], 1)
     os.dup2(fds[1], 2)
@@ -306,8 +322,9 @@ def _run_child(request: dict[str, Any], fds: list[int]) -> int:
     logger.info("run by the warm worker (server %d, child %d)", os.getppid(), os.getpid())
     module, name = TASKS[request["task"]]
     func = getattr(sys.modules[module], name)
+    extra = {} if inputs is None else {"world": inputs}
     try:
-        func(**request["kwargs"], logger=logger)
+        func(**request["kwargs"], logger=logger, **extra)
     except RliacError as exc:
         logger.error("%s", exc)
         print(f"rliac error: {exc}", file=sys.stderr)
@@ -340,6 +357,7 @@ class _Server:
         self.idle_s = idle_s
         self.children: dict[int, socket.socket] = {}  # pid -> its client's connection
         self.warm: set[str] = set()
+        self.read: OrderedDict[tuple, Any] = OrderedDict()  # inputs by their files' stat
         self.sel = selectors.DefaultSelector()
         self.listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         tmp = d / f"{key}.{os.getpid()}.tmp"
@@ -386,6 +404,7 @@ class _Server:
             if request.get("task") not in TASKS or len(fds) != 2:
                 raise ValueError(f"bad request: task {request.get('task')!r}, {len(fds)} fds")
             self.warm_up(request)
+            inputs = self.inputs(request)
             pid = os.fork()
         except Exception as exc:  # refuse: the client runs the job itself
             print(f"{time.strftime('%H:%M:%S')} refused a job: {exc!r}", file=sys.stderr)
@@ -404,7 +423,7 @@ class _Server:
                     self.listener.close()
                     for other in self.children.values():
                         other.close()
-                    code = _run_child(request, fds)
+                    code = _run_child(request, fds, inputs)
                 finally:
                     _TERMINABLE[0] = False
                 _send(conn, {"exit": code})
@@ -451,6 +470,42 @@ class _Server:
             with contextlib.suppress(OSError):
                 _send(conn, {"exit": code if code >= 0 else 128 - code})
             conn.close()
+
+    def inputs(self, request: dict[str, Any]) -> Any:
+        """The request's inputs as read by the server (:data:`INPUTS`), or None (the
+        child reads them: no reader for the task, a file missing or unreadable)."""
+        if request["task"] not in INPUTS:
+            return None
+        name, params = INPUTS[request["task"]]
+        kwargs = request["kwargs"]
+        args = {k: kwargs[k] for k in params}
+        paths = []
+        for value in args.values():
+            paths += value if isinstance(value, list) else [value]
+        try:
+            stats = []
+            for path in paths:
+                st = os.stat(Path(request["cwd"], path))
+                stats.append((str(path), st.st_size, st.st_mtime_ns, st.st_ino, st.st_dev))
+        except (OSError, TypeError):
+            return None
+        key = (request["task"], request["cwd"], tuple(stats))
+        if key in self.read:
+            self.read.move_to_end(key)
+            return self.read[key]
+        module = sys.modules[TASKS[request["task"]][0]]
+        here = os.getcwd()
+        try:
+            os.chdir(request["cwd"])
+            value = getattr(module, name)(**args)
+        except Exception:  # the child meets (and reports) the same error
+            return None
+        finally:
+            os.chdir(here)
+        self.read[key] = value
+        while len(self.read) > MAX_INPUTS:
+            self.read.popitem(last=False)
+        return value
 
     def warm_up(self, request: dict[str, Any]) -> None:
         """Run the request's kind of job once on a short budget, into a temporary folder

@@ -113,6 +113,24 @@ def graph_job(
     )
 
 
+def load_world(
+    graph_path: str | Path,
+    frames_paths: list[str | Path],
+    centroids_paths: list[str | Path],
+    samples_paths: list[str | Path],
+) -> tuple[Any, list, dict]:
+    """The inputs of an exploration run, read and prepared: ``(graph, regions,
+    evaluation)`` (:func:`rliac.explore.simulate.prepare`)."""
+    graph = read_graph(graph_path)
+    tables = _tables(frames_paths, centroids_paths)
+    samples = {}
+    for p in samples_paths:
+        s = read_samples(p)
+        samples[str(s.meta["sequence"])] = s
+    regions, evaluation = prepare(graph, tables, samples)
+    return graph, regions, evaluation
+
+
 def simulate_job(
     graph_path: str | Path,
     frames_paths: list[str | Path],
@@ -129,16 +147,16 @@ def simulate_job(
     progress: dict[str, Any] | None = None,
     planner: dict[str, Any] | None = None,
     logger=None,
+    world: tuple[Any, list, dict] | None = None,
 ) -> None:
-    """One exploration run -> its run table (TSV) and its log (MCAP)."""
+    """One exploration run -> its run table (TSV) and its log (MCAP).
+
+    ``world``: the inputs already read (:func:`load_world` of the same paths, by the
+    warm worker, :mod:`rliac.worker`); the run only reads it."""
     logger = logger or log
-    graph = read_graph(graph_path)
-    tables = _tables(frames_paths, centroids_paths)
-    samples = {}
-    for p in samples_paths:
-        s = read_samples(p)
-        samples[str(s.meta["sequence"])] = s
-    regions, evaluation = prepare(graph, tables, samples)
+    if world is None:
+        world = load_world(graph_path, frames_paths, centroids_paths, samples_paths)
+    graph, regions, evaluation = world
     params = SimulationParams.from_config(simulation)
     table, records = simulate(
         graph,
