@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -78,11 +80,19 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.fixture
-def server(tmp_path, monkeypatch):
+def sockets():
+    """A socket folder of the test's own, with a short path (a Unix socket's path has at
+    most 107 bytes)."""
+    d = Path(tempfile.mkdtemp(prefix="rliac-w-", dir="/tmp"))
+    yield d
+    shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture
+def server(sockets, monkeypatch):
     """A warm worker for this checkout, in a socket folder of the test's own; yields its
     socket path, and stops the server afterwards."""
-    d = tmp_path / "sockets"
-    d.mkdir(mode=0o700)
+    d = sockets
     monkeypatch.setenv(worker.ENV, "1")
     monkeypatch.setenv(worker.DIR_ENV, str(d))
     monkeypatch.setenv(worker.IDLE_ENV, "120")
@@ -178,9 +188,8 @@ def test_a_second_server_for_the_same_code_leaves_at_once(server):
     assert server.stat().st_ino == before  # still the first server's socket
 
 
-def test_the_server_leaves_when_idle_and_removes_its_socket(tmp_path, monkeypatch):
-    d = tmp_path / "sockets"
-    d.mkdir(mode=0o700)
+def test_the_server_leaves_when_idle_and_removes_its_socket(sockets, monkeypatch):
+    d = sockets
     monkeypatch.setenv(worker.DIR_ENV, str(d))
     monkeypatch.setenv(worker.IDLE_ENV, "1")
     key = worker.worker_key()
@@ -191,9 +200,10 @@ def test_the_server_leaves_when_idle_and_removes_its_socket(tmp_path, monkeypatc
     assert any(" down" in line for line in _server_log(path))
 
 
-def test_without_the_variable_no_worker_is_asked_or_started(tmp_path, monkeypatch, tiny_job_inputs):
-    d = tmp_path / "sockets"
-    d.mkdir(mode=0o700)
+def test_without_the_variable_no_worker_is_asked_or_started(
+    sockets, tmp_path, monkeypatch, tiny_job_inputs
+):
+    d = sockets
     monkeypatch.setenv(worker.DIR_ENV, str(d))
     monkeypatch.delenv(worker.ENV, raising=False)
     assert worker.submit("simulate", _job(tiny_job_inputs, tmp_path / "a"), None) is None
@@ -215,10 +225,9 @@ def test_a_socket_folder_others_may_enter_is_not_used(tmp_path, monkeypatch, tin
 
 
 def test_the_first_job_without_a_server_runs_itself_and_starts_one(
-    tmp_path, monkeypatch, tiny_job_inputs
+    sockets, tmp_path, monkeypatch, tiny_job_inputs
 ):
-    d = tmp_path / "sockets"
-    d.mkdir(mode=0o700)
+    d = sockets
     monkeypatch.setenv(worker.DIR_ENV, str(d))
     monkeypatch.setenv(worker.ENV, "1")
     monkeypatch.setenv(worker.IDLE_ENV, "1")
@@ -331,3 +340,13 @@ def test_the_server_reads_inputs_again_once_a_file_changed(server, tiny_job_inpu
     _direct(own)
     assert Path(by_worker["out_table"]).read_bytes() == Path(own["out_table"]).read_bytes()
     assert Path(by_worker["out_table"]).read_bytes() != Path(first["out_table"]).read_bytes()
+
+
+def test_a_socket_folder_too_deep_for_a_socket_is_not_used(tmp_path, monkeypatch, tiny_job_inputs):
+    d = tmp_path.joinpath(*["deep" * 5] * 5)
+    d.mkdir(parents=True, mode=0o700)
+    monkeypatch.setenv(worker.DIR_ENV, str(d))
+    monkeypatch.setenv(worker.ENV, "1")
+    assert worker.submit("simulate", _job(tiny_job_inputs, tmp_path / "a"), None) is None
+    time.sleep(0.5)
+    assert list(d.iterdir()) == []  # no server started

@@ -125,6 +125,7 @@ _NOT_KIND = (
 """Arguments that do not change which kernels a job calls (its seed, its files)."""
 _KEY_ENV_PREFIXES = ("NUMBA_", "OMP_", "OPENBLAS_", "MKL_", "PYTHON")
 _HEADER = struct.Struct("!Q")
+_MAX_SOCKET_PATH = 107  # bytes of a Unix socket's path on Linux (sun_path, NUL excluded)
 _SRC = Path(__file__).resolve().parents[1]  # the folder holding this rliac package
 
 log = logging.getLogger(__name__)
@@ -203,12 +204,9 @@ def _recv_exact(conn: socket.socket, n: int) -> bytes:
 def _recv(conn: socket.socket, with_fds: int = 0) -> tuple[dict[str, Any], list[int]]:
     if with_fds:
         header, fds, _, _ = socket.recv_fds(conn, _HEADER.size, with_fds)
-        if len(header) < _HEADER.size:
-            for fd in fds:
-                os.close(fd)
-            if not header:
-                raise EOFError("connection closed")
-            header += _recv_exact(conn, _HEADER.size - len(header))
+        if not header:
+            raise EOFError("connection closed")
+        header += _recv_exact(conn, _HEADER.size - len(header))
     else:
         header, fds = _recv_exact(conn, _HEADER.size), []
     (size,) = _HEADER.unpack(header)
@@ -234,6 +232,8 @@ def submit(task: str, kwargs: Mapping[str, Any], log_path: str | None) -> int | 
     except OSError:
         return None
     path = d / f"{key}.sock"
+    if len(os.fsencode(path)) + 16 > _MAX_SOCKET_PATH:  # the server binds a longer name first
+        return None
     conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     try:
         conn.connect(str(path))
