@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +17,28 @@ import pandas as pd
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="session", autouse=True)
+def warm_worker_sockets():
+    """The warm workers (rliac.worker) that the test session's workflows start get a
+    socket folder of the session's own, and are stopped when the session ends."""
+    from rliac.worker import DIR_ENV
+
+    d = Path(tempfile.mkdtemp(prefix="rliac-wt-", dir="/tmp"))
+    saved = os.environ.get(DIR_ENV)
+    os.environ[DIR_ENV] = str(d)
+    yield d
+    for log in d.glob("*.sock.log"):
+        for line in log.read_text().splitlines():
+            if " up on " in line:
+                with contextlib.suppress(ProcessLookupError, ValueError):
+                    os.kill(int(line.split()[2]), signal.SIGTERM)
+    if saved is None:
+        os.environ.pop(DIR_ENV, None)
+    else:
+        os.environ[DIR_ENV] = saved
+    shutil.rmtree(d, ignore_errors=True)
 
 
 def snakemake_cmd() -> list[str]:

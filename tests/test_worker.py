@@ -140,9 +140,20 @@ def test_a_job_the_worker_runs_is_byte_identical_to_the_job_in_its_own_process(
 
 
 def test_killing_the_job_ends_its_child_and_leaves_no_output(server, tiny_job_inputs, tmp_path):
+    client, child, runs, log = _start_long_job(tiny_job_inputs, tmp_path)
+    time.sleep(0.5)  # well into the run
+    client.send_signal(signal.SIGKILL)
+    client.wait()
+    assert _wait(lambda: not _alive(child), 10), "the child outlived its job"
+    assert list(runs.iterdir()) == []  # no output, no temporary file
+    assert "stopped (exit status 143)" in log.read_text()
+
+
+def _start_long_job(paths: dict, tmp_path: Path) -> tuple[subprocess.Popen, int, Path, Path]:
+    """A client running a job far longer than the test, and the pid of its child."""
     out = tmp_path / "runs" / "long"
     out.parent.mkdir()
-    kwargs = _job(tiny_job_inputs, out, simulation={"time_budget_s": 1e7, "max_actions": 10**7})
+    kwargs = _job(paths, out, simulation={"time_budget_s": 1e7, "max_actions": 10**7})
     log = tmp_path / "long.log"
     code = (
         f"import sys; sys.path.insert(0, {str(SRC)!r})\n"
@@ -153,11 +164,20 @@ def test_killing_the_job_ends_its_child_and_leaves_no_output(server, tiny_job_in
     assert _wait(lambda: log.exists() and "child" in log.read_text())
     child = int(log.read_text().split("child ")[1].split(")")[0])
     assert _alive(child)
-    time.sleep(0.5)  # well into the run
+    return client, child, out.parent, log
+
+
+def test_a_killed_job_ends_its_child_even_without_the_server(server, tiny_job_inputs, tmp_path):
+    client, child, runs, log = _start_long_job(tiny_job_inputs, tmp_path)
+    for line in _server_log(server):
+        if " up on " in line:
+            os.kill(int(line.split()[2]), signal.SIGKILL)
+    time.sleep(0.3)
+    assert _alive(child) and client.poll() is None  # the job goes on without the server
     client.send_signal(signal.SIGKILL)
     client.wait()
     assert _wait(lambda: not _alive(child), 10), "the child outlived its job"
-    assert sorted(p.name for p in out.parent.iterdir()) == []  # no output, no temporary file
+    assert list(runs.iterdir()) == []
     assert "stopped (exit status 143)" in log.read_text()
 
 
@@ -197,7 +217,7 @@ def test_the_server_leaves_when_idle_and_removes_its_socket(sockets, monkeypatch
     path = d / f"{key}.sock"
     assert _wait(path.exists)
     assert _wait(lambda: not path.exists(), 30)
-    assert any(" down" in line for line in _server_log(path))
+    assert _wait(lambda: any(" down" in line for line in _server_log(path)), 10)
 
 
 def test_without_the_variable_no_worker_is_asked_or_started(

@@ -28,10 +28,10 @@ How it works
 
 What a job can rely on
     - The child's outputs are written atomically like any job's (:mod:`rliac.atomic`).
-    - If the job's process is killed (Snakemake stopped, a job cancelled) the server
-      sees the connection close and ends the child with SIGTERM, which the child turns
-      into an exception: its temporary files are removed and nothing is renamed into
-      place.
+    - If the job's process is killed (Snakemake stopped, a job cancelled) the child
+      sees the connection close (so does the server, which sends it SIGTERM too) and
+      stops as on SIGTERM, by an exception: its temporary files are removed and nothing
+      is renamed into place.  This holds even if the server is gone.
     - If the server is gone (killed, or timed out) before it forked the child, the job
       runs in its own process; once the child exists, the job's exit status is the
       child's, or 1 with a message naming the worker if the child vanished without one.
@@ -75,6 +75,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import traceback
 from collections import OrderedDict
@@ -306,6 +307,20 @@ def _terminate(signum, frame):  # noqa: ARG001
         raise SystemExit(128 + signum)
 
 
+def _watch_client(conn: socket.socket) -> None:
+    """In a child: once its client has gone (the connection closed: the job's process was
+    killed), stop the job as SIGTERM does, even if the server is gone too."""
+    conn.settimeout(None)
+    while True:
+        try:
+            data = conn.recv(1)
+        except OSError:
+            return
+        if not data:
+            os.kill(os.getpid(), signal.SIGTERM)
+            return
+
+
 def _run_child(request: dict[str, Any], fds: list[int], inputs: Any = None) -> int:
     """In the forked child: become the job (descriptors, folder, environment), run it."""
     os.dup2(fds[0], 1)
@@ -423,6 +438,7 @@ class _Server:
                     self.listener.close()
                     for other in self.children.values():
                         other.close()
+                    threading.Thread(target=_watch_client, args=(conn,), daemon=True).start()
                     code = _run_child(request, fds, inputs)
                 finally:
                     _TERMINABLE[0] = False
