@@ -11,7 +11,10 @@ it with ``--cores 2`` under each scheduler setting, one after the other:
 ``greedy+sub20``    ``--scheduler greedy --scheduler-subsample 20``, what
                     ``profiles/default`` sets;
 ``..., 2 inputs``   the same with 2 inputs per job instead of ``--inputs``: what
-                    bundling a job's inputs into fewer files would save.
+                    bundling a job's inputs into fewer files would save;
+``..., one timer``  the same with at most one re-evaluation timer pending
+                    (:func:`rliac.scheduling.keep_one_reevaluation_timer`, what the
+                    workflow applies).
 
 It samples the main process's own CPU time (``/proc/<pid>/stat``, its children
 excluded) until it exits and prints it with the wall time and the ratio to the
@@ -33,6 +36,14 @@ import time
 from pathlib import Path
 
 SNAKEFILE = """\
+if config.get("one_timer"):
+    import sys
+
+    sys.path.insert(0, {src!r})
+    import rliac.scheduling
+
+    rliac.scheduling.keep_one_reevaluation_timer()
+
 N = {jobs}
 INPUTS = [f"in/{{i}}.txt" for i in range(int(config.get("inputs", {inputs})))]
 
@@ -64,6 +75,9 @@ SETTINGS = {
     "greedy+sub20": ["--scheduler", "greedy", "--scheduler-subsample", "20"],
     "greedy+sub20, 2 inputs": [
         "--scheduler", "greedy", "--scheduler-subsample", "20", "--config", "inputs=2"
+    ],
+    "greedy+sub20, one timer": [
+        "--scheduler", "greedy", "--scheduler-subsample", "20", "--config", "one_timer=1"
     ],
 }  # fmt: skip
 
@@ -107,7 +121,8 @@ def main() -> None:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="rliac-bench-scheduler-") as tmp:
         work = Path(tmp)
-        (work / "Snakefile").write_text(SNAKEFILE.format(**vars(args)))
+        src = str(Path(__file__).resolve().parents[1] / "src")
+        (work / "Snakefile").write_text(SNAKEFILE.format(**vars(args), src=src))
         # the shared inputs first, so that every setting starts from the same state
         subprocess.run(
             [sys.executable, "-m", "snakemake", "--cores", "2", "--quiet", "all", "--until",

@@ -11,7 +11,12 @@ import rliac.data.prepare
 import rliac.errors
 import rliac.layout as layout
 import rliac.scenarios
+import rliac.scheduling
 import rliac.worker
+
+# one pending re-evaluation timer in Snakemake's scheduler, not one per finished job
+# (rliac.scheduling: the main process's own CPU on long sweeps)
+rliac.scheduling.keep_one_reevaluation_timer()
 
 # the same validation as `rliac config check` (schema, defaults, consistency), in place
 try:
