@@ -1097,12 +1097,18 @@ class _EstimatorContract:
 
     @classmethod
     def _parameters(cls) -> dict[str, Any]:
-        """The constructor's parameters and their defaults, in signature order."""
-        return {
-            p.name: p.default
-            for p in inspect.signature(cls.__init__).parameters.values()
-            if p.name != "self" and p.kind is not p.VAR_KEYWORD
-        }
+        """The constructor's parameters and their defaults, in signature order (read
+        once per class: every update checks them)."""
+        known = cls.__dict__.get("_parameters_of_init")
+        if known is None or known[0] is not cls.__init__:
+            params = {
+                p.name: p.default
+                for p in inspect.signature(cls.__init__).parameters.values()
+                if p.name != "self" and p.kind is not p.VAR_KEYWORD
+            }
+            known = (cls.__init__, params)
+            cls._parameters_of_init = known
+        return dict(known[1])
 
     def get_params(self, deep: bool = True) -> dict[str, Any]:
         """The constructor's parameters and their current values (``deep`` is accepted
