@@ -370,3 +370,13 @@ def test_a_socket_folder_too_deep_for_a_socket_is_not_used(tmp_path, monkeypatch
     assert worker.submit("simulate", _job(tiny_job_inputs, tmp_path / "a"), None) is None
     time.sleep(0.5)
     assert list(d.iterdir()) == []  # no server started
+
+
+def test_jobs_with_plugins_from_outside_the_package_run_in_their_own_process(
+    server, tiny_job_inputs, tmp_path, monkeypatch
+):
+    """A server's key covers the package's own files, not modules named in RLIAC_PLUGINS."""
+    monkeypatch.setenv("RLIAC_PLUGINS", "some_module_of_the_user")
+    assert worker.submit("simulate", _job(tiny_job_inputs, tmp_path / "a"), None) is None
+    monkeypatch.delenv("RLIAC_PLUGINS")
+    assert worker.submit("simulate", _job(tiny_job_inputs, tmp_path / "b"), None) == 0

@@ -42,7 +42,9 @@ What a job can rely on
       interpreter: its socket's name is a hash of every source file of :mod:`rliac`,
       the Python executable and the environment variables that configure numba and
       the numerical libraries (:func:`worker_key`), so a changed checkout never runs
-      in an old server.
+      in an old server.  Jobs with plugins named outside the package
+      (``RLIAC_PLUGINS``, :mod:`rliac.explore.plugins`) are not sent to it: their
+      files are not in the hash.
 
 When it is used
     Only when the environment variable ``RLIAC_WARM_WORKER`` is ``1``.  The workflow
@@ -220,11 +222,15 @@ def submit(task: str, kwargs: Mapping[str, Any], log_path: str | None) -> int | 
     in the warm worker, logging to ``log_path``.
 
     Returns the child's exit status (0: done), or None when no worker ran it: the worker
-    is off, none is up (one is started for the next jobs), or the server refused or
-    vanished before it forked a child.  The caller then runs the task itself.
+    is off, none is up (one is started for the next jobs), plugins are named outside the
+    package (``RLIAC_PLUGINS``, :mod:`rliac.explore.plugins`: a server could hold an old
+    version of them), or the server refused or vanished before it forked a child.  The
+    caller then runs the task itself.
     """
     if not enabled() or task not in TASKS:
         return None
+    if os.environ.get("RLIAC_PLUGINS", "").strip():
+        return None  # modules from outside the package: the server's key cannot see them
     d = socket_dir()
     if d is None:
         return None
