@@ -468,12 +468,14 @@ class _Server:
         conn = self.children.get(pid)
         if conn is None:
             return
-        with contextlib.suppress(OSError):
-            if conn.recv(1, socket.MSG_PEEK):
-                return
-        self.sel.unregister(conn)
-        with contextlib.suppress(ProcessLookupError):
-            os.kill(pid, signal.SIGTERM)
+        try:
+            closed = not conn.recv(1, socket.MSG_PEEK)
+        except OSError:
+            closed = True
+        self.sel.unregister(conn)  # data instead (a client out of protocol): the child watches
+        if closed:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGTERM)
 
     def reap(self) -> None:
         while self.children:
