@@ -308,8 +308,20 @@ _TERMINABLE = [False]
 ignored (a child that has finished its job and is leaving)."""
 
 
+_STOPPED = [0]
+"""The exit status a SIGTERM set (0: none).  The exception it raises may reach the job's
+caller as another one (a ``SystemError`` when it interrupts a compiled kernel's call), or
+be lost (raised in a finalizer, whose exceptions Python ignores): a child's watcher sends
+SIGTERM again, then ends the process (:func:`_watch_client`)."""
+
+STOP_GRACE_S = 2.0
+"""Seconds a child's watcher waits after each SIGTERM before the next one (three in
+all), then it ends the process with ``os._exit``."""
+
+
 def _terminate(signum, frame):  # noqa: ARG001
     if _TERMINABLE[0]:
+        _STOPPED[0] = 128 + signum
         raise SystemExit(128 + signum)
 
 
@@ -323,8 +335,10 @@ def _watch_client(conn: socket.socket) -> None:
         except OSError:
             return
         if not data:
-            os.kill(os.getpid(), signal.SIGTERM)
-            return
+            for _ in range(3):
+                os.kill(os.getpid(), signal.SIGTERM)
+                time.sleep(STOP_GRACE_S)
+            os._exit(128 + signal.SIGTERM)  # the job did not stop: nothing was renamed
 
 
 def _run_child(request: dict[str, Any], fds: list[int], inputs: Any = None) -> int:
@@ -350,10 +364,14 @@ def _run_child(request: dict[str, Any], fds: list[int], inputs: Any = None) -> i
         logger.error("%s", exc)
         print(f"rliac error: {exc}", file=sys.stderr)
         return 1
-    except SystemExit as exc:
-        logger.error("stopped (exit status %s)", exc.code)
-        return exc.code if isinstance(exc.code, int) else 1
-    except BaseException:
+    except BaseException as exc:
+        _TERMINABLE[0] = False  # another SIGTERM must not cut the report short
+        if _STOPPED[0]:  # SIGTERM: the job's process is gone, or the server was stopped
+            logger.error("stopped (exit status %d)", _STOPPED[0])
+            return _STOPPED[0]
+        if isinstance(exc, SystemExit):
+            logger.error("stopped (exit status %s)", exc.code)
+            return exc.code if isinstance(exc.code, int) else 1
         logger.exception("unexpected error")
         traceback.print_exc()
         return 1
