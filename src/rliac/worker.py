@@ -31,7 +31,10 @@ What a job can rely on
     - If the job's process is killed (Snakemake stopped, a job cancelled) the child
       sees the connection close (so does the server, which sends it SIGTERM too) and
       stops as on SIGTERM, by an exception: its temporary files are removed and nothing
-      is renamed into place.  This holds even if the server is gone.
+      is renamed into place.  This holds even if the server is gone.  (Should that
+      exception be lost, as one raised in a finalizer is, the child's watcher sends
+      SIGTERM again, twice, then ends the process: nothing is renamed then either, at
+      worst a hidden temporary file remains beside an output.)
     - If the server is gone (killed, or timed out) before it forked the child, the job
       runs in its own process; once the child exists, the job's exit status is the
       child's, or 1 with a message naming the worker if the child vanished without one.
