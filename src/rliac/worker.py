@@ -134,8 +134,6 @@ _HEADER = struct.Struct("!Q")
 _MAX_SOCKET_PATH = 107  # bytes of a Unix socket's path on Linux (sun_path, NUL excluded)
 _SRC = Path(__file__).resolve().parents[1]  # the folder holding this rliac package
 
-log = logging.getLogger(__name__)
-
 
 # --------------------------------------------------------------------------- naming
 def enabled(environ: Mapping[str, str] | None = None) -> bool:
