@@ -8,10 +8,11 @@
 # runs the default experiment (config/config.yaml; experiment: default, so its runs are
 # the same files) and every scenario below: a scenario reruns, under
 # results/default/scenarios/<name>/, only the runs its key can change
-# (rliac.scenarios.AFFECTS), and takes the others from the default sweep; a run that only
-# conditional keys reach (learner.one_class_start, progress.undefined_f1) is a copy of
-# the default run where its log says they decided nothing. `bash bootstrap.sh run` runs
-# this file. Results:
+# (rliac.scenarios.AFFECTS) among those its claims read (not the time-aware planner's,
+# which no claim reads unless it stands in), and takes the others from the default
+# sweep; a run that only conditional keys reach (learner.one_class_start,
+# progress.undefined_f1) is a copy of the default run where its log says they decided
+# nothing. `bash bootstrap.sh run` runs this file. Results:
 # results/default/tables/ablation.tsv and figures/ablation.png, in the report under
 # "Which choices decide which claims". On the small CI building (ci.yaml last, so that
 # its experiment name wins):

@@ -21,6 +21,7 @@ from rliac.analysis.claims import (
     MUCH_BETTER,
     ClaimParams,
     Estimate,
+    combos_read,
     each_graph,
     evaluate_claims,
     graded,
@@ -589,6 +590,38 @@ def test_claims_deterministic_and_file_roundtrip(tmp_path):
     assert back.id.tolist() == first.id.tolist()
     assert back.scope.tolist() == first.scope.tolist()
     np.testing.assert_allclose(back.ci_low, first.ci_low, rtol=1e-5)
+
+
+def test_the_claims_read_exactly_the_runs_combos_read_lists(tmp_path):
+    """Graded on only the runs combos_read lists, the table is the same as on the whole
+    sweep (the time-aware planner's runs among the others); without any one of them,
+    a row that read it is no longer the same."""
+    combos = motivation_combos()
+    combos |= {(g, "rliac_time_aware", "progress"): {"speed": 0.05} for g in ("short", "long")}
+    runs = load_runs(write_fake_sweep(tmp_path / "sweep", combos, seeds=5))
+    params = ClaimParams(
+        horizon_s=300.0, bootstrap=200, corridor_region_share={"short": 0.1, "long": 0.5}
+    )
+    read = combos_read(["long", "short"], params)
+    assert len(read) == len(set(read))
+    assert set(read) == set(combos) - {
+        (g, "rliac_time_aware", "progress") for g in ("short", "long")
+    }
+    full = evaluate_claims(runs, params)
+    pd.testing.assert_frame_equal(
+        evaluate_claims({k: t for k, t in runs.items() if k.combo in read}, params), full
+    )
+    for combo in read:
+        less = evaluate_claims({k: t for k, t in runs.items() if k.combo != combo}, params)
+        assert not less.equals(full), combo
+    # a stand-in: its runs are read in place of the named strategy's
+    stand = dataclasses.replace(params, stand_in={"rliac_backward": "rliac_time_aware"})
+    read = combos_read(["short", "long"], stand)
+    assert ("short", "rliac_time_aware", "progress") in read
+    assert ("short", "rliac_time_aware", "novelty") in read  # which the sweep lacks
+    assert not any(s == "rliac_backward" for _, s, _ in read)
+    # the paper's rows of a graph the sweep lacks read nothing there
+    assert {g for g, _, _ in combos_read(["long"], params)} == {"long"}
 
 
 def test_claims_file_missing_column_or_bad_verdict(tmp_path):

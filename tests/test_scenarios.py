@@ -251,18 +251,20 @@ def test_a_scenario_reruns_only_the_runs_its_keys_affect():
     every = sc.load_scenarios(cfg)
     combos = rc.sweep_combos(cfg)
     assert len(combos) == 9
+    # no claim reads the time-aware planner's runs (it stands in for no strategy here)
+    read = [c for c in combos if c[0] != "rliac_time_aware"]
     assert sc.rerun_combos(every["gamma"]) == [
-        c for c in combos if c[0] in RLIAC
-    ]  # rliac_forward, rliac_backward x 4 motivations, rliac_time_aware
+        c for c in read if c[0] in RLIAC
+    ]  # rliac_forward, rliac_backward x 4 motivations
     assert sc.rerun_combos(every["unc"]) == [("rliac_backward", "uncertainty")]
     assert sc.rerun_combos(every["iac"]) == [("iac", "progress")]
     assert sc.rerun_combos(every["alpha"]) == []
-    assert sc.rerun_combos(every["trees"]) == combos
-    assert sc.rerun_combos(every["everything"]) == combos
+    assert sc.rerun_combos(every["trees"]) == read
+    assert sc.rerun_combos(every["everything"]) == read
 
     root = "results/t"
     runs = sc.scenario_runs(every["iac"], root)
-    assert len(runs) == 2 * 9 * 10
+    assert len(runs) == 2 * 8 * 10
     own = [p for p, rerun in runs if rerun]
     assert own == [
         f"results/t/scenarios/iac/runs/{g}/iac/progress/seed{k}.tsv"
@@ -270,11 +272,13 @@ def test_a_scenario_reruns_only_the_runs_its_keys_affect():
         for k in range(10)
     ]
     base = sc.base_runs(cfg, root)
-    assert [p for p, rerun in runs if not rerun] == [p for p in base if "/iac/" not in p]
+    assert [p for p, rerun in runs if not rerun] == [
+        p for p in base if "/iac/" not in p and "/rliac_time_aware/" not in p
+    ]
     # more seeds: the affected runs under the scenario, every seed; the others from the
     # base sweep, whose seeds 10 and 11 are the same files a larger base sweep would make
     more = sc.scenario_runs(every["more"], root)
-    assert len(more) == 2 * 9 * 12
+    assert len(more) == 2 * 8 * 12
     assert "results/t/runs/short/rnd/progress/seed11.tsv" in [p for p, _ in more]
     assert "results/t/scenarios/more/runs/long/rliac_backward/error/seed11.tsv" in [
         p for p, _ in more
@@ -749,8 +753,9 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = job_counts(proc.stdout)
-    # per seed: 5 scenarios rerun all 18 groups, 3 the 12 of RL-IAC, 2 two, 2 none
-    assert jobs["simulate_scenario"] == expected == (5 * 18 + 3 * 12 + 2 * 2) * sim["seeds"]
+    # per seed: 5 scenarios rerun the 16 groups the claims read (all 18 but the
+    # time-aware planner's), 3 the 10 of RL-IAC, 2 two, 2 none
+    assert jobs["simulate_scenario"] == expected == (5 * 16 + 3 * 10 + 2 * 2) * sim["seeds"]
     assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"]
     assert jobs["scenario_claims"] == 12 and jobs["ablation"] == 1
     assert not (tmp_path / "results").exists()

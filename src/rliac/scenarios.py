@@ -448,6 +448,16 @@ def base_runs(config: Mapping[str, Any], experiment_dir: str) -> list[str]:
     return [run_table(experiment_dir, *run) for run in _sweep(config)]
 
 
+def claims_read(config: Mapping[str, Any]) -> set[tuple[str, str, str]]:
+    """The (graph, strategy, motivation) runs that the claims read from the sweep of the
+    (merged) configuration ``config``: those of
+    :func:`rliac.analysis.claims.combos_read`, with the configuration's stand-ins."""
+    from rliac.analysis.claims import ClaimParams, combos_read
+
+    params = ClaimParams.from_config(config["simulation"], config["results"], config["seed"])
+    return set(combos_read(config["simulation"]["graphs"], params))
+
+
 def scenario_runs(
     scenario: Scenario, experiment_dir: str, scenarios_dir: str | None = None
 ) -> list[tuple[str, bool]]:
@@ -456,13 +466,21 @@ def scenario_runs(
     others the base sweep's (with its seeds, when ``simulation.seeds`` is overridden:
     a base run of seed ``k`` is the same file whatever the number of seeds).
     ``scenarios_dir``: where the scenarios' folders are (default
-    ``<experiment_dir>/scenarios``)."""
+    ``<experiment_dir>/scenarios``).
+
+    Runs of the sweep that no claim reads (:func:`claims_read`, e.g. the time-aware
+    planner's unless it stands in for another strategy) are not listed: a scenario does
+    not make them, and its claims table is the same without them. Any of them can still
+    be made by its path."""
     if scenarios_dir is None:
         own = scenario_dir(experiment_dir, scenario.name)
     else:
         own = f"{scenarios_dir}/{scenario.name}"
+    read = claims_read(scenario.config)
     out = []
     for graph, strategy, motivation, k in _sweep(scenario.config):
+        if (graph, strategy, motivation) not in read:
+            continue
         rerun = scenario.reruns_run(strategy, motivation)
         root = own if rerun else experiment_dir
         out.append((run_table(root, graph, strategy, motivation, k), rerun))
@@ -506,10 +524,16 @@ def reuse_base_run(
 
 
 def rerun_combos(scenario: Scenario) -> list[tuple[str, str]]:
-    """The (strategy, motivation) pairs of the sweep that the scenario reruns."""
+    """The (strategy, motivation) pairs of the sweep that the scenario reruns: those its
+    keys affect that a claim reads on some graph (:func:`claims_read`)."""
     from rliac.config import sweep_combos
 
-    return [(s, m) for s, m in sweep_combos(scenario.config) if scenario.reruns_run(s, m)]
+    read = {(s, m) for _, s, m in claims_read(scenario.config)}
+    return [
+        (s, m)
+        for s, m in sweep_combos(scenario.config)
+        if (s, m) in read and scenario.reruns_run(s, m)
+    ]
 
 
 __all__ = [
@@ -532,6 +556,7 @@ __all__ = [
     "affects",
     "base_runs",
     "build_scenario",
+    "claims_read",
     "claims_table",
     "defined",
     "leaf_keys",

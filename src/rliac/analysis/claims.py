@@ -128,7 +128,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 from rliac.analysis.names import GRAPH_LABELS, motivation_label, strategy_label
 from rliac.analysis.runs import (
@@ -250,6 +249,31 @@ class ClaimParams:
                 )
             stand_in.append((named, read))
         object.__setattr__(self, "stand_in", tuple(sorted(stand_in)))
+
+    @classmethod
+    def from_config(
+        cls,
+        simulation: Mapping,
+        results: Mapping,
+        seed: int,
+        corridor_region_share: Mapping[str, float] | None = None,
+    ) -> ClaimParams:
+        """The parameters of the configuration's ``simulation`` and ``results``
+        sections (schema defaults filled in) and its ``seed``; ``corridor_region_share``
+        comes from the navigation graphs (:func:`rliac.analysis.jobs.claim_params`)."""
+        fig6 = results["fig6"]
+        return cls(
+            horizon_s=float(simulation["time_budget_s"]),
+            alpha=float(results["alpha"]),
+            margin=float(results.get("equivalence_margin", cls.margin)),
+            min_seeds=int(results.get("min_seeds", cls.min_seeds)),
+            fig6_combo=(fig6["graph"], fig6["strategy"], fig6["motivation"]),
+            fig6_frames=fig6["frames"],
+            bootstrap=int(results["bootstrap"]),
+            seed=int(seed),
+            corridor_region_share=dict(corridor_region_share or {}),
+            stand_in=dict(results.get("stand_in") or {}),
+        )
 
     def read_as(self, strategy: str) -> str:
         """The strategy whose runs the claims read for ``strategy``: its stand-in
@@ -485,6 +509,8 @@ def bootstrap(
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore")
         effect = float(statistic(*samples, axis=-1))
+        from scipy import stats  # here: importing the claims stays cheap (the DAG reads them)
+
         res = stats.bootstrap(
             samples,
             statistic,
@@ -779,6 +805,8 @@ def _fig6_test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Gen
         return too_few(n, nan, params, note)
     if np.unique(np.concatenate(groups)).size < 2:  # all equal: no evidence rooms differ
         return Outcome(0.0, nan, nan, nan, nan, n, INCONCLUSIVE, note + "; all errors equal")
+    from scipy import stats
+
     p = float(stats.kruskal(*groups).pvalue)
     est = bootstrap(groups, _room_spread, params, rng)
     low, high = est.interval(params.alpha)
@@ -1125,6 +1153,30 @@ def evaluate_claims(
                 )
             )
     return pd.DataFrame(rows, columns=CLAIMS_COLUMNS)
+
+
+def combos_read(
+    graphs: Sequence[str], params: ClaimParams, claims: Sequence[Claim] | None = None
+) -> list[Combo]:
+    """The runs :func:`evaluate_claims` reads from a sweep over ``graphs``: every
+    (graph, strategy, motivation) that one of ``claims`` (default :data:`CLAIMS`) needs
+    on a graph it is tested on, read through ``params.stand_in`` (the stand-in's runs,
+    not the named strategy's), in the order the claims first need them. A sweep's other
+    runs change nothing in the claims table, so a scenario makes only these
+    (:func:`rliac.scenarios.scenario_runs`)."""
+    claims = CLAIMS if claims is None else list(claims)
+    ordered = graph_order(graphs)
+    present = set(ordered)
+    stand_in = dict(params.stand_in)
+    out: dict[Combo, None] = {}
+    for claim in claims:
+        for graph in graph_order([*claim.graphs(ordered, params), *claim.paper]):
+            if graph not in present:
+                continue  # a paper-scope row the sweep cannot test: no runs to read
+            for g, strategy, motivation in claim.runs(graph, params):
+                if g in present:
+                    out[(g, stand_in.get(strategy, strategy), motivation)] = None
+    return list(out)
 
 
 VERDICT_ORDER = (HOLDS, INCONCLUSIVE, CONTRADICTED, NOT_TESTED)

@@ -105,19 +105,7 @@ def claim_params(
                 "claims need the corridor's share of the regions"
             )
         shares[Path(path).stem] = float(graph.corridor_array().mean())
-    fig6 = results["fig6"]
-    return ClaimParams(
-        horizon_s=float(simulation["time_budget_s"]),
-        alpha=float(results["alpha"]),
-        margin=float(results.get("equivalence_margin", ClaimParams.margin)),
-        min_seeds=int(results.get("min_seeds", ClaimParams.min_seeds)),
-        fig6_combo=(fig6["graph"], fig6["strategy"], fig6["motivation"]),
-        fig6_frames=fig6["frames"],
-        bootstrap=int(results["bootstrap"]),
-        seed=int(seed),
-        corridor_region_share=shares,
-        stand_in=dict(results.get("stand_in") or {}),
-    )
+    return ClaimParams.from_config(simulation, results, seed, shares)
 
 
 def claims_job(
