@@ -266,7 +266,11 @@ def test_the_key_changes_with_the_environment_of_numba(monkeypatch):
 
 
 def test_the_workflow_turns_the_worker_on_only_for_jobs_on_this_machine(monkeypatch):
-    monkeypatch.delenv(worker.ENV, raising=False)
+    # set, then deleted: monkeypatch restores only what it recorded, and the function
+    # sets the variable in os.environ (left "0", it would turn the worker off for the
+    # later tests of the session)
+    monkeypatch.setenv(worker.ENV, "")
+    monkeypatch.delenv(worker.ENV)
     worker.configure_environment(local_exec=True)
     assert os.environ[worker.ENV] == "1"
     worker.configure_environment(local_exec=False)

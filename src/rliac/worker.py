@@ -443,8 +443,8 @@ class _Server:
             request, fds = _recv(conn, with_fds=2)
             if request.get("task") not in TASKS or len(fds) != 2:
                 raise ValueError(f"bad request: task {request.get('task')!r}, {len(fds)} fds")
-            self.warm_up(request)
             inputs = self.inputs(request)
+            self.warm_up(request, inputs)
             pid = os.fork()
         except Exception as exc:  # refuse: the client runs the job itself
             print(f"{time.strftime('%H:%M:%S')} refused a job: {exc!r}", file=sys.stderr)
@@ -550,9 +550,11 @@ class _Server:
             self.read.popitem(last=False)
         return value
 
-    def warm_up(self, request: dict[str, Any]) -> None:
+    def warm_up(self, request: dict[str, Any], inputs: Any = None) -> None:
         """Run the request's kind of job once on a short budget, into a temporary folder
-        (every kernel that kind of job calls is then loaded in the server)."""
+        (every kernel that kind of job calls is then loaded in the server), on
+        ``inputs`` (:meth:`inputs`: what the children get; a run only reads them) when
+        the server has read them, else reading its own."""
         kwargs = dict(request["kwargs"])
         kind = {k: v for k, v in kwargs.items() if k not in _NOT_KIND}
         key = json.dumps([request["task"], kind], sort_keys=True, default=str)
@@ -575,7 +577,7 @@ class _Server:
             kwargs["out_log"] = str(Path(tmp) / "run.mcap")
             try:
                 os.chdir(request["cwd"])
-                func(**kwargs, logger=quiet)
+                func(**kwargs, logger=quiet, **({} if inputs is None else {"world": inputs}))
             except Exception as exc:  # the child will meet (and report) the same error
                 print(f"warm-up of {name} failed: {exc!r}", file=sys.stderr)
             finally:
