@@ -326,7 +326,9 @@ def test_a_scenario_of_conditional_keys_copies_the_base_runs_on_the_ci_subset(ci
             assert "copied it" not in log and "decided something" in log, rel
             simulated += 1
     assert copies > 0, "no run of the CI subset was a copy"
-    assert copies + simulated == len(list((res / "runs").rglob("*.tsv")))
+    # every base run the claims read (all but the time-aware planner's)
+    read = [p for p in (res / "runs").rglob("*.tsv") if "rliac_time_aware" not in p.parts]
+    assert copies + simulated == len(read) < len(list((res / "runs").rglob("*.tsv")))
 
     # reruns: all simulates the run, to the bytes of the copy
     copied = next(

@@ -719,7 +719,7 @@ def test_two_scenarios_on_the_ci_subset(ci_data, tmp_path):
     base_claims = read_claims(res / "tables/claims.tsv")
     assert list(table[table.scenario == "default"].verdict) == list(base_claims.verdict)
     log = (res / "logs/scenarios/unc_paper/claims.log").read_text()
-    assert "read 36 run tables" in log
+    assert "read 32 run tables" in log  # every run but the time-aware planner's 4
     assert list((res / "benchmarks/scenarios/iac_random/simulate").rglob("seed*.tsv"))
 
     # one scenario run remade alone, by its path, to the same bytes
@@ -792,9 +792,12 @@ def test_a_seed_offset_scenario_repeats_every_run_with_other_seeds(ci_data, tmp_
     full = rc.load_config([REPO / "config" / "ci.yaml", path])
     (scenario,) = sc.scenarios_to_run(full)
     assert scenario.name == "seeds_1" and scenario.keys == ["simulation_seed"]
-    base = sorted(p.relative_to(res / "runs") for p in (res / "runs").rglob("*.tsv"))
+    every = sorted(p.relative_to(res / "runs") for p in (res / "runs").rglob("*.tsv"))
+    # every run the claims read: all but the time-aware planner's
+    base = [run for run in every if run.parts[1] != "rliac_time_aware"]
+    assert len(base) == len(every) - 2 * full["simulation"]["seeds"]
     mine = res / "scenarios/seeds_1/runs"
-    assert sorted(p.relative_to(mine) for p in mine.rglob("*.tsv")) == base  # every run
+    assert sorted(p.relative_to(mine) for p in mine.rglob("*.tsv")) == base
     for run in base:
         assert (mine / run).read_bytes() != (res / "runs" / run).read_bytes(), run
         k = int(run.stem.removeprefix("seed"))
