@@ -34,7 +34,7 @@ that has some (the main file and each ``@<tag>`` one)::
     snakemake --cores 2 results/ci/tables/summary.tsv --configfile config/ci.yaml
     rliac regression refresh results/ci/tables/summary.tsv
     rliac regression refresh results/ci/tables/summary.tsv \
-        --expected tests/regression/ci_summary@znver3.tsv
+        --expected tests/regression/ci_summary@znver3.tsv   # and @znver1 on that CPU
 """
 
 from __future__ import annotations
