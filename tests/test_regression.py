@@ -215,6 +215,18 @@ def test_the_values_made_on_this_platform_are_chosen_among_several(ci_summary, t
     assert regression.platform_variants(main_file) == [main_file, stranger]
     assert regression.check_files(ci_summary, main_file).mode == "tolerance"
 
+    # values made on this CPU with another feature flag: a tolerance check against them
+    near = tmp_path / "ci_summary@near.tsv"
+    assert main(["regression", "refresh", str(ci_summary), "--expected", str(near)]) == 0
+    record = json.loads(regression.platform_path(near).read_text())
+    record["fingerprint"]["llvm_cpu_features"].append("a-flag-this-cpu-lacks")
+    regression.platform_path(near).write_text(json.dumps(record))
+    check = regression.check_files(ci_summary, main_file)
+    assert check.mode == "tolerance" and check.problems == [], check.problems
+    assert check.expected.endswith("ci_summary@near.tsv")
+    near.unlink()
+    regression.platform_path(near).unlink()
+
     # the values of this platform, beside it: an exact check against them
     here = tmp_path / "ci_summary@here.tsv"
     assert main(["regression", "refresh", str(ci_summary), "--expected", str(here)]) == 0

@@ -25,8 +25,9 @@ and their path depends on no floating-point value: the perception differs), so a
 tolerance check across such platforms fails. The same configuration's values can
 therefore be kept for several platforms: ``<stem>@<tag>.tsv`` beside the expected file,
 each with its own platform file (:func:`platform_variants`). The ``auto`` check is
-exact against the values made on this platform, whichever file holds them, and a
-tolerance check against the main file when none was made here.
+exact against the values made on this platform, whichever file holds them; when none
+was made here, a tolerance check against those made on the same CPU (another feature
+flag or library build), else against the main file.
 
 Refresh the expected values after an intended change of behaviour, on every platform
 that has some (the main file and each ``@<tag>`` one)::
@@ -238,19 +239,30 @@ def check_files(summary_path: str | Path, expected_path: str | Path, mode: str =
     """:func:`compare` of two files (the summary written by the workflow). ``mode``
     ``auto`` is ``exact`` on the platform of the expected values (the fingerprint in
     their platform file) and ``tolerance`` elsewhere; in ``exact`` mode the summary's
-    bytes must also be those the values were made from."""
+    bytes must also be those the values were made from. ``auto`` takes, among
+    ``expected_path`` and its variants (:func:`platform_variants`), the values made on
+    this platform, else those made on the same CPU (numba's ``llvm_cpu``; a tolerance
+    check: another feature flag or library build), else ``expected_path``'s."""
     from rliac.formats.result_tables import read_summary
 
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     summary = read_summary(summary_path)
-    if mode == "auto":  # the values made on this platform, if some are
+    if mode == "auto":  # the values made on this platform, else on this CPU, if some are
         here = fingerprint()
+        same_cpu = None
         for variant in platform_variants(expected_path)[1:]:
             other = read_platform(platform_path(variant))
-            if other is not None and not fingerprint_differences(other["fingerprint"], here):
+            if other is None:
+                continue
+            if not fingerprint_differences(other["fingerprint"], here):
                 expected_path = variant
                 break
+            if same_cpu is None and other["fingerprint"].get("llvm_cpu") == here["llvm_cpu"]:
+                same_cpu = variant
+        else:
+            if same_cpu is not None:  # a tolerance check against this CPU's values
+                expected_path = same_cpu
     try:
         expected = read_expected(expected_path)
     except DataError as exc:
