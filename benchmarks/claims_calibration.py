@@ -15,6 +15,18 @@ error), with the rules and parameters of the claims table (``alpha``, the margin
     the first group's mean lower by exactly the margin: how often ``equivalent`` holds
     (should be at most ``alpha``).
 
+Then, for a whole table (``--family``: one ``better`` row per effect, 0 = no true
+difference; by default 7 null rows, 2 of 10 % and 6 of 20 %, the shape of the default
+experiment's 15 paper rows), each experiment made twice with independent seeds, with
+each correction of ``results.multiple_testing`` (``none``, ``holm``):
+
+``any null row significant``
+    how often some null row holds or is contradicted (the family-wise error rate);
+``rows that change``
+    the mean number of rows whose verdict differs between the two repetitions;
+``tables kept``
+    how often the two repetitions give the same verdict on every row.
+
 Every draw comes from one numpy Generator (``--seed``), so a run is reproducible. Run as
 ``python benchmarks/claims_calibration.py [--replications R] [--seeds 5 10 20]``.
 """
@@ -23,16 +35,21 @@ from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import replace
 
 import numpy as np
 
 from rliac.analysis.claims import (
     BETTER,
     CONTRADICTED,
+    CORRECTIONS,
     EQUIVALENT,
     HOLDS,
+    INCONCLUSIVE,
     ClaimParams,
+    after_correction,
     bootstrap,
+    corrected,
     graded,
     reduction,
 )
@@ -43,6 +60,67 @@ def verdict(rule: str, x: np.ndarray, y: np.ndarray, params: ClaimParams, rng) -
     return graded(rule, [est], ["x vs y"], x.size, params).verdict
 
 
+def table_verdicts(effects, n: int, mean: float, sd: float, params: ClaimParams, rng):
+    """One experiment: a ``better`` row per effect (the first group's mean lower by that
+    share), graded alone and then corrected as one family, for each correction."""
+    outcomes = []
+    for effect in effects:
+        x = rng.normal((1 - effect) * mean, (1 - effect) * sd, n)
+        est = bootstrap([x, rng.normal(mean, sd, n)], reduction, params, rng)
+        outcomes.append(graded(BETTER, [est], ["x vs y"], n, params))
+    verdicts = {}
+    for correction in CORRECTIONS:
+        p = replace(params, multiple_testing=correction)
+        adjusted, (m,) = corrected(outcomes, ["paper"] * len(outcomes), p)
+        verdicts[correction] = [
+            after_correction(o, a, m, "paper", p).verdict
+            for o, a in zip(outcomes, adjusted, strict=True)
+        ]
+    return verdicts
+
+
+def repetitions(args, rng) -> None:
+    effects = [float(e) for e in args.family]
+    mean, sd, r = 0.5, 0.05, args.table_replications
+    print(
+        f"\na table of {len(effects)} rows (effects {' '.join(f'{e:g}' for e in effects)}), "
+        f"made twice with independent seeds, {r} replications"
+    )
+    head = "  ".join(
+        f"{c + ': ' + w:>22}"
+        for w in ("any null sig.", "rows that change", "tables kept")
+        for c in CORRECTIONS
+    )
+    print(f"{'seeds':>5}  {head}  {'s':>5}")
+    null = [i for i, e in enumerate(effects) if e == 0]
+    for n in args.seeds:
+        params = ClaimParams(
+            horizon_s=1.0,
+            alpha=args.alpha,
+            margin=args.margin,
+            min_seeds=2,
+            bootstrap=args.bootstrap,
+        )
+        t0 = time.perf_counter()
+        fwer = dict.fromkeys(CORRECTIONS, 0)
+        changed = dict.fromkeys(CORRECTIONS, 0)
+        kept = dict.fromkeys(CORRECTIONS, 0)
+        for _ in range(r):
+            first = table_verdicts(effects, n, mean, sd, params, rng)
+            second = table_verdicts(effects, n, mean, sd, params, rng)
+            for c in CORRECTIONS:
+                fwer[c] += any(first[c][i] != INCONCLUSIVE for i in null)
+                diff = sum(a != b for a, b in zip(first[c], second[c], strict=True))
+                changed[c] += diff
+                kept[c] += diff == 0
+        cells = [fwer, changed, kept]
+        print(
+            f"{n:>5}  "
+            + "  ".join(f"{cell[c] / r:>22.3f}" for cell in cells for c in CORRECTIONS)
+            + f"  {time.perf_counter() - t0:>5.1f}"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--replications", type=int, default=1000)
@@ -51,6 +129,13 @@ def main() -> None:
     ap.add_argument("--alpha", type=float, default=0.05)
     ap.add_argument("--margin", type=float, default=0.1)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument(
+        "--family",
+        nargs="+",
+        default=["0"] * 7 + ["0.1"] * 2 + ["0.2"] * 6,
+        help="the effects of the table's rows (0: no true difference)",
+    )
+    ap.add_argument("--table-replications", type=int, default=200)
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
     mean, sd, r = 0.5, 0.05, args.replications
@@ -88,6 +173,7 @@ def main() -> None:
             f"{rate['power']:>18.3f}  {rate['margin_holds']:>25.3f}  "
             f"{time.perf_counter() - t0:>5.1f}"
         )
+    repetitions(args, rng)
 
 
 if __name__ == "__main__":

@@ -21,10 +21,12 @@ from rliac.analysis.claims import (
     MUCH_BETTER,
     ClaimParams,
     Estimate,
+    after_correction,
     combos_read,
     each_graph,
     evaluate_claims,
     graded,
+    holm,
     ordering_claim,
     verdict_counts,
     verdict_sentences,
@@ -445,6 +447,135 @@ def test_graded_rules_on_known_bootstrap_distributions():
         "contradicted"
     )
     assert graded(EQUIVALENT, [boot(grid * 0.5)], ["a"], 10, params).verdict == "inconclusive"
+
+
+def step_down(p: list[float], alpha: float) -> set[int]:
+    """Holm's procedure as he states it (independent of :func:`holm`): the hypotheses
+    rejected at level ``alpha``, NaN ones not in the family."""
+    family = sorted((v, i) for i, v in enumerate(p) if not math.isnan(v))
+    rejected = set()
+    for k, (v, i) in enumerate(family):
+        if v >= alpha / (len(family) - k):
+            break
+        rejected.add(i)
+    return rejected
+
+
+def test_holm_adjusted_p_values_reject_as_the_step_down_procedure():
+    # a worked example: sorted 0.005, 0.01, 0.03, 0.04 -> 4x, 3x, 2x, 1x, then the running max
+    assert holm([0.01, 0.04, 0.03, 0.005]) == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    out = holm([0.2, math.nan, 0.01])  # NaN: not in the family, m = 2
+    assert math.isnan(out[1]) and out[[0, 2]] == pytest.approx([0.2, 0.02])
+    assert holm([]).size == 0 and holm([0.9, 0.3]) == pytest.approx([0.9, 0.6])
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        m = int(rng.integers(1, 16))
+        p = list(np.round(rng.uniform(0, 0.2, m) ** 2, 3))  # ties and zeros
+        p = [math.nan if rng.random() < 0.1 else v for v in p]
+        adjusted = holm(p)
+        for alpha in (0.01, 0.05, 0.1):
+            assert {i for i, a in enumerate(adjusted) if a < alpha} == step_down(p, alpha)
+
+
+def marginal_runs() -> dict:
+    """Short-corridor runs where IAC beats RND by 1.4 % with a seed-to-seed spread of 2 %
+    (significant alone, not among several claims), RND+learn beats IAC by 20 % (strong),
+    and RL-IAC backward and forward do not differ; on the long corridor, only IAC and RND
+    (the same values)."""
+    rnd, iac = around(0.50, seed=11), around(0.493, seed=21)
+    return constructed(
+        {
+            ("short", "rnd", "progress"): rnd,
+            ("short", "iac", "progress"): iac,
+            ("long", "rnd", "progress"): rnd,
+            ("long", "iac", "progress"): iac,
+            ("short", "rnd_learn", "progress"): around(0.39, seed=13),
+            ("short", "rliac_forward", "progress"): around(0.40, seed=14),
+            ("short", "rliac_backward", "progress"): around(0.40, seed=15),
+        }
+    )
+
+
+def test_the_correction_for_many_claims_on_constructed_runs():
+    ids = ["fig7-iac-beats-rnd", "fig7-rndlearn-beats-iac", "fig7-backward-beats-forward"]
+    claims = [claim_of(i) for i in ids]
+    runs = marginal_runs()
+    params = ClaimParams(horizon_s=H, multiple_testing="none")
+    alone = by_id(evaluate_claims(runs, params, claims))
+    corrected = by_id(evaluate_claims(runs, ClaimParams(horizon_s=H), claims))
+    marginal, strong, null = ((i, "short") for i in ids)
+    # the constructed data are what they say: Holm compares the marginal row, second
+    # smallest, with alpha / 2
+    assert 0.05 / 2 < alone[marginal].p_value < 0.05 and alone[marginal].verdict == "holds"
+    assert alone[strong].p_value == 0 and alone[null].verdict == "inconclusive"
+    # none: p_adjusted is the decisive p-value, and the verdicts are the rows' own
+    for key, row in alone.items():
+        if row.verdict != "not tested":
+            assert row.p_adjusted == pytest.approx(min(row.p_value, row.p_contra)), key
+    # holm over the 3 paper rows of the short corridor (their extension rows are not tested)
+    decisive = [min(alone[k].p_value, alone[k].p_contra) for k in (marginal, strong, null)]
+    expected = holm(decisive)
+    for key, value in zip((marginal, strong, null), expected, strict=True):
+        row = corrected[key]
+        assert row.p_adjusted == pytest.approx(value), key
+        # everything but the verdict (and the marginal row's statistic) is the row's own
+        for column in ("effect", "ci_low", "ci_high", "p_value", "p_contra", "n"):
+            assert row[column] == alone[key][column], (key, column)
+    row = corrected[marginal]
+    assert row.p_adjusted >= 0.05 and row.verdict == "inconclusive"
+    assert row.ci_low > 0  # its own interval still excludes 0: only the family says no
+    assert (
+        f"holds alone (p = {alone[marginal].p_value:.3g}), inconclusive after Holm's "
+        f"correction over the 3 paper rows (p_adjusted = {row.p_adjusted:.3g})"
+    ) in row.statistic
+    assert corrected[strong].verdict == "holds" and corrected[null].verdict == "inconclusive"
+    # the extension rows are a family of their own: the same marginal data on the long
+    # corridor are the only extension row with a p-value, so it keeps its verdict
+    ext = {r.id: r for r in corrected.values() if r.scope == "extension"}
+    assert ext["fig7-iac-beats-rnd"].verdict == "holds"
+    assert ext["fig7-iac-beats-rnd"].p_adjusted == alone[(ids[0], "long")].p_value > 0.025
+    assert {ext[i].verdict for i in ids[1:]} == {"not tested"}
+    # alone, the marginal row holds: the same claim evaluated by itself is a family of 1
+    assert by_id(evaluate_claims(runs, ClaimParams(horizon_s=H), claims[:1]))[marginal].verdict == (
+        "holds"
+    )
+    with pytest.raises(ConfigError, match="results.multiple_testing: expected one of holm, none"):
+        ClaimParams(horizon_s=H, multiple_testing="bonferoni")
+
+
+def test_a_contradicted_claim_of_several_pairs_shows_its_weakest_pair_once_corrected():
+    params = ClaimParams(horizon_s=1.0)
+    grid = np.linspace(-1, 1, 201)
+    reversed_ = boot(grid - grid[199])  # 2 of 201 resamples >= 0: p_contra = 3 x 2 / 201
+    weak = boot(grid + 0.5)  # p = 0.25 alone
+    out = graded(BETTER, [boot(grid + 2), weak, reversed_], ["a", "w", "r"], 10, params)
+    assert out.verdict == "contradicted" and "reversed of 3 pairs: r" in out.note
+    assert out.effect == reversed_.effect and out.p_contra == pytest.approx(6 / 201)
+    # significant after the correction: unchanged
+    assert after_correction(out, 0.04, 5, "paper", params) is out
+    # not significant after it: inconclusive, shown as an inconclusive row is, by its
+    # weakest pair (the largest p_value: here the reversed pair, p = 0.99)
+    late = after_correction(out, 0.2, 5, "paper", params)
+    assert late.verdict == "inconclusive" and late.effect == reversed_.effect
+    assert (late.ci_low, late.ci_high) == reversed_.interval(params.alpha)
+    assert "weakest of 3 pairs: r" in late.note and "reversed" not in late.note
+    assert (
+        "contradicted alone (p = 0.0299), inconclusive after Holm's correction over the 5 "
+        "paper rows (p_adjusted = 0.2)"
+    ) in late.note
+    assert (late.p_value, late.p_contra) == (out.p_value, out.p_contra)
+    assert late.note.replace("; contradicted alone", "").startswith(
+        graded(BETTER, [boot(grid + 2), weak, boot(grid)], ["a", "w", "r"], 10, params).note
+    )
+    # a holding row is shown by the same pair after the correction; an inconclusive one
+    # never changes
+    held = graded(BETTER, [boot(grid + 2), boot(grid + 1.5)], ["a", "b"], 10, params)
+    assert held.verdict == "holds" and held.weakest is None
+    fell = after_correction(held, 0.09, 2, "extension", params)
+    assert fell.verdict == "inconclusive" and fell.effect == held.effect
+    assert "over the 2 extension rows" in fell.note
+    null = graded(BETTER, [boot(grid)], ["a"], 10, params)
+    assert null.weakest is None and after_correction(null, 1.0, 5, "paper", params) is null
 
 
 def test_interval_bounds_are_the_one_sided_tests():

@@ -420,6 +420,14 @@ properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.05}
       equivalence_margin: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1}
       min_seeds: {type: integer, minimum: 2, default: 5}
+      multiple_testing:
+        type: string
+        enum: [holm, none]
+        default: holm
+        description: >-
+          The correction of the claims' verdicts for the number of rows: holm (Holm's
+          step-down correction within each scope, paper and extension), or none (each row
+          on its own, at alpha per direction).
       bootstrap: {type: integer, minimum: 100, default: 10000}
       fig6:
         type: object

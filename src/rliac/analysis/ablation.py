@@ -24,9 +24,10 @@ first):
     ``contradicted``, ``not tested``).
 ``default_verdict``
     its verdict in the base experiment.
-``effect``, ``ci_low``, ``ci_high``, ``p_value``, ``p_contra``, ``n``
+``effect``, ``ci_low``, ``ci_high``, ``p_value``, ``p_contra``, ``p_adjusted``, ``n``
     as in ``claims.tsv``: the effect (positive in the claim's direction) and its
-    bootstrap confidence interval, the two one-sided tests' p-values, seeds per group.
+    bootstrap confidence interval, the two one-sided tests' p-values, the decisive one
+    corrected for the rows of its scope in the scenario's own table, seeds per group.
 """
 
 from __future__ import annotations
@@ -70,6 +71,7 @@ ABLATION_COLUMNS = [
     "ci_high",
     "p_value",
     "p_contra",
+    "p_adjusted",
     "n",
 ]
 _STR_COLUMNS = (
@@ -82,7 +84,16 @@ _STR_COLUMNS = (
     "verdict",
     "default_verdict",
 )
-_CLAIM_VALUES = ("verdict", "effect", "ci_low", "ci_high", "p_value", "p_contra", "n")
+_CLAIM_VALUES = (
+    "verdict",
+    "effect",
+    "ci_low",
+    "ci_high",
+    "p_value",
+    "p_contra",
+    "p_adjusted",
+    "n",
+)
 
 VERDICT_COLORS: dict[str, str] = {
     HOLDS: "#7fc97f",

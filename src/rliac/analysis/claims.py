@@ -55,6 +55,30 @@ A percentile bootstrap is somewhat liberal with few values: with no true differe
 5 % of 30, for a nominal 5 % (``benchmarks/claims_calibration.py`` measures it); claims
 over several pairs are more conservative (every pair must hold).
 
+Many claims at once
+-------------------
+A claims table makes one test per row, each at level ``alpha`` per direction. With no
+true effect a row is significant one way or the other in about 15 % of experiments of
+10 seeds, so two repetitions of the same experiment with other seeds disagree on it
+about 1 time in 4 whatever the number of seeds (``benchmarks/claims_calibration.py``),
+and a table with several such rows would almost never keep all its verdicts. The
+verdicts are therefore corrected for the number of rows (``params.multiple_testing``,
+``results.multiple_testing``):
+
+``holm`` (default)
+    Holm's step-down correction, within each scope of the table (the ``paper`` rows are
+    one family, the ``extension`` rows another): a row's decisive p-value (the smaller
+    of ``p_value`` and ``p_contra``) becomes ``p_adjusted``, and the row keeps its
+    verdict only if ``p_adjusted < alpha``; otherwise it is ``inconclusive``, and its
+    statistic says it was significant alone. The probability that any row of a family
+    is significant where nothing is true stays about what one row's is alone.
+``none``
+    every row on its own (``p_adjusted`` is the decisive p-value itself).
+
+Rows ``not tested``, or without a p-value (too few seeds), are not in any family. The
+confidence intervals are those of each row alone, at ``1 - 2 alpha``: a row whose
+interval excludes the bound can be inconclusive after the correction.
+
 How the effect is compared depends on the claim's words (``rule``), with
 ``m = params.margin`` (``results.equivalence_margin``), the smallest relative difference
 that matters:
@@ -154,6 +178,8 @@ HOLDS, INCONCLUSIVE, CONTRADICTED, NOT_TESTED = (
 PAPER, EXTENSION = "paper", "extension"
 BETTER, MUCH_BETTER, EQUIVALENT, DIFFER = "better", "much_better", "equivalent", "differ"
 RULES = (BETTER, MUCH_BETTER, EQUIVALENT, DIFFER)
+HOLM, NO_CORRECTION = "holm", "none"
+CORRECTIONS = (HOLM, NO_CORRECTION)
 
 
 def _whole(x: object) -> bool:
@@ -182,7 +208,9 @@ class ClaimParams:
     (a mapping, stored as sorted ``(graph, share)`` pairs; a graph not in it makes the
     novelty claim ``not tested`` there); ``stand_in``: strategy -> the strategy whose
     runs the claims read in its place (``results.stand_in``: every arm ``(strategy, m)``
-    of a claim is read from ``(stand-in, m)``; a mapping, stored as sorted pairs)."""
+    of a claim is read from ``(stand-in, m)``; a mapping, stored as sorted pairs);
+    ``multiple_testing``: the correction of the verdicts for the number of rows of a
+    scope (:data:`CORRECTIONS`: ``holm``, or ``none``)."""
 
     horizon_s: float
     alpha: float = 0.05
@@ -194,8 +222,14 @@ class ClaimParams:
     seed: int = 0
     corridor_region_share: Mapping[str, float] | tuple[tuple[str, float], ...] = ()
     stand_in: Mapping[str, str] | tuple[tuple[str, str], ...] = ()
+    multiple_testing: str = HOLM
 
     def __post_init__(self) -> None:
+        if self.multiple_testing not in CORRECTIONS:
+            raise ConfigError(
+                f"results.multiple_testing: expected one of {', '.join(CORRECTIONS)}, got "
+                f"{self.multiple_testing!r}"
+            )
         if not self.horizon_s > 0:
             raise ConfigError(f"claims: the horizon must be > 0 s, got {self.horizon_s}")
         if not 0 < self.alpha < 0.5:
@@ -273,6 +307,7 @@ class ClaimParams:
             seed=int(seed),
             corridor_region_share=dict(corridor_region_share or {}),
             stand_in=dict(results.get("stand_in") or {}),
+            multiple_testing=str(results.get("multiple_testing", cls.multiple_testing)),
         )
 
     def read_as(self, strategy: str) -> str:
@@ -300,7 +335,10 @@ class Outcome:
     when the claim cannot be contradicted); ``n``: seeds per compared group (the
     smallest group); ``verdict``; ``note``: appended to the claim's statistic (the
     interval's level, the deciding pair, the frame count at which curves were
-    compared...)."""
+    compared...); ``weakest``: for a claim over several pairs that is contradicted, the
+    ``(effect, ci_low, ci_high, note)`` of its weakest pair (the largest ``p_value``;
+    mostly the reversed pair itself), which the row shows, as an inconclusive one does,
+    if the correction for many claims makes it inconclusive (None otherwise)."""
 
     effect: float
     ci_low: float
@@ -310,6 +348,14 @@ class Outcome:
     n: int
     verdict: str
     note: str = ""
+    weakest: tuple[float, float, float, str] | None = None
+
+    @property
+    def decisive_p(self) -> float:
+        """The smaller of ``p_value`` and ``p_contra`` (NaN ones left out; NaN if both
+        are): the p-value of the direction the verdict goes, or would go."""
+        ps = [p for p in (self.p_value, self.p_contra) if math.isfinite(p)]
+        return min(ps) if ps else math.nan
 
 
 class NotTested(Exception):
@@ -576,14 +622,19 @@ def graded(
         verdict, at = CONTRADICTED, min(range(k), key=lambda i: (tests[i][1], effect(i)))
     else:
         verdict, at = INCONCLUSIVE, weakest
-    low, high = estimates[at].interval(params.alpha)
-    parts = [_level(params, rule)]
-    if k > 1:
-        which = "reversed" if verdict == CONTRADICTED else "weakest"
-        parts.append(f"{which} of {k} pairs: {names[at]}")
-    if note:
-        parts.append(note)
-    return Outcome(estimates[at].effect, low, high, p, p_contra, n, verdict, "; ".join(parts))
+
+    def shown(i: int, which: str) -> tuple[float, float, float, str]:
+        low, high = estimates[i].interval(params.alpha)
+        parts = [_level(params, rule)]
+        if k > 1:
+            parts.append(f"{which} of {k} pairs: {names[i]}")
+        if note:
+            parts.append(note)
+        return estimates[i].effect, low, high, "; ".join(parts)
+
+    effect_, low, high, text = shown(at, "reversed" if verdict == CONTRADICTED else "weakest")
+    alt = shown(weakest, "weakest") if verdict == CONTRADICTED and k > 1 else None
+    return Outcome(effect_, low, high, p, p_contra, n, verdict, text, alt)
 
 
 def _level(params: ClaimParams, rule: str) -> str:
@@ -1087,6 +1138,70 @@ def _join_and(items: Sequence[str]) -> str:
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
+def holm(p: Sequence[float]) -> np.ndarray:
+    """Holm's step-down adjusted p-values of ``p``: sorted ascending, the i-th smallest
+    (from 0) of the ``m`` finite ones becomes ``max over j <= i of min(1, (m - j) p_j)``.
+    NaN entries stay NaN and do not count in ``m``. Rejecting where the adjusted value
+    is < alpha controls the family-wise error rate at alpha (Holm 1979)."""
+    p = np.asarray(p, float)
+    out = np.full(p.shape, math.nan)
+    finite = np.flatnonzero(np.isfinite(p))
+    m = finite.size
+    if m:
+        order = finite[np.argsort(p[finite], kind="stable")]
+        steps = np.minimum(1.0, (m - np.arange(m)) * p[order])
+        out[order] = np.maximum.accumulate(steps)
+    return out
+
+
+def corrected(
+    outcomes: Sequence[Outcome | None], scopes: Sequence[str], params: ClaimParams
+) -> tuple[list[float], dict[str, int]]:
+    """Each outcome's ``p_adjusted`` under ``params.multiple_testing`` (NaN for a
+    missing outcome or one without a p-value), the families being the outcomes of each
+    scope; and the size of each scope's family."""
+    adjusted = [math.nan] * len(outcomes)
+    family = {}
+    for scope in dict.fromkeys(scopes):
+        at = [
+            i
+            for i, (o, s) in enumerate(zip(outcomes, scopes, strict=True))
+            if s == scope and o is not None and math.isfinite(o.decisive_p)
+        ]
+        raw = [outcomes[i].decisive_p for i in at]
+        values = holm(raw) if params.multiple_testing == HOLM else np.asarray(raw, float)
+        for i, value in zip(at, values, strict=True):
+            adjusted[i] = float(value)
+        family[scope] = len(at)
+    return adjusted, family
+
+
+def after_correction(
+    out: Outcome, p_adjusted: float, m: int, scope: str, params: ClaimParams
+) -> Outcome:
+    """``out`` as the table shows it after the correction for many claims: a row
+    significant alone (holds or contradicted) stays so only if ``p_adjusted < alpha``;
+    otherwise it is inconclusive, shows its weakest pair (:attr:`Outcome.weakest`) and
+    says why in its note."""
+    if out.verdict not in (HOLDS, CONTRADICTED) or p_adjusted < params.alpha:
+        return out
+    effect, low, high, note = out.weakest or (out.effect, out.ci_low, out.ci_high, out.note)
+    why = (
+        f"{out.verdict} alone (p = {out.decisive_p:.3g}), inconclusive after Holm's "
+        f"correction over the {m} {scope} rows (p_adjusted = {p_adjusted:.3g})"
+    )
+    return Outcome(
+        effect,
+        low,
+        high,
+        out.p_value,
+        out.p_contra,
+        out.n,
+        INCONCLUSIVE,
+        "; ".join(x for x in (note, why) if x),
+    )
+
+
 def evaluate_claims(
     runs: Mapping[RunKey, pd.DataFrame],
     params: ClaimParams,
@@ -1106,52 +1221,59 @@ def evaluate_claims(
     if len(set(ids)) != len(ids):
         raise ValueError(f"claims: duplicate id(s) {sorted({i for i in ids if ids.count(i) > 1})}")
     sweep = Sweep(runs, params.horizon_s, params.stand_in)
-    rows = []
+    tested: list[tuple[Claim, str, str, Outcome | None, str, str]] = []
     for claim in claims:
         graphs = graph_order([*claim.graphs(sweep.graphs, params), *claim.paper])
         for graph in graphs:
             scope = PAPER if graph in claim.paper else EXTENSION
             needed = claim.runs(graph, params)
             reason = _missing(sweep, needed)
+            out = None
             if not reason:
                 try:
                     out = claim.test(sweep, graph, params, claim_rng(params, claim.id, graph))
                 except NotTested as e:
-                    reason = str(e)
-            read = _stand_in_note(needed, params)
-            if reason:
-                rows.append(
-                    _row(
-                        claim,
-                        graph,
-                        scope,
-                        statistic=f"{claim.statistic}; not tested, {reason}"
-                        + (f"; {read}" if read else ""),
-                        effect=math.nan,
-                        ci_low=math.nan,
-                        ci_high=math.nan,
-                        p_value=math.nan,
-                        p_contra=math.nan,
-                        n=0,
-                        verdict=NOT_TESTED,
-                    )
-                )
-                continue
+                    reason, out = str(e), None
+            tested.append((claim, graph, scope, out, reason, _stand_in_note(needed, params)))
+    adjusted, family = corrected([t[3] for t in tested], [t[2] for t in tested], params)
+    rows = []
+    for (claim, graph, scope, out, reason, read), p_adj in zip(tested, adjusted, strict=True):
+        if out is None:
             rows.append(
                 _row(
                     claim,
                     graph,
                     scope,
-                    statistic="; ".join(x for x in (claim.statistic, out.note, read) if x),
-                    effect=float(out.effect),
-                    ci_low=float(out.ci_low),
-                    ci_high=float(out.ci_high),
-                    p_value=float(out.p_value),
-                    p_contra=float(out.p_contra),
-                    n=int(out.n),
-                    verdict=out.verdict,
+                    statistic=f"{claim.statistic}; not tested, {reason}"
+                    + (f"; {read}" if read else ""),
+                    effect=math.nan,
+                    ci_low=math.nan,
+                    ci_high=math.nan,
+                    p_value=math.nan,
+                    p_contra=math.nan,
+                    p_adjusted=math.nan,
+                    n=0,
+                    verdict=NOT_TESTED,
                 )
             )
+            continue
+        out = after_correction(out, p_adj, family[scope], scope, params)
+        rows.append(
+            _row(
+                claim,
+                graph,
+                scope,
+                statistic="; ".join(x for x in (claim.statistic, out.note, read) if x),
+                effect=float(out.effect),
+                ci_low=float(out.ci_low),
+                ci_high=float(out.ci_high),
+                p_value=float(out.p_value),
+                p_contra=float(out.p_contra),
+                p_adjusted=float(p_adj),
+                n=int(out.n),
+                verdict=out.verdict,
+            )
+        )
     return pd.DataFrame(rows, columns=CLAIMS_COLUMNS)
 
 

@@ -147,7 +147,9 @@ def claims_job(
             "positive in the claim's direction (mostly 1 - the ratio of two means over "
             f"seeds), with its {conf} bootstrap confidence interval. A claim holds when "
             f"its test is significant (p_value < {params.alpha:g}), is contradicted when "
-            f"the opposite is (p_contra < {params.alpha:g}), and is inconclusive "
+            f"the opposite is (p_contra < {params.alpha:g}), in both cases only if "
+            f"p_adjusted < {params.alpha:g} too (correction for the number of rows: "
+            f"{params.multiple_testing}), and is inconclusive "
             f"otherwise or with fewer than {params.min_seeds} seeds; 'much' and 'close "
             f"to' claims use the margin {params.margin:g}. The statistic column says how "
             "each claim is tested." + stand_in
@@ -159,7 +161,8 @@ def claims_job(
         write_text(out_verdicts, verdicts_rst(sentences))
     for row in table.itertuples():
         logger.info(
-            "claim %s (%s, %s): %s, effect %.4g [%.4g, %.4g], p = %.4g, p_contra = %.4g",
+            "claim %s (%s, %s): %s, effect %.4g [%.4g, %.4g], p = %.4g, p_contra = %.4g, "
+            "p_adjusted = %.4g",
             row.id,
             row.graph,
             row.scope,
@@ -169,6 +172,7 @@ def claims_job(
             row.ci_high,
             row.p_value,
             row.p_contra,
+            row.p_adjusted,
         )
     for named, read in params.stand_in:
         logger.info("stand-in: the claims read %s's arms from the runs of %s", named, read)

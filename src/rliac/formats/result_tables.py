@@ -47,10 +47,11 @@ for the claims and how each is graded).
     short corridor, the building of Fig. 4; Fig. 9: both, or the one its sentence
     names); ``extension``: the same statement tested on another graph.
 ``verdict``
-    ``holds`` (the claim's test is significant: ``p_value < alpha``), ``contradicted``
-    (the opposite is significant: ``p_contra < alpha``), ``inconclusive`` (neither, or
-    too few seeds), or ``not tested`` (the runs, or the graph, the claim needs are not
-    there).
+    ``holds`` (the claim's test is significant: ``p_value < alpha``, and still after
+    the correction for many claims: ``p_adjusted < alpha``), ``contradicted`` (the
+    opposite is significant: ``p_contra < alpha`` and ``p_adjusted < alpha``),
+    ``inconclusive`` (neither, or too few seeds), or ``not tested`` (the runs, or the
+    graph, the claim needs are not there).
 ``effect``
     the claim's effect size, signed so that it is positive when the data go the claim's
     way, in the unit the statistic states (mostly a relative difference of means over
@@ -64,6 +65,12 @@ for the claims and how each is graded).
 ``p_contra``
     the p-value of the opposite statement (for a claim over several pairs, Bonferroni:
     k x the smallest); empty for claims that cannot be contradicted.
+``p_adjusted``
+    the row's decisive p-value (the smaller of ``p_value`` and ``p_contra``) corrected
+    for the number of rows of its scope (``results.multiple_testing``: Holm's step-down
+    correction by default, the paper rows one family and the extension rows another;
+    with ``none``, the decisive p-value itself). A row holds or is contradicted only if
+    this is < ``alpha``. Empty when not computed.
 ``n``
     seeds per compared group (the smallest group); 0 when not tested.
 ``rule``
@@ -122,6 +129,7 @@ CLAIMS_COLUMNS = [
     "ci_high",
     "p_value",
     "p_contra",
+    "p_adjusted",
     "n",
     "rule",
     "claim",
