@@ -67,4 +67,9 @@ scenarios:
         RL-IAC backward's planner replaced by the time-aware one (an extension); Fig. 9
         rows not tested: the sweep runs the time-aware planner with progress only
       results: {stand_in: {rliac_backward: rliac_time_aware}}
+    each_claim_alone:
+      description: >-
+        every claim row graded on its own, without the correction for the number of
+        rows (Holm's, by default)
+      results: {multiple_testing: none}
   run: all

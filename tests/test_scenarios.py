@@ -133,6 +133,7 @@ def test_the_shipped_ablation_is_valid_and_switches_one_choice_each():
         "planner_exact",
         "iac_epsilon_03",
         "time_aware_planner",
+        "each_claim_alone",
     ]
     assert cfg["experiment"] == "default"  # its base runs are the default experiment's
     for s in chosen:
@@ -754,10 +755,10 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = job_counts(proc.stdout)
     # per seed: 5 scenarios rerun the 16 groups the claims read (all 18 but the
-    # time-aware planner's), 3 the 10 of RL-IAC, 2 two, 2 none
+    # time-aware planner's), 3 the 10 of RL-IAC, 2 two, 3 none
     assert jobs["simulate_scenario"] == expected == (5 * 16 + 3 * 10 + 2 * 2) * sim["seeds"]
     assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"]
-    assert jobs["scenario_claims"] == 12 and jobs["ablation"] == 1
+    assert jobs["scenario_claims"] == 13 and jobs["ablation"] == 1
     assert not (tmp_path / "results").exists()
 
 
