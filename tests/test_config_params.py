@@ -54,11 +54,10 @@ def _classes():
         "odometry": (OdometryParams, set()),
         "features": (FeatureParams, set()),
         "segmentation": (SegmentationParams, set()),  # its fixed fields: SEGMENTATION_FIXED
-        # the sweep's keys, read by the rules and rliac.analysis.runs, not by one run
-        "simulation": (
-            SimulationParams,
-            {"graphs", "seeds", "strategies", "motivations", "motivation_strategy", "grid"},
-        ),
+        # the sweep's keys (rliac.config.SWEEP_KEYS), read by the rules and
+        # rliac.analysis.runs, not by one run (so not a run's parameters), and the grid
+        # of the samples, which a run reads through its input files
+        "simulation": (SimulationParams, {*rc.SWEEP_KEYS, "grid"}),
         "planner": (PlannerParams, set()),
     }
 

@@ -15,7 +15,7 @@ from rliac.formats.frames import index_dataset, read_frame
 from rliac.formats.groundtruth import mask_path, read_mask
 from rliac.formats.manifest import read_manifest
 
-from .conftest import REPO, copy_run, run_snakemake, tree_digest
+from .conftest import REPO, copy_run, job_counts, run_snakemake, tree_digest
 
 CONFIGS = ["config.yaml", "ci.yaml", "rgbd-scenes.yaml"]
 
@@ -270,6 +270,40 @@ def test_rerun_one_simulation_by_its_output_path(ci_data, tmp_path):
     out = proc.stdout + proc.stderr
     assert "1 of 1 steps (100%) done" in out
     assert target.read_bytes() == before
+
+
+def test_more_seeds_or_fewer_strategies_rerun_no_existing_run(ci_data, tmp_path):
+    """The sweep's keys (rliac.config.SWEEP_KEYS) are not a run's parameters: a third
+    seed makes only the third seed's runs, and a sweep without one strategy reruns
+    nothing; a key a run reads (the horizon) reruns every run."""
+    import re
+
+    from rliac.config import SWEEP_KEYS, load_config, run_section, sweep_combos
+
+    work = copy_run(ci_data, tmp_path / "w")
+    shipped = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    sim = load_config(REPO / "config" / "ci.yaml")["simulation"]
+    assert set(SWEEP_KEYS) <= set(sim) and not set(SWEEP_KEYS) & set(run_section(sim))
+
+    def planned(**simulation) -> tuple[dict[str, int], set[str]]:
+        cfg = dict(shipped, simulation=dict(shipped["simulation"], **simulation))
+        path = tmp_path / "more.yaml"
+        path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+        proc = run_snakemake(work, "-n", "--cores", "2", "--configfile", str(path))
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        runs = set(re.findall(r"output: results/ci/runs/(\S+)\.tsv,", proc.stdout))
+        return job_counts(proc.stdout), runs
+
+    n = sim["seeds"]
+    jobs, runs = planned(seeds=n + 1)
+    combos = sweep_combos(load_config(REPO / "config" / "ci.yaml"))
+    new = {f"{g}/{s}/{m}/seed{n}" for g in sim["graphs"] for s, m in combos}
+    assert runs == new and jobs["simulate"] == len(new)
+    assert jobs["claims"] == 1 and jobs["summary"] == 1  # the tables read every run
+    jobs, runs = planned(strategies=[s for s in sim["strategies"] if s != "iac"])
+    assert "simulate" not in jobs and runs == set()
+    jobs, runs = planned(time_budget_s=sim["time_budget_s"] + 1)
+    assert jobs["simulate"] == len(combos) * len(sim["graphs"]) * n
 
 
 def test_ci_results_outputs(ci_data):

@@ -433,6 +433,19 @@ def sweep_combos(config: dict[str, Any]) -> list[tuple[str, str]]:
     ]
 
 
+SWEEP_KEYS = ("graphs", "seeds", "strategies", "motivations", "motivation_strategy")
+"""The keys of ``simulation`` that say which runs the sweep makes, not how one run goes:
+a run's graph, strategy, motivation and number are its own (its path), so none of these
+changes it."""
+
+
+def run_section(simulation: Mapping[str, Any]) -> dict[str, Any]:
+    """``simulation`` without :data:`SWEEP_KEYS`: what one run reads of it, and so what a
+    run's rule records as its parameters. Adding seeds, graphs or strategies to a sweep
+    then makes only the new runs; a run is rerun only when a key it reads changes."""
+    return {k: v for k, v in simulation.items() if k not in SWEEP_KEYS}
+
+
 RUN_SEED_STRIDE = 100003
 """Run seeds of two values of ``simulation_seed`` are this far apart (a prime, larger
 than any number of runs), so they never share a run."""

@@ -82,7 +82,8 @@ rule simulate:
         mem_mb=2000,
         runtime=30,
     params:
-        simulation=config["simulation"],
+        # what one run reads: the sweep's own keys (seeds, graphs...) change no run
+        simulation=rliac.config.run_section(config["simulation"]),
         learner=config["learner"],
         progress=config["progress"],
         planner=config["planner"],

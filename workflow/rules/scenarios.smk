@@ -22,7 +22,7 @@ use rule simulate as simulate_scenario with:
     benchmark:
         layout.benchmark_path(config, "scenarios/{scenario}/simulate", RUN_NAME)
     params:
-        simulation=lambda w: scenario_section(w, "simulation"),
+        simulation=lambda w: rliac.config.run_section(scenario_section(w, "simulation")),
         learner=lambda w: scenario_section(w, "learner"),
         progress=lambda w: scenario_section(w, "progress"),
         planner=lambda w: scenario_section(w, "planner"),
