@@ -900,6 +900,8 @@ def test_verdict_counts_and_sentences(fast_rliac):
     assert f"{c['inconclusive']} inconclusive, {c['contradicted']} contradicted" in paper
     assert f"{c['not tested']} not tested" in paper  # the motivations are not in this sweep
     assert "scope extension" in ext
+    assert verdict_sentences(table, "none")[:2] == [paper, ext]
+    assert "without a correction" in verdict_sentences(table, "none")[2]
 
 
 def fake_graph(corridor) -> NavigationGraph:
@@ -953,8 +955,9 @@ def test_claims_job_writes_the_table_its_view_and_the_counts(tmp_path):
     assert row.verdict != "not tested"
     assert "share of the regions of graph long: 0.5" in row.statistic
     assert "margin 0.2" in row.statistic and "200 resamples" in row.statistic
-    sentences = verdict_sentences(table)
-    assert out["rst"].read_text() == f"**{sentences[0]}** {sentences[1]}\n"
+    sentences = verdict_sentences(table, "holm")
+    assert len(sentences) == 3 and "Holm's step-down method" in sentences[2]
+    assert out["rst"].read_text() == f"**{sentences[0]}** {sentences[1]} {sentences[2]}\n"
     page = out["html"].read_text()
     assert page.index(sentences[0]) < page.index("<table>")  # the counts come first
     assert page.count("<tr>") == len(table) + 1

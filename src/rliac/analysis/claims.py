@@ -1316,8 +1316,10 @@ def verdict_counts(table: pd.DataFrame) -> dict[str, dict[str, int]]:
     }
 
 
-def verdict_sentences(table: pd.DataFrame) -> list[str]:
-    """The verdict counts in two sentences: the ``paper`` rows, then the extensions."""
+def verdict_sentences(table: pd.DataFrame, correction: str | None = None) -> list[str]:
+    """The verdict counts in two sentences: the ``paper`` rows, then the extensions; with
+    ``correction`` (``params.multiple_testing``), a third that says how the verdicts
+    were corrected for the number of rows."""
     counts = verdict_counts(table)
     words = {HOLDS: "hold", INCONCLUSIVE: "inconclusive", CONTRADICTED: "contradicted"}
 
@@ -1331,7 +1333,17 @@ def verdict_sentences(table: pd.DataFrame) -> list[str]:
         f"{listing(paper)}.",
         f"The same statements on another graph (scope extension, {sum(ext.values())} rows): "
         f"{listing(ext)}.",
-    ]
+    ] + ([CORRECTION_SENTENCES[correction]] if correction else [])
+
+
+CORRECTION_SENTENCES = {
+    HOLM: "Each scope's verdicts are corrected for its number of rows (Holm's step-down "
+    "method, results.multiple_testing: holm): a row holds or is contradicted only if its "
+    "p_adjusted is below alpha.",
+    NO_CORRECTION: "Every row is graded on its own, without a correction for the number of "
+    "rows (results.multiple_testing: none).",
+}
+"""The sentence of :func:`verdict_sentences` for each correction."""
 
 
 def verdicts_rst(sentences: Sequence[str]) -> str:

@@ -129,7 +129,7 @@ def claims_job(
     t0 = time.perf_counter()
     table = evaluate_claims(runs, params)
     logger.info("graded %d claim rows in %.1f s", len(table), time.perf_counter() - t0)
-    sentences = verdict_sentences(table)
+    sentences = verdict_sentences(table, params.multiple_testing)
     stand_in = "".join(
         f" The claims' arms of {named} are read from the runs of {read} (results.stand_in); "
         "the statistic of each row that reads them says so."
