@@ -60,6 +60,17 @@ def verdict(rule: str, x: np.ndarray, y: np.ndarray, params: ClaimParams, rng) -
     return graded(rule, [est], ["x vs y"], x.size, params).verdict
 
 
+def claim_params(args) -> ClaimParams:
+    """The claims' parameters of the command line (any horizon: the samples are given)."""
+    return ClaimParams(
+        horizon_s=1.0,
+        alpha=args.alpha,
+        margin=args.margin,
+        min_seeds=2,
+        bootstrap=args.bootstrap,
+    )
+
+
 def table_verdicts(effects, n: int, mean: float, sd: float, params: ClaimParams, rng):
     """One experiment: a ``better`` row per effect (the first group's mean lower by that
     share), graded alone and then corrected as one family, for each correction."""
@@ -94,13 +105,7 @@ def repetitions(args, rng) -> None:
     print(f"{'seeds':>5}  {head}  {'s':>5}")
     null = [i for i, e in enumerate(effects) if e == 0]
     for n in args.seeds:
-        params = ClaimParams(
-            horizon_s=1.0,
-            alpha=args.alpha,
-            margin=args.margin,
-            min_seeds=2,
-            bootstrap=args.bootstrap,
-        )
+        params = claim_params(args)
         t0 = time.perf_counter()
         fwer = dict.fromkeys(CORRECTIONS, 0)
         changed = dict.fromkeys(CORRECTIONS, 0)
@@ -148,13 +153,7 @@ def main() -> None:
         f"  {'on the margin: equivalent':>25}  {'s':>5}"
     )
     for n in args.seeds:
-        params = ClaimParams(
-            horizon_s=1.0,
-            alpha=args.alpha,
-            margin=args.margin,
-            min_seeds=2,
-            bootstrap=args.bootstrap,
-        )
+        params = claim_params(args)
         t0 = time.perf_counter()
         counts = dict.fromkeys(["null_holds", "null_contra", "power", "margin_holds"], 0)
         for _ in range(r):

@@ -45,7 +45,7 @@ import pandas as pd
 from rliac.analysis.claims import CONTRADICTED, HOLDS, INCONCLUSIVE, NOT_TESTED, PAPER
 from rliac.atomic import write_text
 from rliac.errors import DataError
-from rliac.formats.result_tables import VERDICTS, read_claims
+from rliac.formats.result_tables import CLAIMS_COLUMNS, VERDICTS, read_claims
 from rliac.formats.tsv import read_tsv, write_tsv
 from rliac.plotting import save_figure
 from rliac.scenarios import BASE
@@ -57,23 +57,11 @@ PathLike = str | os.PathLike[str]
 
 log = logging.getLogger(__name__)
 
-ABLATION_COLUMNS = [
-    "scenario",
-    "changes",
-    "id",
-    "figure",
-    "graph",
-    "scope",
+_CLAIM_VALUES = (
     "verdict",
-    "default_verdict",
-    "effect",
-    "ci_low",
-    "ci_high",
-    "p_value",
-    "p_contra",
-    "p_adjusted",
-    "n",
-]
+    *CLAIMS_COLUMNS[CLAIMS_COLUMNS.index("effect") : CLAIMS_COLUMNS.index("n") + 1],
+)
+"""The columns of a claims row that the ablation table keeps (from ``effect`` to ``n``)."""
 _STR_COLUMNS = (
     "scenario",
     "changes",
@@ -84,16 +72,7 @@ _STR_COLUMNS = (
     "verdict",
     "default_verdict",
 )
-_CLAIM_VALUES = (
-    "verdict",
-    "effect",
-    "ci_low",
-    "ci_high",
-    "p_value",
-    "p_contra",
-    "p_adjusted",
-    "n",
-)
+ABLATION_COLUMNS = [*_STR_COLUMNS, *_CLAIM_VALUES[1:]]
 
 VERDICT_COLORS: dict[str, str] = {
     HOLDS: "#7fc97f",
