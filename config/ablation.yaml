@@ -25,9 +25,16 @@
 # claims with the runs of rliac_time_aware read in place of those of rliac_backward
 # (results.stand_in); the sweep runs the time-aware planner with progress only, so the
 # rows that need RL-IAC backward with another motivation (Fig. 9) are not tested there.
+#
+# The default experiment has 20 seeds per group; every scenario has 10 (scenarios.seeds),
+# and the ablation compares them with the default experiment graded on the same first
+# 10 seeds (results/default/scenarios/default/tables/claims.tsv), so that no verdict
+# differs by the number of seeds alone. 20 seeds for every scenario would double the
+# ablation's runs.
 experiment: default
 
 scenarios:
+  seeds: 10
   define:
     uncertainty_paper:
       description: the uncertainty motivation as printed, mean(-|E - 0.5|)

@@ -24,14 +24,6 @@ def test_shipped_configs_are_valid(name):
     assert cfg["dataset"]["source"] in ("synthetic", "rgbd-scenes")
 
 
-def test_the_twenty_seeds_config_changes_only_the_number_of_seeds():
-    base = _load("config.yaml")
-    more = rc.load_config([REPO / "config" / "config.yaml", REPO / "config" / "seeds20.yaml"])
-    assert more["simulation"]["seeds"] == 20 == 2 * base["simulation"]["seeds"]
-    more["simulation"]["seeds"] = base["simulation"]["seeds"]
-    assert more == base
-
-
 def test_defaults_filled_from_schema():
     cfg = rc.validate_config({"experiment": "x"})
     assert cfg["seed"] == 0

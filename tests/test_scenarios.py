@@ -390,6 +390,50 @@ def test_the_ablation_table_puts_each_scenarios_claims_beside_the_defaults(fake_
         assert rows["slow_rliac"].ci_low == rows["default"].ci_low, claim
 
 
+def test_fewer_scenario_seeds_are_compared_with_the_default_on_the_same_seeds(tmp_path):
+    """scenarios.seeds below the experiment's: every scenario has that many seeds, and
+    the ablation's default column is the base sweep graded on its first seeds."""
+    from rliac.cli import main
+
+    root, _ = _fake_experiment(tmp_path / "exp")
+    cfg = yaml.safe_load((root / "config.yaml").read_text())
+    cfg["scenarios"]["seeds"] = 3
+    cfg["results"]["min_seeds"] = 2
+    (root / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    loaded = rc.load_config(root / "config.yaml")
+    chosen = sc.scenarios_to_run(loaded)
+    assert sc.scenario_seeds(loaded) == 3 and loaded["simulation"]["seeds"] == 5
+    assert {s.config["simulation"]["seeds"] for s in chosen} == {3}
+    assert [s.keys for s in chosen] == [["planner.gamma"], ["results.overall_error"]]
+    base = sc.base_at_seeds(loaded)
+    assert base.name == "default" and base.keys == [] and base.config["simulation"]["seeds"] == 3
+    assert sc.ablation_base_table(loaded, "r") == "r/scenarios/default/tables/claims.tsv"
+    read = [path for path, rerun in sc.scenario_runs(base, str(root))]
+    assert read and all(path.startswith(f"{root}/runs/") for path in read)
+    assert {path.rsplit("/", 1)[1] for path in read} == {"seed0.tsv", "seed1.tsv", "seed2.tsv"}
+    out = root / "ablation"
+    args = ["results", "ablation", "--runs", str(root / "runs"), "--config"]
+    assert main([*args, str(root / "config.yaml"), "--out", str(out)]) == 0
+    table = read_ablation(out / "ablation.tsv")
+    matched = read_claims(out / "scenarios/default/claims.tsv")
+    tested = matched.verdict != "not tested"
+    assert tested.any() and set(matched.n[tested]) == {3}
+    default = table[table.scenario == "default"].reset_index(drop=True)
+    assert list(default.verdict) == list(matched.verdict)
+    np.testing.assert_array_equal(default.n, matched.n)
+    for name in ("slow_rliac", "all_frames"):
+        mine = table[table.scenario == name].reset_index(drop=True)
+        assert set(mine.n[mine.verdict != "not tested"]) == {3}, name
+        assert list(mine.default_verdict) == list(matched.verdict), name
+    # as many scenario seeds as the experiment's, or more: the experiment's own table
+    for seeds in (5, 9, None):
+        cfg["scenarios"]["seeds"] = seeds
+        (root / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+        loaded = rc.load_config(root / "config.yaml")
+        assert sc.scenario_seeds(loaded) == 5 and sc.base_at_seeds(loaded) is None, seeds
+        assert sc.ablation_base_table(loaded, "r") == "r/tables/claims.tsv"
+
+
 def test_the_sentences_are_generated_from_the_numbers(fake_ablation):
     _, _, out = fake_ablation
     table = read_ablation(out / "ablation.tsv")
@@ -745,10 +789,14 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
     scenario the runs AFFECTS says it changes (none for an analysis-only key)."""
     cfg = rc.load_config(REPO / "config" / "ablation.yaml")
     sim = cfg["simulation"]
+    chosen = sc.scenarios_to_run(cfg)
     expected = sum(
-        len(sc.rerun_combos(s)) * len(sim["graphs"]) * sim["seeds"]
-        for s in sc.scenarios_to_run(cfg)
+        len(sc.rerun_combos(s)) * len(sim["graphs"]) * s.config["simulation"]["seeds"]
+        for s in chosen
     )
+    # the default experiment has 20 seeds, every scenario 10, compared with the default
+    # graded on its first 10 (one more claims table, no run)
+    assert sim["seeds"] == 20 and sc.scenario_seeds(cfg) == 10
     proc = run_snakemake(
         tmp_path, "-n", "--cores", "2", "--configfile", str(REPO / "config" / "ablation.yaml")
     )
@@ -756,9 +804,10 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
     jobs = job_counts(proc.stdout)
     # per seed: 5 scenarios rerun the 16 groups the claims read (all 18 but the
     # time-aware planner's), 3 the 10 of RL-IAC, 2 two, 3 none
-    assert jobs["simulate_scenario"] == expected == (5 * 16 + 3 * 10 + 2 * 2) * sim["seeds"]
+    assert jobs["simulate_scenario"] == expected == (5 * 16 + 3 * 10 + 2 * 2) * 10
     assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"]
-    assert jobs["scenario_claims"] == 13 and jobs["ablation"] == 1
+    assert jobs["scenario_claims"] == len(chosen) + 1 == 14 and jobs["ablation"] == 1
+    assert "results/default/scenarios/default/tables/claims.tsv" in proc.stdout
     assert not (tmp_path / "results").exists()
 
 

@@ -547,6 +547,11 @@ def _results_ablation(args, config: dict) -> None:
     tables = {sc.BASE: out / "claims.tsv"}
     runs = {sc.BASE: sc.base_runs(config, root)}
     results = {sc.BASE: (config["simulation"], config["results"])}
+    base = sc.base_at_seeds(config)
+    if base is not None:  # compared on the scenarios' (fewer) seeds
+        tables[sc.BASE] = out / "scenarios" / sc.BASE / "claims.tsv"
+        runs[sc.BASE] = [path for path, _ in sc.scenario_runs(base, root, scen_dir)]
+        results[sc.BASE] = (base.config["simulation"], base.config["results"])
     for s in chosen:
         tables[s.name] = out / "scenarios" / s.name / "claims.tsv"
         runs[s.name] = [path for path, _ in sc.scenario_runs(s, root, scen_dir)]

@@ -65,7 +65,7 @@ TOP_KEYS = ("simulation_seed",)
 
 OVERRIDABLE = SECTIONS + TOP_KEYS
 
-SWEEP_KEYS = ("graphs", "strategies", "motivations", "motivation_strategy", "grid")
+KEPT_KEYS = ("graphs", "strategies", "motivations", "motivation_strategy", "grid")
 """Keys of ``simulation`` a scenario may not override: the sweep stays the base one (and
 ``grid``: the learning samples, shared with the base experiment, are made on it)."""
 
@@ -360,11 +360,11 @@ def _check_overrides(name: str, spec: Mapping[str, Any], source: str) -> None:
         raise ConfigError(
             f"{source}: invalid value for '{where}.reruns': {reruns!r} (one of {', '.join(RERUNS)})"
         )
-    for key in SWEEP_KEYS:
+    for key in KEPT_KEYS:
         if key in (spec.get("simulation") or {}):
             raise ConfigError(
                 f"{source}: invalid key '{where}.simulation.{key}': a scenario keeps the base "
-                f"sweep ({', '.join(SWEEP_KEYS)}: the graphs, strategies and motivations of "
+                f"sweep ({', '.join(KEPT_KEYS)}: the graphs, strategies and motivations of "
                 "the runs, and the grid the learning samples are made on); seeds may be "
                 "overridden"
             )
@@ -384,6 +384,7 @@ def build_scenario(
     _check_overrides(name, spec, source)
     overrides = _plain({k: spec[k] for k in OVERRIDABLE if k in spec})
     base = {k: v for k, v in _plain(config).items() if k != "scenarios"}
+    base["simulation"] = dict(base["simulation"], seeds=scenario_seeds(config))
     merged = merge(base, overrides)
     prefix = f"scenarios.define.{name}"
     validate_config(merged, source=source, key_prefix=prefix, consistency=False)
@@ -395,6 +396,43 @@ def build_scenario(
         reruns=str(spec.get("reruns", "auto")),
         description=str(spec.get("description", "") or ""),
     )
+
+
+def scenario_seeds(config: Mapping[str, Any]) -> int:
+    """The number of seeds of a scenario that does not set ``simulation.seeds`` itself:
+    ``scenarios.seeds``, at most the experiment's ``simulation.seeds`` (the
+    experiment's when null or missing)."""
+    seeds = int(config["simulation"]["seeds"])
+    cap = (config.get("scenarios") or {}).get("seeds")
+    return seeds if cap is None else min(int(cap), seeds)
+
+
+def base_at_seeds(config: Mapping[str, Any]) -> Scenario | None:
+    """The base experiment graded on the scenarios' seeds, when they are fewer than its
+    own (:func:`scenario_seeds`): a scenario named :data:`BASE` without overrides, so
+    it reruns nothing and reads the first seeds of the base sweep. The ablation compares
+    the scenarios with it rather than with the experiment's own claims table, so that a
+    verdict never differs by the number of seeds alone. None when the seeds are the
+    same."""
+    n = scenario_seeds(config)
+    if n == int(config["simulation"]["seeds"]):
+        return None
+    base = {k: v for k, v in _plain(config).items() if k != "scenarios"}
+    base["simulation"] = dict(base["simulation"], seeds=n)
+    return Scenario(
+        name=BASE,
+        overrides={},
+        config=base,
+        description=f"the base experiment graded on its first {n} seeds (scenarios.seeds)",
+    )
+
+
+def ablation_base_table(config: Mapping[str, Any], experiment_dir: str) -> str:
+    """The claims table the ablation compares the scenarios with: the experiment's, or
+    that of :func:`base_at_seeds` under ``<experiment_dir>/scenarios/default``."""
+    if base_at_seeds(config) is None:
+        return claims_table(experiment_dir, BASE)
+    return f"{scenario_dir(experiment_dir, BASE)}/tables/claims.tsv"
 
 
 def load_scenarios(config: Mapping[str, Any], source: str = "config") -> dict[str, Scenario]:
@@ -542,6 +580,7 @@ __all__ = [
     "CONDITIONAL",
     "EVERY_RUN",
     "IAC_RUNS",
+    "KEPT_KEYS",
     "NAME_PATTERN",
     "NO_RUN",
     "RERUNS",
@@ -549,11 +588,12 @@ __all__ = [
     "OVERRIDABLE",
     "SECTIONS",
     "TOP_KEYS",
-    "SWEEP_KEYS",
     "UNCERTAINTY_RUNS",
     "Runs",
     "Scenario",
+    "ablation_base_table",
     "affects",
+    "base_at_seeds",
     "base_runs",
     "build_scenario",
     "claims_read",
@@ -568,6 +608,7 @@ __all__ = [
     "runs_affected_by",
     "scenario_dir",
     "scenario_runs",
+    "scenario_seeds",
     "scenarios_to_run",
     "selected",
 ]

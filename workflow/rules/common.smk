@@ -44,6 +44,11 @@ SYN_GT = str(layout.synthetic_groundtruth_root(config))
 # every scenario of scenarios.define (merged and validated above), and those that run
 SCENARIOS = rliac.scenarios.load_scenarios(config)
 SCENARIOS_RUN = [SCENARIOS[name] for name in rliac.scenarios.selected(config)]
+# the base experiment on the scenarios' seeds (scenarios.seeds), which the ablation
+# compares them with: a scenario without overrides named "default", when any runs
+BASE_AT_SEEDS = rliac.scenarios.base_at_seeds(config) if SCENARIOS_RUN else None
+if BASE_AT_SEEDS is not None:
+    SCENARIOS[BASE_AT_SEEDS.name] = BASE_AT_SEEDS
 
 
 wildcard_constraints:
@@ -241,8 +246,9 @@ def scenario_run_inputs(wildcards):
 
 def ablation_inputs():
     """The claims tables of the ablation: the base experiment's, then each scenario's."""
-    names = [rliac.scenarios.BASE] + [s.name for s in SCENARIOS_RUN]
-    return [rliac.scenarios.claims_table(RESULTS, name) for name in names]
+    return [rliac.scenarios.ablation_base_table(config, RESULTS)] + [
+        rliac.scenarios.claims_table(RESULTS, s.name) for s in SCENARIOS_RUN
+    ]
 
 
 def scenario_targets():

@@ -290,7 +290,14 @@ properties:
         minItems: 1
         uniqueItems: true
         default: [short, long]
-      seeds: {type: integer, minimum: 1, maximum: 1000, default: 10}
+      seeds:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 20
+        description: >-
+          Runs per strategy, motivation and graph: 20, twice the paper's 10, the number at
+          which no claim's verdict changed between two seed offsets (with 10, one did).
       strategies:
         type: array
         items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
@@ -477,3 +484,12 @@ properties:
             items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
             uniqueItems: true
         default: []
+      seeds:
+        type: [integer, "null"]
+        minimum: 1
+        maximum: 1000
+        default: null
+        description: >-
+          The seeds of every scenario that does not set simulation.seeds itself, at most the
+          experiment's (null: the experiment's). When fewer, the ablation compares the
+          scenarios with the base experiment graded on the same first seeds.
