@@ -342,7 +342,12 @@ def _cmd_cache_show(args: argparse.Namespace) -> int:
 def _cmd_samples(args: argparse.Namespace) -> int:
     from rliac.explore.jobs import samples_job
 
-    samples_job(args.cache, args.grid, args.out, logger=log)
+    grid = args.grid
+    if grid is None:
+        from rliac.config import section_values
+
+        grid = section_values("simulation", {})["grid"]
+    samples_job(args.cache, grid, args.out, logger=log)
     print(args.out)
     return 0
 
@@ -762,7 +767,9 @@ def _add_explore_commands(sub: argparse._SubParsersAction) -> None:
     exploration."""
     smp = sub.add_parser("samples", help="learning samples on the R x R grid (rule samples)")
     smp.add_argument("--cache", required=True, type=Path)
-    smp.add_argument("--grid", type=int, default=16)
+    smp.add_argument(
+        "--grid", type=int, default=None, help="R (default: the schema's simulation.grid)"
+    )
     smp.add_argument("--out", required=True, type=Path)
     smp.set_defaults(func=_cmd_samples)
 

@@ -309,7 +309,15 @@ properties:
         uniqueItems: true
         default: [progress, error, novelty, uncertainty]
       motivation_strategy: {type: string, default: rliac_backward}
-      grid: {type: integer, minimum: 2, maximum: 128, default: 16}
+      grid:
+        type: integer
+        minimum: 2
+        maximum: 128
+        default: 12
+        description: >-
+          R: the learning samples of a frame are its features and labels at the centres
+          of an R x R grid; 12 as in the authors' run on RGB-D Scenes (the paper does not
+          state it).
       time_budget_s: {type: number, exclusiveMinimum: 0, default: 3000}
       epsilon: {type: number, minimum: 0, maximum: 1, default: 0.1}
       epsilon_move: {type: string, enum: [action, trip], default: action}
