@@ -383,9 +383,7 @@ def build_scenario(
 
     _check_overrides(name, spec, source)
     overrides = _plain({k: spec[k] for k in OVERRIDABLE if k in spec})
-    base = {k: v for k, v in _plain(config).items() if k != "scenarios"}
-    base["simulation"] = dict(base["simulation"], seeds=scenario_seeds(config))
-    merged = merge(base, overrides)
+    merged = merge(_base_config(config, scenario_seeds(config)), overrides)
     prefix = f"scenarios.define.{name}"
     validate_config(merged, source=source, key_prefix=prefix, consistency=False)
     check_consistency(merged, f"{source}, {prefix}")
@@ -396,6 +394,14 @@ def build_scenario(
         reruns=str(spec.get("reruns", "auto")),
         description=str(spec.get("description", "") or ""),
     )
+
+
+def _base_config(config: Mapping[str, Any], seeds: int) -> dict[str, Any]:
+    """A plain copy of ``config`` without its ``scenarios`` section, with ``seeds``
+    seeds per group: what a scenario's overrides are merged into."""
+    base = {k: v for k, v in _plain(config).items() if k != "scenarios"}
+    base["simulation"] = dict(base["simulation"], seeds=seeds)
+    return base
 
 
 def scenario_seeds(config: Mapping[str, Any]) -> int:
@@ -417,12 +423,10 @@ def base_at_seeds(config: Mapping[str, Any]) -> Scenario | None:
     n = scenario_seeds(config)
     if n == int(config["simulation"]["seeds"]):
         return None
-    base = {k: v for k, v in _plain(config).items() if k != "scenarios"}
-    base["simulation"] = dict(base["simulation"], seeds=n)
     return Scenario(
         name=BASE,
         overrides={},
-        config=base,
+        config=_base_config(config, n),
         description=f"the base experiment graded on its first {n} seeds (scenarios.seeds)",
     )
 
