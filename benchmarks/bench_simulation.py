@@ -17,6 +17,12 @@ names another file).  With ``--baseline none`` it times this checkout only, with
     python benchmarks/bench_simulation.py [--experiment default] [--graph short]
         [--baseline REV|none] [--seeds 3] [--strategies rnd iac ...]
         [--motivation progress|error|novelty|uncertainty] [--results DIR]
+        [--baseline-results DIR]
+
+``--baseline-results`` times the baseline on the outputs of another working directory
+(its graphs, region tables and learning samples), e.g. samples made on another
+``simulation.grid``: ``--baseline HEAD --baseline-results ../grid16/results`` then
+measures what the other inputs cost with the same code.
 """
 
 from __future__ import annotations
@@ -129,13 +135,19 @@ def _export(rev: str, dest: Path) -> Path:
     return dest / "src"
 
 
-def _measure(src: Path | None, args: argparse.Namespace, strategies: list[str]) -> dict:
+def _measure(
+    src: Path | None, args: argparse.Namespace, strategies: list[str], results: str | None = None
+) -> dict:
+    """Time ``strategies`` with the package ``src`` (None: this checkout's) on the
+    outputs under ``results`` (default ``args.results``)."""
     env = dict(os.environ, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1", PYTHONHASHSEED="0")
     if src is not None:
         env["PYTHONPATH"] = str(src)
     cmd = [sys.executable, __file__, "--worker", "--strategies", *strategies]
     for key in ("experiment", "graph", "config", "results", "seeds", "budget", "motivation"):
         value = getattr(args, key)
+        if key == "results" and results is not None:
+            value = results
         if key == "config" and src is not None and value == DEFAULT_CONFIG:
             value = src.parent / DEFAULT_CONFIG  # the revision's own defaults
         if value is not None:
@@ -163,6 +175,11 @@ def main() -> None:
     ap.add_argument("--motivation", default="progress", help="intrinsic motivation of every run")
     ap.add_argument("--baseline", default="HEAD", help="git revision, or 'none'")
     ap.add_argument(
+        "--baseline-results",
+        help="folder holding the baseline's <experiment>/ (default: --results), e.g. "
+        "learning samples made on another grid",
+    )
+    ap.add_argument(
         "--strategies",
         nargs="+",
         default=["rnd", "iac", "rnd_learn", "rliac_forward", "rliac_backward", "rliac_time_aware"],
@@ -189,7 +206,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         src = _export(args.baseline, Path(tmp))
         for strategy in args.strategies:  # alternate, so that both see the same load
-            base.update(_measure(src, args, [strategy]))
+            base.update(_measure(src, args, [strategy], args.baseline_results))
             now.update(_measure(None, args, [strategy]))
     print(
         f"{'strategy':<20} {'baseline s':>10} {'cpu s':>7} {'frames':>7} {'now s':>8} "
@@ -205,7 +222,9 @@ def main() -> None:
             f"{n['median_cpu_s'] / b['median_cpu_s']:9.2f} {same:>9}"
         )
     print(
-        f"baseline: {args.baseline}; motivation {args.motivation}; medians of {args.seeds} "
+        f"baseline: {args.baseline}"
+        + (f" on {args.baseline_results}" if args.baseline_results else "")
+        + f"; motivation {args.motivation}; medians of {args.seeds} "
         "run(s), one core each; cpu = process time (less sensitive to a shared machine); "
         "tables: whether the run tables are byte-identical"
     )
