@@ -298,3 +298,22 @@ def test_results_claims_reads_the_navigation_graphs(tmp_path, capsys):
     assert main([*args, "--graphs", str(empty), "--out", str(tmp_path / "c")]) == 2
     assert str(empty / "long.json") in capsys.readouterr().err
     assert not (tmp_path / "c" / "claims.tsv").exists()
+
+
+def test_samples_grid_defaults_to_the_schemas(tmp_path, monkeypatch):
+    """``rliac samples`` without ``--grid`` samples on the schema's ``simulation.grid``
+    (one source of truth with the workflow), and ``--grid`` overrides it."""
+    import rliac.explore.jobs as jobs
+    from rliac.config import section_values
+
+    seen = []
+
+    def record(cache, grid, out, logger=None):
+        seen.append(grid)
+
+    monkeypatch.setattr(jobs, "samples_job", record)
+    cache, out = tmp_path / "c.mcap", tmp_path / "s.npz"
+    assert main(["samples", "--cache", str(cache), "--out", str(out)]) == 0
+    assert main(["samples", "--cache", str(cache), "--grid", "7", "--out", str(out)]) == 0
+    assert seen == [section_values("simulation", {})["grid"], 7]
+    assert seen[0] == 12  # the authors' R on RGB-D Scenes
