@@ -296,8 +296,10 @@ properties:
         maximum: 1000
         default: 20
         description: >-
-          Runs per strategy, motivation and graph: 20, twice the paper's 10, the number at
-          which no claim's verdict changed between two seed offsets (with 10, one did).
+          Runs per strategy, motivation and graph: 20, twice the paper's 10. With the
+          former 16 x 16 learning grid no claim's verdict changed between two seed
+          offsets at 20 (with 10, one did); with the 12 x 12 grid one does (README,
+          "Whether a verdict depends on the seeds").
       strategies:
         type: array
         items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
