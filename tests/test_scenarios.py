@@ -30,6 +30,7 @@ from rliac.analysis.ablation import (
 )
 from rliac.errors import ConfigError, DataError
 from rliac.formats.result_tables import read_claims
+from rliac.formats.samples import read_samples
 
 from .conftest import REPO, copy_run, job_counts, run_snakemake, simulate_world, tree_digest
 from .fake_runs import write_fake_sweep
@@ -96,7 +97,11 @@ def test_a_scenario_runs_with_the_merged_and_validated_configuration():
             "all",
             "'scenarios.define.g.simulation.graphs': a scenario keeps the base sweep",
         ),
-        ({"g": {"simulation": {"grid": 8}}}, "all", "'scenarios.define.g.simulation.grid'"),
+        (
+            {"g": {"simulation": {"grid": 0}}},
+            "all",
+            "invalid value for 'scenarios.define.g.simulation.grid'",
+        ),
         ({"g": {"reruns": "some", "planner": {"gamma": 0.3}}}, "all", "scenarios.define.g.reruns"),
         ({"g": {"description": "nothing"}}, "all", "'scenarios.define.g' overrides nothing"),
         ({"g": {"planner": {}}}, "all", "'scenarios.define.g' overrides nothing"),
@@ -162,6 +167,7 @@ def test_the_affects_table_reads_the_keys_as_documented():
     assert not sc.affects("progress.uncertainty", "rliac_backward", "novelty")
     assert not sc.affects("results.overall_error", "rnd", "progress")
     assert not sc.affects("simulation.seeds", "rnd", "progress")
+    assert sc.runs_affected_by("simulation.grid") is sc.EVERY_RUN
 
 
 def test_a_plugin_strategy_is_affected_by_every_run_key(monkeypatch):
@@ -782,6 +788,56 @@ def test_two_scenarios_on_the_ci_subset(ci_data, tmp_path):
     )
     assert proc.returncode != 0
     assert "results/ci/runs/short/rnd/progress/seed0.tsv" in proc.stdout + proc.stderr
+
+
+def test_a_scenario_on_another_grid_learns_on_samples_of_its_own(ci_data, tmp_path):
+    """A scenario that sets simulation.grid samples the base caches on its grid under its
+    own folder and reruns every run on them; the base samples and runs are untouched."""
+    work = copy_run(ci_data, tmp_path / "w")
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    base_grid = rc.load_config(REPO / "config" / "ci.yaml")["simulation"]["grid"]
+    grid = base_grid - 4
+    cfg["scenarios"] = {
+        "define": {"coarse": {"simulation": {"grid": grid}}, "gamma": {"planner": {"gamma": 0.3}}},
+        "run": ["coarse"],
+    }
+    path = tmp_path / "ci_grid.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    res = work / "results/ci"
+    before = tree_digest(res, skip=("scenarios", "logs", "benchmarks", "config.yaml"))
+
+    def snake(*args, check=True):
+        return run_snakemake(work, *args, "--configfile", str(path), check=check)
+
+    full = rc.load_config([REPO / "config" / "ci.yaml", path])
+    (scenario,) = sc.scenarios_to_run(full)
+    assert scenario.own_samples(full) and not sc.build_scenario(
+        full, "same", {"simulation": {"grid": base_grid}}
+    ).own_samples(full)
+    sequences = sorted(p.stem for p in (res / "samples").glob("*.npz"))
+    jobs = job_counts(snake("-n", "--cores", "1").stdout)
+    seeds = full["simulation"]["seeds"]
+    assert jobs["scenario_samples"] == len(sequences)
+    # every run the claims read: all but the time-aware planner's
+    assert jobs["simulate_scenario"] == 2 * 8 * seeds
+
+    run = "short/rnd/progress/seed0.tsv"
+    snake(f"results/ci/scenarios/coarse/runs/{run}", "--cores", "2")
+    own = res / "scenarios/coarse/samples"
+    assert sorted(p.stem for p in own.glob("*.npz")) == sequences
+    for name in sequences:
+        mine, theirs = read_samples(own / f"{name}.npz"), read_samples(res / f"samples/{name}.npz")
+        assert mine.meta["grid"] == grid and theirs.meta["grid"] == base_grid
+        assert mine.segmentation.shape[1] == grid * grid
+        assert np.array_equal(mine.frames, theirs.frames)
+    mine = (res / f"scenarios/coarse/runs/{run}").read_bytes()
+    assert mine != (res / f"runs/{run}").read_bytes()
+    assert tree_digest(res, skip=("scenarios", "logs", "benchmarks", "config.yaml")) == before
+
+    # a scenario on the experiment's grid has no samples of its own to make
+    proc = snake(f"results/ci/scenarios/gamma/samples/{sequences[0]}.npz", "-n", check=False)
+    assert proc.returncode != 0
+    assert "gamma learns on the base experiment's samples" in proc.stdout + proc.stderr
 
 
 def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):

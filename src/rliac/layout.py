@@ -248,6 +248,14 @@ def scenario_dir(config: dict[str, Any], name: str) -> Path:
     return experiment_dir(config) / "scenarios" / name
 
 
+def scenario_samples_path(config: dict[str, Any], name: str, sequence: str) -> Path:
+    """The learning samples of ``sequence`` on the grid of the scenario ``name``, when it
+    sets another ``simulation.grid`` than its experiment
+    (:meth:`rliac.scenarios.Scenario.own_samples`):
+    ``scenarios/<name>/samples/<sequence>.npz``."""
+    return scenario_dir(config, name) / SEQUENCE_FILES["samples"].format(sequence=sequence)
+
+
 # --- logs and benchmarks -----------------------------------------------------------------
 
 

@@ -15,12 +15,14 @@ key by key, anything else replaced), validated against the schema before any job
 (:func:`load_scenarios`): an error names the key as written, e.g.
 ``scenarios.define.gamma_03.planner.gama``. Overrides may touch only the stages after
 perception: the run-level keys of ``simulation`` (not the sweep's own ``graphs``,
-``strategies``, ``motivations``, ``motivation_strategy``, nor ``grid``, which the
-learning samples depend on; ``seeds`` may be overridden), ``learner``, ``progress``,
-``planner`` and ``results``, and the top-level ``simulation_seed`` (the seeds of the runs:
-a scenario that changes only it repeats the experiment with other runs, which says
-whether a verdict depends on the seeds, ``config/stability.yaml``). The data, the
-perception and the samples are the base experiment's.
+``strategies``, ``motivations``, ``motivation_strategy``; ``seeds`` may be overridden),
+``learner``, ``progress``, ``planner`` and ``results``, and the top-level
+``simulation_seed`` (the seeds of the runs: a scenario that changes only it repeats the
+experiment with other runs, which says whether a verdict depends on the seeds,
+``config/stability.yaml``). The data and the
+perception are the base experiment's; so are the learning samples, unless the scenario
+sets another ``simulation.grid``: it then samples the base experiment's caches on its own
+grid, under its own folder (:meth:`Scenario.own_samples`), and reruns every run.
 
 Only what differs is rerun. :data:`AFFECTS` says which runs each configuration key can
 change; a scenario reruns, under its own folder, the runs that one of its overridden
@@ -34,6 +36,7 @@ outputs::
 
     results/<experiment>/scenarios/<name>/runs/<graph>/<strategy>/<motivation>/seed<k>.tsv
     results/<experiment>/scenarios/<name>/tables/claims.tsv
+    results/<experiment>/scenarios/<name>/samples/<sequence>.npz   (its own grid only)
 
 and, over the base experiment (``default``) and every scenario that runs, the
 ablation (:mod:`rliac.analysis.ablation`): ``results/<experiment>/tables/ablation.tsv``
@@ -65,9 +68,8 @@ TOP_KEYS = ("simulation_seed",)
 
 OVERRIDABLE = SECTIONS + TOP_KEYS
 
-KEPT_KEYS = ("graphs", "strategies", "motivations", "motivation_strategy", "grid")
-"""Keys of ``simulation`` a scenario may not override: the sweep stays the base one (and
-``grid``: the learning samples, shared with the base experiment, are made on it)."""
+KEPT_KEYS = ("graphs", "strategies", "motivations", "motivation_strategy")
+"""Keys of ``simulation`` a scenario may not override: the sweep stays the base one."""
 
 RERUNS = ("auto", "all")
 """Values of a scenario's ``reruns``: the runs its keys affect (:data:`AFFECTS`), or all."""
@@ -117,6 +119,7 @@ UNCERTAINTY_RUNS = Runs(
 AFFECTS: tuple[tuple[str, Runs], ...] = (
     ("simulation_seed", EVERY_RUN),
     ("simulation.seeds", NO_RUN),
+    ("simulation.grid", EVERY_RUN),
     ("simulation.epsilon", RLIAC_RUNS),
     ("simulation.epsilon_move", RLIAC_RUNS),
     ("simulation.iac_epsilon", IAC_RUNS),
@@ -130,7 +133,8 @@ changes every run (conservative). Each entry is what the code reads: only RL-IAC
 ``plan`` reads ``epsilon`` and ``epsilon_move``, only IAC's ``iac_epsilon``, only RL-IAC
 builds a planner, only the uncertainty motivation reads the uncertainty's form, the
 results stage reads ``results`` after the runs, ``seeds`` says how many runs there
-are, not what one run does, and ``simulation_seed`` gives every run another seed.
+are, not what one run does, ``grid`` makes the samples every run learns and is
+evaluated on, and ``simulation_seed`` gives every run another seed.
 ``tests/test_scenarios.py`` checks each entry on a small world: a run that a key does
 not affect is byte-identical with and without it.
 
@@ -273,6 +277,11 @@ class Scenario:
 
         return ", ".join(f"{k}={_text(value(k))}" for k in self.keys)
 
+    def own_samples(self, base: Mapping[str, Any]) -> bool:
+        """Whether the scenario learns on samples of its own: its ``simulation.grid``
+        differs from that of the experiment ``base`` (whose caches it samples anew)."""
+        return int(self.config["simulation"]["grid"]) != int(base["simulation"]["grid"])
+
     def reruns_run(self, strategy: str, motivation: str) -> bool:
         """Whether the scenario reruns the runs of ``strategy`` with ``motivation``
         (else it takes them from the base sweep)."""
@@ -365,8 +374,7 @@ def _check_overrides(name: str, spec: Mapping[str, Any], source: str) -> None:
             raise ConfigError(
                 f"{source}: invalid key '{where}.simulation.{key}': a scenario keeps the base "
                 f"sweep ({', '.join(KEPT_KEYS)}: the graphs, strategies and motivations of "
-                "the runs, and the grid the learning samples are made on); seeds may be "
-                "overridden"
+                "the runs); seeds may be overridden"
             )
     overrides = {k: spec[k] for k in OVERRIDABLE if k in spec}
     if not leaf_keys(overrides):

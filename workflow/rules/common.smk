@@ -221,6 +221,31 @@ def scenario_section(wildcards, section):
     return scenario.config[section]
 
 
+def scenario_grid(wildcards):
+    """The learning grid of the scenario of ``wildcards``; refuses a scenario that learns
+    on the base experiment's samples (its grid is the experiment's)."""
+    scenario = SCENARIOS[wildcards.scenario]
+    if not scenario.own_samples(config):
+        raise WorkflowError(
+            f"scenario {scenario.name} learns on the base experiment's samples (its "
+            f"simulation.grid is the experiment's, {SIM['grid']}): "
+            f"{layout.sequence_path(config, 'samples', wildcards.sequence)}"
+        )
+    return int(scenario.config["simulation"]["grid"])
+
+
+def scenario_samples_inputs(wildcards):
+    """The learning samples a scenario's runs read: its own when it sets another
+    simulation.grid (rule scenario_samples), else the base experiment's."""
+    scenario = SCENARIOS[wildcards.scenario]
+    if scenario.own_samples(config):
+        return [
+            str(layout.scenario_samples_path(config, scenario.name, s))
+            for s in SEQUENCE_NAMES
+        ]
+    return [str(p) for p in layout.sequence_paths(config, "samples", SEQUENCE_NAMES)]
+
+
 def scenario_base_run(wildcards):
     """The base run that a scenario's run is a copy of if the scenario's keys decided
     nothing in it (rliac.scenarios.CONDITIONAL): its table and log; nothing when the run

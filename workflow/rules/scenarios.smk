@@ -5,6 +5,21 @@
 # ablation puts the claims of the base experiment and of every scenario side by side.
 # A run whose only overrides are conditional keys (rliac.scenarios.CONDITIONAL) also
 # reads the base run: the job copies it when its log says those keys decided nothing.
+# A scenario that sets another simulation.grid samples the base caches on it, under its
+# own folder (scenario_samples); every other scenario learns on the base samples.
+
+
+use rule samples as scenario_samples with:
+    input:
+        cache=layout.cache_path(config, "{sequence}"),
+    output:
+        layout.scenario_samples_path(config, "{scenario}", "{sequence}"),
+    log:
+        layout.log_path(config, "scenarios/{scenario}/samples/{sequence}"),
+    benchmark:
+        layout.benchmark_path(config, "scenarios/{scenario}/samples/{sequence}")
+    params:
+        grid=lambda w: scenario_grid(w),
 
 
 use rule simulate as simulate_scenario with:
@@ -13,7 +28,7 @@ use rule simulate as simulate_scenario with:
         graph=layout.graph_path(config, "{graph}"),
         frames=layout.sequence_paths(config, "region_frames", SEQUENCE_NAMES),
         centroids=layout.sequence_paths(config, "region_centroids", SEQUENCE_NAMES),
-        samples=layout.sequence_paths(config, "samples", SEQUENCE_NAMES),
+        samples=scenario_samples_inputs,  # the base experiment's, or its own grid's
     output:
         table=layout.run_path(layout.runs_dir(config, "{scenario}"), *RUN),
         log=layout.run_path(layout.runs_dir(config, "{scenario}"), *RUN, ".mcap"),
