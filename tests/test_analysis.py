@@ -22,6 +22,7 @@ from rliac.analysis.claims import (
     ClaimParams,
     Estimate,
     after_correction,
+    claims_by_seed_block,
     combos_read,
     each_graph,
     evaluate_claims,
@@ -588,6 +589,45 @@ def test_interval_bounds_are_the_one_sided_tests():
         for t in np.concatenate([np.unique(b[~np.isnan(b)]), [-9.0, 9.0]]):
             assert (low > t) == (est.p_at_most(t) < alpha), (alpha, t)
             assert (high < t) == (est.p_at_least(t) < alpha), (alpha, t)
+
+
+def test_claims_by_seed_block_grade_each_block_as_a_table_of_its_seeds():
+    """Seeds 0-19: IAC clearly below RND (holds); seeds 20-39: the same values (no
+    difference, inconclusive); every block is what the claims table of its seeds says,
+    and ``all`` what the table of every seed says."""
+    better = around(0.40, n=20, seed=1), around(0.50, n=20, seed=2)
+    same = around(0.5, n=20, seed=3)
+    runs = constructed(
+        {
+            ("short", "iac", "progress"): better[0] + same,
+            ("short", "rnd", "progress"): better[1] + same[::-1],
+        }
+    )
+    claims = [claim_of("fig7-iac-beats-rnd"), claim_of("fig7-rnd-slowest")]
+    params = ClaimParams(horizon_s=H)
+    table = claims_by_seed_block(runs, params, 20, claims, ids=["fig7-iac-beats-rnd"])
+    assert list(table.columns) == ["block", *CLAIMS_COLUMNS]
+    assert list(table.block) == ["0-19", "20-39", "all"]
+    assert set(table.id) == {"fig7-iac-beats-rnd"}
+    assert list(table.verdict) == ["holds", "inconclusive", "holds"]
+    assert list(table.n) == [20, 20, 40]
+    for label, seeds in (("0-19", range(20)), ("20-39", range(20, 40)), ("all", range(40))):
+        alone = evaluate_claims({k: v for k, v in runs.items() if k.seed in seeds}, params, claims)
+        expected = alone[alone.id == "fig7-iac-beats-rnd"].reset_index(drop=True)
+        got = table[table.block == label].drop(columns="block").reset_index(drop=True)
+        pd.testing.assert_frame_equal(got, expected)
+    # a block of 15 seeds: the last one holds the 10 runs that are left
+    assert list(claims_by_seed_block(runs, params, 15, claims).block.unique()) == [
+        "0-14",
+        "15-29",
+        "30-44",
+        "all",
+    ]
+    assert claims_by_seed_block(runs, params, 15, claims).query("block == '30-44'").n.max() == 10
+    with pytest.raises(ValueError, match="unknown claim id.*fig7-nope"):
+        claims_by_seed_block(runs, params, 20, claims, ids=["fig7-nope"])
+    with pytest.raises(ValueError, match="block of seeds must be an integer >= 1"):
+        claims_by_seed_block(runs, params, 0, claims)
 
 
 def test_too_few_seeds_are_inconclusive():

@@ -261,6 +261,47 @@ def test_results_commands_on_a_fake_sweep(tmp_path, capsys):
     assert "no run tables" in capsys.readouterr().err
 
 
+def test_results_blocks_grades_the_claims_on_blocks_of_seeds(tmp_path, capsys):
+    import pandas as pd
+
+    from rliac.analysis.claims import CLAIMS, ClaimParams, evaluate_claims
+    from rliac.analysis.runs import load_runs
+
+    from .fake_runs import write_fake_sweep
+
+    combos = {
+        ("short", "rnd", "progress"): {"speed": 0.3},
+        ("short", "rnd_learn", "progress"): {"speed": 1.0},
+        ("short", "iac", "progress"): {"speed": 0.3},
+    }
+    paths = write_fake_sweep(tmp_path, combos, seeds=6)
+    cfg = tmp_path / "c.yaml"
+    sim = {"graphs": ["short"], "seeds": 6, "time_budget_s": 300}
+    cfg.write_text(yaml.safe_dump({"experiment": "t", "simulation": sim}))
+    args = ["results", "blocks", "--runs", str(tmp_path / "runs"), "--config", str(cfg)]
+    claim = "fig7-rndlearn-beats-iac"
+    out = tmp_path / "out"
+    assert main([*args, "--block", "3", "--claim", claim, "--out", str(out)]) == 0
+    log = capsys.readouterr().err
+    table = pd.read_csv(out / "claims_by_seed_block.tsv", sep="\t")
+    assert list(table.block) == ["0-2", "3-5", "all"] and set(table.id) == {claim}
+    # every seed: the claims table's own row
+    params = ClaimParams(horizon_s=300.0, seed=0)
+    full = evaluate_claims(load_runs(paths), params, CLAIMS)
+    (expected,) = full[(full.id == claim) & (full.graph == "short")].itertuples()
+    (got,) = table[table.block == "all"].itertuples()
+    assert (got.verdict, got.n) == (expected.verdict, 6)
+    assert got.effect == pytest.approx(expected.effect)
+    assert f"{claim} (short):" in log and "over 2 blocks of 3 seeds" in log
+    # an unknown claim or block: refused, naming it, nothing written
+    bad = tmp_path / "bad"
+    assert main([*args, "--claim", "fig7-nope", "--out", str(bad)]) == 2
+    assert "fig7-nope" in capsys.readouterr().err
+    assert main([*args, "--block", "0", "--out", str(bad)]) == 2
+    assert "--block" in capsys.readouterr().err
+    assert not bad.exists()
+
+
 def test_results_claims_reads_the_navigation_graphs(tmp_path, capsys):
     from rliac.formats.graph import write_graph
     from rliac.formats.result_tables import read_claims

@@ -16,6 +16,7 @@
     rliac qc warnings --manifest results/ci/data/dataset.json --graph GRAPH.json... --out-dir DIR
     rliac results claims --runs results/ci/runs --config config/ci.yaml --out DIR
     rliac results ablation --runs results/default/runs --config config/ablation.yaml --out DIR
+    rliac results blocks --runs results/default/runs --claim fig7-rliac-fastest --out DIR
     rliac regression check results/ci/tables/summary.tsv
 
 Errors caused by the input (a missing file, a corrupt image, a bad configuration key)
@@ -475,6 +476,24 @@ def _run_tables(runs_dir: Path) -> list[Path]:
     return paths
 
 
+def _claim_graphs(args, paths: list[Path]) -> list[Path]:
+    """The navigation graphs of the runs' graphs (``--graphs``, default the runs
+    folder's sibling ``graphs/``): the novelty claim reads their corridor share."""
+    graphs_dir = args.graphs if args.graphs is not None else args.runs.parent / "graphs"
+    graphs = [graphs_dir / f"{g}.json" for g in sorted({p.parts[-4] for p in paths})]
+    found = [g for g in graphs if g.is_file()]
+    if args.graphs is not None and len(found) < len(graphs):
+        missing = ", ".join(str(g) for g in graphs if not g.is_file())
+        raise DataError(f"--graphs: no navigation graph {missing}")
+    if len(found) < len(graphs):
+        log.warning(
+            "no navigation graph for every graph of the runs under %s: the novelty "
+            "claim is not tested there (give --graphs DIR)",
+            graphs_dir,
+        )
+    return found
+
+
 def _cmd_results(args) -> int:
     from rliac.analysis import jobs
 
@@ -486,19 +505,22 @@ def _cmd_results(args) -> int:
         jobs.summary_job(paths, sim, res, out / "summary.tsv", out / "summary.html", logger=log)
     elif args.what == "ablation":
         _results_ablation(args, config)
+    elif args.what == "blocks":
+        if args.block < 1:
+            raise ConfigError(f"--block: seeds per block must be >= 1, got {args.block}")
+        jobs.seed_blocks_job(
+            paths,
+            sim,
+            res,
+            config["seed"],
+            args.block,
+            out / "claims_by_seed_block.tsv",
+            ids=args.claim or None,
+            graph_paths=_claim_graphs(args, paths),
+            logger=log,
+        )
     elif args.what == "claims":
-        graphs_dir = args.graphs if args.graphs is not None else args.runs.parent / "graphs"
-        graphs = [graphs_dir / f"{g}.json" for g in sorted({p.parts[-4] for p in paths})]
-        found = [g for g in graphs if g.is_file()]
-        if args.graphs is not None and len(found) < len(graphs):
-            missing = ", ".join(str(g) for g in graphs if not g.is_file())
-            raise DataError(f"--graphs: no navigation graph {missing}")
-        if len(found) < len(graphs):
-            log.warning(
-                "no navigation graph for every graph of the runs under %s: the novelty "
-                "claim is not tested there (give --graphs DIR)",
-                graphs_dir,
-            )
+        found = _claim_graphs(args, paths)
         jobs.claims_job(
             paths,
             sim,
@@ -854,7 +876,10 @@ def _add_results_commands(sub: argparse._SubParsersAction) -> None:
     """``results``, ``regression``: the figures, tables and CI regression values."""
     rs = sub.add_parser("results", help="summary, claims or one figure from a folder of run tables")
     rs.add_argument(
-        "what", choices=["summary", "claims", "fig6", "fig7", "fig8", "fig9", "ablation"]
+        "what",
+        choices=["summary", "claims", "blocks", "fig6", "fig7", "fig8", "fig9", "ablation"],
+        help="blocks: the claims graded on consecutive blocks of --block seeds and on all "
+        "of them (claims_by_seed_block.tsv): whether the seeds resolve each verdict",
     )
     rs.add_argument("--runs", required=True, type=Path, help="results/<experiment>/runs")
     rs.add_argument("--config", type=Path, help="the experiment's configuration file")
@@ -870,6 +895,19 @@ def _add_results_commands(sub: argparse._SubParsersAction) -> None:
         type=Path,
         help="ablation: folder of the scenarios' outputs, <name>/runs/... (default: the "
         "runs folder's sibling scenarios/); the scenarios are those of scenarios.run",
+    )
+    rs.add_argument(
+        "--block",
+        type=int,
+        default=20,
+        help="blocks: seeds per block (default 20, the default experiment's number)",
+    )
+    rs.add_argument(
+        "--claim",
+        action="append",
+        metavar="ID",
+        help="blocks: only this claim's rows (repeatable; default every claim; the "
+        "correction for the number of rows is over every claim all the same)",
     )
     rs.set_defaults(func=_cmd_results)
 

@@ -1301,6 +1301,44 @@ def combos_read(
     return list(out)
 
 
+def claims_by_seed_block(
+    runs: Mapping[RunKey, pd.DataFrame],
+    params: ClaimParams,
+    block: int,
+    claims: Sequence[Claim] | None = None,
+    ids: Sequence[str] | None = None,
+) -> pd.DataFrame:
+    """The claims graded on consecutive blocks of ``block`` seeds, and on every seed:
+    whether the seeds resolve a verdict. Block ``b`` holds the runs whose seed number is
+    in ``[b * block, (b + 1) * block)`` (a group may lack some of them: the row's ``n``
+    says how many it had); the last block is ``all``, every run. Each block is graded
+    as :func:`evaluate_claims` grades a table (with its correction for the number of
+    rows, over every claim of ``claims``), then only the rows of ``ids`` (default:
+    every claim) are kept. Columns: ``block`` (``0-19``, ..., ``all``), then those of
+    the claims table. :class:`ValueError` if ``block`` < 1 or an id is unknown."""
+    if isinstance(block, bool) or not isinstance(block, int) or block < 1:
+        raise ValueError(f"a block of seeds must be an integer >= 1, got {block!r}")
+    claims = CLAIMS if claims is None else list(claims)
+    known = [c.id for c in claims]
+    wanted = list(known if ids is None else ids)
+    unknown = [i for i in wanted if i not in known]
+    if unknown:
+        raise ValueError(f"unknown claim id(s) {', '.join(unknown)} (known: {', '.join(known)})")
+    if not runs:
+        raise ValueError("no runs to grade")
+    last = max(int(k.seed) for k in runs)
+    blocks = [(f"{b}-{b + block - 1}", range(b, b + block)) for b in range(0, last + 1, block)]
+    tables = []
+    for label, seeds in [*blocks, ("all", None)]:
+        chosen = runs if seeds is None else {k: v for k, v in runs.items() if k.seed in seeds}
+        if not chosen:
+            continue
+        table = evaluate_claims(chosen, params, claims)
+        table = table[table["id"].isin(wanted)]
+        tables.append(table.assign(block=label)[["block", *CLAIMS_COLUMNS]])
+    return pd.concat(tables, ignore_index=True)
+
+
 VERDICT_ORDER = (HOLDS, INCONCLUSIVE, CONTRADICTED, NOT_TESTED)
 
 

@@ -11,7 +11,7 @@ import logging
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rliac.analysis import figures
 from rliac.analysis.claims import ClaimParams, evaluate_claims, verdict_sentences, verdicts_rst
@@ -21,6 +21,9 @@ from rliac.analysis.summary import summarize
 from rliac.atomic import write_text
 from rliac.errors import ConfigError, DataError
 from rliac.formats.result_tables import write_claims, write_summary
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 log = logging.getLogger(__name__)
 
@@ -106,6 +109,50 @@ def claim_params(
             )
         shares[Path(path).stem] = float(graph.corridor_array().mean())
     return ClaimParams.from_config(simulation, results, seed, shares)
+
+
+def seed_blocks_job(
+    run_paths: Sequence[PathLike],
+    simulation: Mapping[str, Any],
+    results: Mapping[str, Any],
+    seed: int,
+    block: int,
+    out_tsv: PathLike,
+    *,
+    ids: Sequence[str] | None = None,
+    graph_paths: Sequence[PathLike] = (),
+    logger: logging.Logger | None = None,
+) -> pd.DataFrame:
+    """``claims_by_seed_block.tsv``: the claims (those of ``ids``, default all) graded on
+    consecutive blocks of ``block`` seeds and on every seed
+    (:func:`rliac.analysis.claims.claims_by_seed_block`); logs, per claim row, how many
+    blocks give each verdict."""
+    from rliac.analysis.claims import claims_by_seed_block
+    from rliac.formats.tsv import write_tsv
+
+    logger = logger or log
+    runs = _load(run_paths, logger, results)
+    params = claim_params(simulation, results, seed, graph_paths)
+    try:
+        table = claims_by_seed_block(runs, params, block, ids=ids)
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
+    write_tsv(table, out_tsv)
+    blocks = table[table["block"] != "all"]
+    for (cid, graph), rows in blocks.groupby(["id", "graph"], sort=False):
+        every = table[(table["block"] == "all") & (table["id"] == cid) & (table["graph"] == graph)]
+        counts = rows["verdict"].value_counts()
+        logger.info(
+            "%s (%s): %s over %d blocks of %d seeds; %s on all %d",
+            cid,
+            graph,
+            ", ".join(f"{n} {v}" for v, n in counts.items()),
+            len(rows),
+            block,
+            every["verdict"].iloc[0],
+            int(every["n"].iloc[0]),
+        )
+    return table
 
 
 def claims_job(
