@@ -19,10 +19,10 @@ perception: the run-level keys of ``simulation`` (not the sweep's own ``graphs``
 ``learner``, ``progress``, ``planner`` and ``results``, and the top-level
 ``simulation_seed`` (the seeds of the runs: a scenario that changes only it repeats the
 experiment with other runs, which says whether a verdict depends on the seeds,
-``config/stability.yaml``). The data and the
-perception are the base experiment's; so are the learning samples, unless the scenario
-sets another ``simulation.grid``: it then samples the base experiment's caches on its own
-grid, under its own folder (:meth:`Scenario.own_samples`), and reruns every run.
+``config/stability.yaml``). The data and the perception are the base experiment's; so
+are the learning samples, unless the scenario sets another ``simulation.grid``: it then
+samples the base experiment's caches on its own grid, under its own folder
+(:meth:`Scenario.own_samples`), and reruns every run.
 
 Only what differs is rerun. :data:`AFFECTS` says which runs each configuration key can
 change; a scenario reruns, under its own folder, the runs that one of its overridden
