@@ -43,3 +43,6 @@ simulation:
 planner:
   episodes: 200
   horizon_s: 600
+
+results:
+  claim_seeds: null   # the default experiment's row on 400 seeds is not for the CI subset

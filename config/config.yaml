@@ -18,3 +18,12 @@ synthetic:
   height: 480
   max_depth_m: 5.0
   fps: 5.0
+
+results:
+  # One paper row graded on more seeds than simulation.seeds (20): RL-IAC backward is
+  # about 2 % worse than forward on the short corridor (200 seeds), too small an effect
+  # for 20 seeds to resolve, so that row's verdict changed with the seed offset. 400
+  # seeds give it 89 % power at Holm's strictest level over the 15 paper rows
+  # (README, "Seeds"); only its two groups run them (760 more runs).
+  claim_seeds:
+    fig7-backward-beats-forward: {short: 400}

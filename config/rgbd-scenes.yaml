@@ -33,3 +33,8 @@ camera:
   fy: 570.3
   cx: 319.5
   cy: 239.5
+
+results:
+  # the default experiment's 400 seeds for one row come from the synthetic building's
+  # effect size (README, "Seeds"); on real data every row has simulation.seeds
+  claim_seeds: null

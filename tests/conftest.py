@@ -117,7 +117,12 @@ def job_counts(out: str) -> dict[str, int]:
     counts = {}
     for line in out.splitlines():
         parts = line.split()
-        if len(parts) == 2 and parts[1].isdigit() and parts[0] not in ("total", "job"):
+        if (
+            len(parts) == 2
+            and parts[1].isdigit()
+            and parts[0] not in ("total", "job")
+            and not parts[0].endswith(":")  # a job's "jobid: 3" in a dry run
+        ):
             counts[parts[0]] = int(parts[1])
     return counts
 

@@ -22,6 +22,8 @@ from rliac.analysis.claims import (
     ClaimParams,
     Estimate,
     after_correction,
+    check_claim_seeds,
+    claim_seed_runs,
     claims_by_seed_block,
     combos_read,
     each_graph,
@@ -628,6 +630,104 @@ def test_claims_by_seed_block_grade_each_block_as_a_table_of_its_seeds():
         claims_by_seed_block(runs, params, 20, claims, ids=["fig7-nope"])
     with pytest.raises(ValueError, match="block of seeds must be an integer >= 1"):
         claims_by_seed_block(runs, params, 0, claims)
+
+
+def _twin_of_iac_beats_rnd():
+    """The statement of fig7-iac-beats-rnd under another id: a row on the same runs."""
+    return ordering_claim(
+        "ext-iac-below-rnd",
+        "fig7",
+        "IAC below RND (a twin of fig7-iac-beats-rnd).",
+        each_graph,
+        lower=[("iac", "progress")],
+        higher=[("rnd", "progress")],
+        metric=AUC_TIME,
+        rule=BETTER,
+    )
+
+
+def test_a_row_with_seeds_of_its_own_is_graded_on_them():
+    """results.claim_seeds: seeds 0-9 show no difference, seeds 10-39 a clear one. With
+    10 seeds per row and 40 for fig7-iac-beats-rnd on the short corridor, that row is
+    the claims table of all 40 seeds and holds; its twin and the long-corridor row are
+    the table of the first 10 and are inconclusive."""
+    same = around(0.5, n=10, seed=3)
+    lower, higher = around(0.40, n=30, seed=1), around(0.50, n=30, seed=2)
+    values = {}
+    for g in ("short", "long"):
+        values[(g, "iac", "progress")] = same + lower
+        values[(g, "rnd", "progress")] = same[::-1] + higher
+    runs = constructed(values)
+    claims = [claim_of("fig7-iac-beats-rnd"), _twin_of_iac_beats_rnd()]
+    alone = dict(horizon_s=H, multiple_testing="none")  # rows compared one by one
+    params = ClaimParams(**alone, seeds=10, claim_seeds={"fig7-iac-beats-rnd": {"short": 40}})
+    assert params.claim_seeds == (("fig7-iac-beats-rnd", "short", 40),)
+    table = by_id(evaluate_claims(runs, params, claims))
+    every = by_id(evaluate_claims(runs, ClaimParams(**alone), claims))
+    ten = {k: v for k, v in runs.items() if k.seed < 10}
+    first = by_id(evaluate_claims(ten, ClaimParams(**alone), claims))
+    own = table[("fig7-iac-beats-rnd", "short")]
+    assert (own.verdict, own.n) == ("holds", 40)
+    assert "graded on seeds 0-39 (results.claim_seeds)" in own.statistic
+    for col in ("effect", "ci_low", "ci_high", "p_value", "p_contra", "verdict"):
+        assert own[col] == every[("fig7-iac-beats-rnd", "short")][col], col
+    for key in (("fig7-iac-beats-rnd", "long"), ("ext-iac-below-rnd", "short")):
+        assert table[key].n == 10 and table[key].verdict == "inconclusive", key
+        assert "results.claim_seeds" not in table[key].statistic
+        pd.testing.assert_series_equal(table[key], first[key])
+    # a bare number: every graph of the claim; every_run(): every run for every row
+    both = ClaimParams(**alone, seeds=10, claim_seeds={"fig7-iac-beats-rnd": 40})
+    assert both.row_seeds("fig7-iac-beats-rnd", "long") == 40
+    assert both.row_seeds("ext-iac-below-rnd", "long") == 10
+    assert both.every_run().row_seeds("ext-iac-below-rnd", "long") is None
+    table = by_id(evaluate_claims(runs, both, claims))
+    assert [table[("fig7-iac-beats-rnd", g)].n for g in ("short", "long")] == [40, 40]
+    blocks = claims_by_seed_block(runs, params, 20, claims)
+    assert set(blocks[blocks.block == "all"].n) == {40}  # blocks grade every run
+
+
+def test_claim_seeds_are_checked_naming_the_key():
+    for bad, match in (
+        ({"fig7-iac-beats-rnd": {"short": 1}}, r"results.claim_seeds.fig7-iac-beats-rnd.short"),
+        ({"fig7-iac-beats-rnd": 2.5}, r"results.claim_seeds.fig7-iac-beats-rnd: must be a whole"),
+        ({"fig7-iac-beats-rnd": {}}, r"results.claim_seeds.fig7-iac-beats-rnd: names no graph"),
+        ([("x", 3)], r"results.claim_seeds: expected a mapping"),
+    ):
+        with pytest.raises(ConfigError, match=match):
+            ClaimParams(horizon_s=H, claim_seeds=bad)
+    with pytest.raises(ConfigError, match=r"results.claim_seeds.fig7-nope: unknown claim"):
+        check_claim_seeds(ClaimParams(horizon_s=H, claim_seeds={"fig7-nope": 30}), ["short"])
+    typo = ClaimParams(horizon_s=H, claim_seeds={"fig7-iac-beats-rnd": {"shrt": 30}})
+    with pytest.raises(ConfigError, match=r"fig7-iac-beats-rnd.shrt: the claim has no row"):
+        check_claim_seeds(typo, ["short", "long"])
+    gap = ClaimParams(horizon_s=H, claim_seeds={"fig9-progress-gap-larger-long": {"both": 30}})
+    check_claim_seeds(gap, ["short", "long"])  # that claim's row is on 'both'
+
+
+def test_claim_seed_runs_are_the_further_seeds_of_the_compared_groups():
+    params = ClaimParams(
+        horizon_s=H, seeds=20, claim_seeds={"fig7-backward-beats-forward": {"short": 23}}
+    )
+    assert claim_seed_runs(["short", "long"], params) == [
+        RunKey("short", s, "progress", k)
+        for s in ("rliac_forward", "rliac_backward")
+        for k in (20, 21, 22)
+    ]
+    # fewer seeds of its own than the sweep's: nothing to add; no seeds: every run
+    fewer = ClaimParams(horizon_s=H, seeds=20, claim_seeds={"fig7-backward-beats-forward": 8})
+    assert claim_seed_runs(["short", "long"], fewer) == []
+    assert claim_seed_runs(["short"], params.every_run()) == []
+    # through a stand-in: the stand-in's runs
+    stand = ClaimParams(
+        horizon_s=H,
+        seeds=20,
+        claim_seeds={"fig7-backward-beats-forward": {"short": 21}},
+        stand_in={"rliac_backward": "rliac_time_aware"},
+    )
+    assert {k.strategy for k in claim_seed_runs(["short"], stand)} == {
+        "rliac_forward",
+        "rliac_time_aware",
+    }
 
 
 def test_too_few_seeds_are_inconclusive():

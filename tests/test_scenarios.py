@@ -28,6 +28,7 @@ from rliac.analysis.ablation import (
     read_ablation,
     summary_sentences,
 )
+from rliac.analysis.runs import claim_runs
 from rliac.errors import ConfigError, DataError
 from rliac.formats.result_tables import read_claims
 from rliac.formats.samples import read_samples
@@ -336,7 +337,8 @@ def _fake_experiment(root: Path) -> tuple[Path, dict]:
     cfg = {
         "experiment": "t",
         "simulation": FAKE_SIM,
-        "results": {"bootstrap": 300},
+        # not the default experiment's row on 400 seeds (config/config.yaml)
+        "results": {"bootstrap": 300, "claim_seeds": None},
         "scenarios": {"define": FAKE_SCENARIOS, "run": "all"},
     }
     (root / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
@@ -607,7 +609,7 @@ def test_the_time_aware_planner_scenario_reads_its_runs_for_rl_iac_backward(tmp_
     cfg = {
         "experiment": "t",
         "simulation": sim,
-        "results": {"bootstrap": 300},
+        "results": {"bootstrap": 300, "claim_seeds": None},  # not the default's 400
         "scenarios": {"define": {"time_aware_planner": scenario}, "run": "all"},
     }
     (root / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
@@ -861,10 +863,41 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
     # per seed: 5 scenarios rerun the 16 groups the claims read (all 18 but the
     # time-aware planner's), 3 the 10 of RL-IAC, 2 two, 3 none
     assert jobs["simulate_scenario"] == expected == (5 * 16 + 3 * 10 + 2 * 2) * 10
-    assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"]
+    # the sweep, and the further seeds of the default's row on seeds of its own
+    extra = claim_runs(cfg)
+    assert len(extra) == 2 * (400 - sim["seeds"])
+    assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"] + len(extra)
     assert jobs["scenario_claims"] == len(chosen) + 1 == 14 and jobs["ablation"] == 1
     assert "results/default/scenarios/default/tables/claims.tsv" in proc.stdout
     assert not (tmp_path / "results").exists()
+
+
+def test_claim_seeds_go_with_the_experiments_seeds():
+    """results.claim_seeds (the default experiment: one row on 400 seeds) holds in a
+    scenario on the experiment's seeds (config/stability.yaml's seeds_1 reruns those
+    400 too), not in one on fewer (the ablation's 10, and the default graded on them),
+    unless the scenario sets it itself."""
+    own = {"fig7-backward-beats-forward": {"short": 400}}
+    ablation = rc.load_config(REPO / "config" / "ablation.yaml")
+    assert ablation["results"]["claim_seeds"] == own
+    for scenario in [*sc.scenarios_to_run(ablation), sc.base_at_seeds(ablation)]:
+        assert scenario.config["simulation"]["seeds"] == 10, scenario.name
+        assert scenario.config["results"]["claim_seeds"] == {}, scenario.name
+        assert all("seed10.tsv" not in p for p, _ in sc.scenario_runs(scenario, "r")), scenario.name
+    (repeat,) = sc.scenarios_to_run(rc.load_config(REPO / "config" / "stability.yaml"))
+    assert repeat.config["results"]["claim_seeds"] == own
+    runs = dict(sc.scenario_runs(repeat, "r"))
+    for strategy in ("rliac_forward", "rliac_backward"):
+        assert runs[f"r/scenarios/seeds_1/runs/short/{strategy}/progress/seed399.tsv"] is True
+    assert "r/scenarios/seeds_1/runs/long/rliac_backward/progress/seed20.tsv" not in runs
+    spec = {"results": {"claim_seeds": {"fig7-backward-beats-forward": 30}}}
+    kept = sc.build_scenario(ablation, "thirty", spec)
+    assert kept.config["results"]["claim_seeds"] == {"fig7-backward-beats-forward": 30}
+    paths = [p.split("/runs/", 1)[1] for p, _ in sc.scenario_runs(kept, "r")]
+    for g in ("short", "long"):
+        assert f"{g}/rliac_backward/progress/seed29.tsv" in paths, g
+        assert f"{g}/rliac_backward/progress/seed30.tsv" not in paths, g
+    assert "short/rnd/progress/seed10.tsv" not in paths
 
 
 def test_a_typo_in_a_scenario_stops_the_workflow_before_any_job(tmp_path):
@@ -919,3 +952,45 @@ def test_a_seed_offset_scenario_repeats_every_run_with_other_seeds(ci_data, tmp_
     changed = int((base_claims.verdict[paper] != own_claims.verdict[paper]).sum())
     sentence = summary_sentences(table)[0]
     assert f"{int(paper.sum()) - changed} keep their default verdict" in sentence
+
+
+def test_a_claim_row_on_seeds_of_its_own_on_the_ci_subset(ci_data, tmp_path):
+    """results.claim_seeds on the finished CI experiment (2 seeds): one row on 4 seeds
+    plans only the further seeds of the two groups it compares, grades that row on
+    them and every other row on the 2 seeds as before, and `rliac results claims` on
+    the runs folder, which then holds 4 seeds of those groups, writes the same table."""
+    from rliac.cli import main
+
+    work = copy_run(ci_data, tmp_path / "w")
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    cfg["results"]["claim_seeds"] = {"fig7-backward-beats-forward": {"short": 4}}
+    path = tmp_path / "ci_claim_seeds.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    res = work / "results/ci"
+    before = tree_digest(res / "runs")
+    target = "results/ci/tables/claims.tsv"
+    plan = run_snakemake(work, target, "-n", "--cores", "1", "--configfile", str(path), check=True)
+    assert job_counts(plan.stdout) == {"simulate": 4, "claims": 1}
+    run_snakemake(work, target, "--cores", "2", "--configfile", str(path), check=True)
+    after = tree_digest(res / "runs")
+    assert {k: v for k, v in after.items() if k in before} == before  # the sweep untouched
+    assert sorted(set(after) - set(before)) == sorted(
+        f"short/{s}/progress/seed{k}.{ext}"
+        for s in ("rliac_forward", "rliac_backward")
+        for k in (2, 3)
+        for ext in ("tsv", "mcap")
+    )
+    old = read_claims(ci_data / target)
+    new = read_claims(work / target)
+    own = (new.id == "fig7-backward-beats-forward") & (new.graph == "short")
+    assert int(new.n[own].iloc[0]) == 4
+    assert "graded on seeds 0-3 (results.claim_seeds)" in new.statistic[own].iloc[0]
+    assert set(new.n[~own]) <= {0, 2}
+    others = ["id", "graph", "effect", "ci_low", "ci_high", "p_value", "p_contra", "n"]
+    pd.testing.assert_frame_equal(new.loc[~own, others], old.loc[~own, others])
+    log = (res / "logs/results/claims.log").read_text()
+    assert "fig7-backward-beats-forward (short): 4" in log
+    out = tmp_path / "cli"
+    args = ["results", "claims", "--runs", str(res / "runs"), "--config", str(path)]
+    assert main([*args, "--graphs", str(res / "graphs"), "--out", str(out)]) == 0
+    assert (out / "claims.tsv").read_bytes() == (work / target).read_bytes()

@@ -401,6 +401,16 @@ def check_consistency(config: dict[str, Any], source: str = "config") -> None:
             raise ConfigError(
                 f"{source}: invalid value for '{key}': a strategy cannot stand in for itself"
             )
+    if config.get("results", {}).get("claim_seeds"):
+        from rliac.analysis.claims import ClaimParams, check_claim_seeds
+
+        try:
+            params = ClaimParams.from_config(
+                config["simulation"], config["results"], config.get("seed", 0)
+            )
+            check_claim_seeds(params, config["simulation"]["graphs"])
+        except ConfigError as e:
+            raise ConfigError(f"{source}: {e}") from None
     fig6 = config.get("results", {}).get("fig6")
     if fig6:
         sim = config["simulation"]

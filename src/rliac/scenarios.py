@@ -392,6 +392,9 @@ def build_scenario(
     _check_overrides(name, spec, source)
     overrides = _plain({k: spec[k] for k in OVERRIDABLE if k in spec})
     merged = merge(_base_config(config, scenario_seeds(config)), overrides)
+    own = "claim_seeds" in (overrides.get("results") or {})
+    if int(merged["simulation"]["seeds"]) != int(config["simulation"]["seeds"]) and not own:
+        merged["results"] = dict(merged["results"], claim_seeds={})
     prefix = f"scenarios.define.{name}"
     validate_config(merged, source=source, key_prefix=prefix, consistency=False)
     check_consistency(merged, f"{source}, {prefix}")
@@ -406,9 +409,13 @@ def build_scenario(
 
 def _base_config(config: Mapping[str, Any], seeds: int) -> dict[str, Any]:
     """A plain copy of ``config`` without its ``scenarios`` section, with ``seeds``
-    seeds per group: what a scenario's overrides are merged into."""
+    seeds per group: what a scenario's overrides are merged into. On other seeds than
+    the experiment's, every claim row is graded on those (no ``results.claim_seeds``:
+    the rows with seeds of their own have them only in the experiment itself)."""
     base = {k: v for k, v in _plain(config).items() if k != "scenarios"}
     base["simulation"] = dict(base["simulation"], seeds=seeds)
+    if seeds != int(config["simulation"]["seeds"]):
+        base["results"] = dict(base.get("results") or {}, claim_seeds={})
     return base
 
 
@@ -484,6 +491,9 @@ def claims_table(experiment_dir: str, name: str) -> str:
 
 
 def _sweep(config: Mapping[str, Any]) -> Iterable[tuple[str, str, str, int]]:
+    """The runs of the sweep, then the further seeds of the claim rows graded on seeds
+    of their own (``results.claim_seeds``)."""
+    from rliac.analysis.runs import claim_runs
     from rliac.config import sweep_combos
 
     sim = config["simulation"]
@@ -491,6 +501,8 @@ def _sweep(config: Mapping[str, Any]) -> Iterable[tuple[str, str, str, int]]:
         for strategy, motivation in sweep_combos(config):
             for k in range(int(sim["seeds"])):
                 yield graph, strategy, motivation, k
+    for key in claim_runs(config):
+        yield key.graph, key.strategy, key.motivation, key.seed
 
 
 def base_runs(config: Mapping[str, Any], experiment_dir: str) -> list[str]:

@@ -170,6 +170,16 @@ def run_targets():
     ]
 
 
+def claims_run_targets():
+    """Every run table the claims read: the sweep's, and the further seeds of the claim
+    rows graded on seeds of their own (results.claim_seeds;
+    rliac.analysis.runs.claim_runs)."""
+    return run_targets() + [
+        rliac.analysis.runs.run_path(RUNS, key)
+        for key in rliac.analysis.runs.claim_runs(config)
+    ]
+
+
 # the runs each figure reads, chosen by the package (rliac.analysis.runs.figure_runs)
 FIGURE_RUNS = {
     fig: [

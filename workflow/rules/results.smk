@@ -5,7 +5,7 @@
 rule claims:
     """The paper's claims, one row per claim and graph, graded over seeds."""
     input:
-        runs=run_targets(),
+        runs=claims_run_targets(),
         # the corridor's share of the regions, for the novelty claim
         graphs=[layout.graph_path(config, g) for g in SIM["graphs"]],
     output:

@@ -298,7 +298,8 @@ properties:
         description: >-
           Runs per strategy, motivation and graph: 20, twice the paper's 10. With the
           former 16 x 16 learning grid no claim's verdict changed between two seed
-          offsets at 20 (with 10, one did); with the 12 x 12 grid one does (README,
+          offsets at 20 (with 10, one did); with the 12 x 12 grid one did, and the
+          default experiment grades that row on 400 seeds (results.claim_seeds; README,
           "Whether a verdict depends on the seeds").
       strategies:
         type: array
@@ -445,6 +446,26 @@ properties:
           The correction of the claims' verdicts for the number of rows: holm (Holm's
           step-down correction within each scope, paper and extension), or none (each row
           on its own, at alpha per direction).
+      claim_seeds:
+        type: [object, "null"]
+        default: {}
+        description: >-
+          Claim rows graded on a number of seeds of their own instead of simulation.seeds:
+          claim id -> seeds (every graph of the claim) or claim id -> {graph: seeds}; null
+          or {}: none. The sweep runs the further seeds of the groups such a row compares
+          (and only those); the other rows, the figures and the summary keep
+          simulation.seeds. A scenario on fewer seeds than the experiment's grades every
+          row on those, unless it sets results.claim_seeds itself. The default
+          experiment (config/config.yaml) grades fig7-backward-beats-forward on the
+          short corridor on 400 seeds (README, "Seeds").
+        propertyNames: {pattern: "^[a-z0-9][a-z0-9-]*$"}
+        additionalProperties:
+          oneOf:
+            - {type: integer, minimum: 2, maximum: 1000}
+            - type: object
+              minProperties: 1
+              propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+              additionalProperties: {type: integer, minimum: 2, maximum: 1000}
       bootstrap: {type: integer, minimum: 100, default: 10000}
       fig6:
         type: object

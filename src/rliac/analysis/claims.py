@@ -148,7 +148,8 @@ import warnings
 import zlib
 from collections import defaultdict
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -191,6 +192,36 @@ def _whole(x: object) -> bool:
     return isinstance(x, float | np.floating) and float(x).is_integer()
 
 
+ANY_GRAPH = "*"
+"""The graph of a ``claim_seeds`` entry given as a number: every graph of the claim."""
+
+
+def _claim_seed_triples(value: Any) -> tuple[tuple[str, str, int], ...]:
+    """``results.claim_seeds`` as sorted ``(claim id, graph, seeds)`` triples (graph
+    :data:`ANY_GRAPH` for a bare number); :class:`ConfigError` naming the key of a value
+    that is not a whole number >= 2 (:func:`check_claim_seeds` checks the ids and
+    graphs)."""
+    if isinstance(value, tuple):
+        items = [(cid, {g: n}) for cid, g, n in value]
+    elif isinstance(value, Mapping):
+        items = list(value.items())
+    else:
+        raise ConfigError(
+            f"results.claim_seeds: expected a mapping claim id -> seeds, got {value!r}"
+        )
+    out = {}
+    for cid, spec in items:
+        per_graph = spec if isinstance(spec, Mapping) else {ANY_GRAPH: spec}
+        if not per_graph:
+            raise ConfigError(f"results.claim_seeds.{cid}: names no graph")
+        for graph, n in per_graph.items():
+            key = f"results.claim_seeds.{cid}" + ("" if graph == ANY_GRAPH else f".{graph}")
+            if not (_whole(n) and n >= 2):
+                raise ConfigError(f"{key}: must be a whole number >= 2 seeds, got {n!r}")
+            out[(str(cid), str(graph))] = int(n)
+    return tuple(sorted((cid, g, n) for (cid, g), n in out.items()))
+
+
 @dataclass(frozen=True)
 class ClaimParams:
     """How the claims are tested.
@@ -210,7 +241,12 @@ class ClaimParams:
     runs the claims read in its place (``results.stand_in``: every arm ``(strategy, m)``
     of a claim is read from ``(stand-in, m)``; a mapping, stored as sorted pairs);
     ``multiple_testing``: the correction of the verdicts for the number of rows of a
-    scope (:data:`CORRECTIONS`: ``holm``, or ``none``)."""
+    scope (:data:`CORRECTIONS`: ``holm``, or ``none``); ``seeds``: the seeds a row is
+    graded on, those numbered ``0 .. seeds - 1`` of each compared group
+    (``simulation.seeds``; None: every run given); ``claim_seeds``: the rows graded on
+    a number of seeds of their own (``results.claim_seeds``): ``(claim id, graph,
+    seeds)`` triples, from a mapping claim id -> seeds (every graph of the claim) or
+    claim id -> {graph: seeds}."""
 
     horizon_s: float
     alpha: float = 0.05
@@ -223,6 +259,8 @@ class ClaimParams:
     corridor_region_share: Mapping[str, float] | tuple[tuple[str, float], ...] = ()
     stand_in: Mapping[str, str] | tuple[tuple[str, str], ...] = ()
     multiple_testing: str = HOLM
+    seeds: int | None = None
+    claim_seeds: Mapping[str, Any] | tuple[tuple[str, str, int], ...] = ()
 
     def __post_init__(self) -> None:
         if self.multiple_testing not in CORRECTIONS:
@@ -283,6 +321,9 @@ class ClaimParams:
                 )
             stand_in.append((named, read))
         object.__setattr__(self, "stand_in", tuple(sorted(stand_in)))
+        if self.seeds is not None and not (_whole(self.seeds) and self.seeds >= 1):
+            raise ConfigError(f"simulation.seeds: must be a whole number >= 1, got {self.seeds}")
+        object.__setattr__(self, "claim_seeds", _claim_seed_triples(self.claim_seeds))
 
     @classmethod
     def from_config(
@@ -308,12 +349,25 @@ class ClaimParams:
             corridor_region_share=dict(corridor_region_share or {}),
             stand_in=dict(results.get("stand_in") or {}),
             multiple_testing=str(results.get("multiple_testing", cls.multiple_testing)),
+            seeds=None if simulation.get("seeds") is None else int(simulation["seeds"]),
+            claim_seeds=results.get("claim_seeds") or {},
         )
 
     def read_as(self, strategy: str) -> str:
         """The strategy whose runs the claims read for ``strategy``: its stand-in
         (``stand_in``), or itself."""
         return dict(self.stand_in).get(strategy, strategy)
+
+    def row_seeds(self, claim_id: str, graph: str) -> int | None:
+        """The seeds the row of ``claim_id`` on ``graph`` is graded on: its own
+        (``claim_seeds``), else ``seeds`` (None: every run given)."""
+        own = {g: n for cid, g, n in self.claim_seeds if cid == claim_id}
+        return own.get(graph, own.get(ANY_GRAPH, self.seeds))
+
+    def every_run(self) -> ClaimParams:
+        """These parameters grading every row on every run given (no ``seeds``, no
+        ``claim_seeds``): for tables of a chosen set of runs (:func:`claims_by_seed_block`)."""
+        return replace(self, seeds=None, claim_seeds=())
 
     def region_share(self, graph: str) -> float | None:
         """The corridor's share of the regions of ``graph``, None if unknown."""
@@ -1213,20 +1267,33 @@ def evaluate_claims(
     :data:`rliac.formats.result_tables.CLAIMS_COLUMNS`. With ``params.stand_in``, every
     arm of a strategy that has a stand-in is read from the stand-in's runs with the
     same motivation, and the row's statistic says so; an arm whose stand-in's runs
-    the sweep lacks makes the row ``not tested``, naming them. Deterministic: equal
+    the sweep lacks makes the row ``not tested``, naming them. A row is graded on the
+    runs of seeds ``0 .. n - 1``, ``n`` its own number of seeds
+    (:meth:`ClaimParams.row_seeds`: ``params.claim_seeds``, else ``params.seeds``; every
+    run when None); a row with seeds of its own says so in its statistic. Deterministic: equal
     inputs give equal tables. :class:`DataError` if a run ends before
     ``params.horizon_s``."""
     claims = CLAIMS if claims is None else list(claims)
     ids = [c.id for c in claims]
     if len(set(ids)) != len(ids):
         raise ValueError(f"claims: duplicate id(s) {sorted({i for i in ids if ids.count(i) > 1})}")
-    sweep = Sweep(runs, params.horizon_s, params.stand_in)
+    every = Sweep(runs, params.horizon_s, params.stand_in)
+    sweeps: dict[int | None, Sweep] = {None: every}
+
+    def sweep_of(n: int | None) -> Sweep:
+        if n not in sweeps:
+            chosen = {k: v for k, v in runs.items() if k.seed < n}
+            sweeps[n] = Sweep(chosen, params.horizon_s, params.stand_in)
+        return sweeps[n]
+
     tested: list[tuple[Claim, str, str, Outcome | None, str, str]] = []
     for claim in claims:
-        graphs = graph_order([*claim.graphs(sweep.graphs, params), *claim.paper])
+        graphs = graph_order([*claim.graphs(every.graphs, params), *claim.paper])
         for graph in graphs:
             scope = PAPER if graph in claim.paper else EXTENSION
             needed = claim.runs(graph, params)
+            n = params.row_seeds(claim.id, graph)
+            sweep = sweep_of(n)
             reason = _missing(sweep, needed)
             out = None
             if not reason:
@@ -1234,7 +1301,10 @@ def evaluate_claims(
                     out = claim.test(sweep, graph, params, claim_rng(params, claim.id, graph))
                 except NotTested as e:
                     reason, out = str(e), None
-            tested.append((claim, graph, scope, out, reason, _stand_in_note(needed, params)))
+            notes = [_stand_in_note(needed, params)]
+            if n != params.seeds:
+                notes.append(f"graded on seeds 0-{n - 1} (results.claim_seeds)")
+            tested.append((claim, graph, scope, out, reason, "; ".join(x for x in notes if x)))
     adjusted, family = corrected([t[3] for t in tested], [t[2] for t in tested], params)
     rows = []
     for (claim, graph, scope, out, reason, read), p_adj in zip(tested, adjusted, strict=True):
@@ -1301,6 +1371,57 @@ def combos_read(
     return list(out)
 
 
+def check_claim_seeds(
+    params: ClaimParams, graphs: Sequence[str], claims: Sequence[Claim] | None = None
+) -> None:
+    """:class:`ConfigError` naming ``results.claim_seeds.<id>[.<graph>]`` when an entry
+    of ``params.claim_seeds`` is not a claim of ``claims`` (default :data:`CLAIMS`), or
+    names a graph on which the claim has no row in a sweep over ``graphs``."""
+    claims = CLAIMS if claims is None else list(claims)
+    by_id = {c.id: c for c in claims}
+    for cid, graph, _ in params.claim_seeds:
+        key = f"results.claim_seeds.{cid}"
+        if cid not in by_id:
+            raise ConfigError(f"{key}: unknown claim (known: {', '.join(by_id)})")
+        rows = graph_order([*by_id[cid].graphs(graph_order(graphs), params), *by_id[cid].paper])
+        if graph != ANY_GRAPH and graph not in rows:
+            raise ConfigError(
+                f"{key}.{graph}: the claim has no row on graph {graph!r} (its rows: "
+                f"{', '.join(rows)})"
+            )
+
+
+def claim_seed_runs(
+    graphs: Sequence[str], params: ClaimParams, claims: Sequence[Claim] | None = None
+) -> list[RunKey]:
+    """The runs that the rows with seeds of their own (``params.claim_seeds``) read
+    beyond the ``params.seeds`` seeds of a sweep over ``graphs``: for each such row
+    with ``n`` seeds, the seeds ``params.seeds .. n - 1`` of every combination it
+    compares (read through ``params.stand_in``), in the order of :func:`combos_read`,
+    each once. ``[]`` without ``params.seeds`` or ``params.claim_seeds``."""
+    if params.seeds is None or not params.claim_seeds:
+        return []
+    claims = CLAIMS if claims is None else list(claims)
+    present = set(graphs)
+    stand_in = dict(params.stand_in)
+    most: dict[Combo, int] = {}
+    for claim in claims:
+        for graph in graph_order([*claim.graphs(graph_order(graphs), params), *claim.paper]):
+            n = params.row_seeds(claim.id, graph)
+            if n is None or n <= params.seeds:
+                continue
+            for g, strategy, motivation in claim.runs(graph, params):
+                if g in present:
+                    combo = (g, stand_in.get(strategy, strategy), motivation)
+                    most[combo] = max(n, most.get(combo, 0))
+    return [
+        RunKey(*combo, k)
+        for combo in combos_read(graphs, params, claims)
+        if combo in most
+        for k in range(params.seeds, most[combo])
+    ]
+
+
 def claims_by_seed_block(
     runs: Mapping[RunKey, pd.DataFrame],
     params: ClaimParams,
@@ -1313,7 +1434,8 @@ def claims_by_seed_block(
     in ``[b * block, (b + 1) * block)`` (a group may lack some of them: the row's ``n``
     says how many it had); the last block is ``all``, every run. Each block is graded
     as :func:`evaluate_claims` grades a table (with its correction for the number of
-    rows, over every claim of ``claims``), then only the rows of ``ids`` (default:
+    rows, over every claim of ``claims``; every row on every run of the block, whatever
+    ``params.seeds`` and ``params.claim_seeds`` say), then only the rows of ``ids`` (default:
     every claim) are kept. Columns: ``block`` (``0-19``, ..., ``all``), then those of
     the claims table. :class:`ValueError` if ``block`` < 1 or an id is unknown."""
     if isinstance(block, bool) or not isinstance(block, int) or block < 1:
@@ -1333,7 +1455,7 @@ def claims_by_seed_block(
         chosen = runs if seeds is None else {k: v for k, v in runs.items() if k.seed in seeds}
         if not chosen:
             continue
-        table = evaluate_claims(chosen, params, claims)
+        table = evaluate_claims(chosen, params.every_run(), claims)
         table = table[table["id"].isin(wanted)]
         tables.append(table.assign(block=label)[["block", *CLAIMS_COLUMNS]])
     return pd.concat(tables, ignore_index=True)

@@ -155,6 +155,30 @@ def seed_blocks_job(
     return table
 
 
+def _log_seeds(runs: Mapping, params: ClaimParams, logger: logging.Logger) -> None:
+    """Log the seeds the claim rows are graded on, and how many of the run tables given
+    no row reads (seeds beyond ``simulation.seeds`` and ``results.claim_seeds``)."""
+    from rliac.analysis.claims import claim_seed_runs
+
+    if params.seeds is None:
+        return
+    own = ", ".join(f"{cid} ({g}): {n}" for cid, g, n in params.claim_seeds)
+    logger.info(
+        "claim rows graded on seeds 0-%d (simulation.seeds)%s",
+        params.seeds - 1,
+        f"; on seeds of their own (results.claim_seeds): {own}" if own else "",
+    )
+    graphs = sorted({k.graph for k in runs})
+    read = set(claim_seed_runs(graphs, params))
+    unread = [k for k in runs if k.seed >= params.seeds and k not in read]
+    if unread:
+        logger.info(
+            "%d of %d run tables are of seeds that no claim row is graded on; left out",
+            len(unread),
+            len(runs),
+        )
+
+
 def claims_job(
     run_paths: Sequence[PathLike],
     simulation: Mapping[str, Any],
@@ -173,6 +197,7 @@ def claims_job(
     logger = logger or log
     runs = _load(run_paths, logger, results)
     params = claim_params(simulation, results, seed, graph_paths)
+    _log_seeds(runs, params, logger)
     t0 = time.perf_counter()
     table = evaluate_claims(runs, params)
     logger.info("graded %d claim rows in %.1f s", len(table), time.perf_counter() - t0)

@@ -116,6 +116,21 @@ def sweep_runs(simulation: Mapping) -> list[RunKey]:
     ]
 
 
+def claim_runs(config: Mapping) -> list[RunKey]:
+    """Every run the claims table of the (validated) configuration ``config`` reads
+    that the sweep (:func:`sweep_runs`) does not make: the further seeds of the rows
+    graded on seeds of their own (``results.claim_seeds``;
+    :func:`rliac.analysis.claims.claim_seed_runs`), in order. ``[]`` when there are
+    none."""
+    from rliac.analysis.claims import ClaimParams, claim_seed_runs
+
+    sim = config["simulation"]
+    if not (config.get("results") or {}).get("claim_seeds"):
+        return []
+    params = ClaimParams.from_config(sim, config["results"], config["seed"])
+    return claim_seed_runs(list(sim["graphs"]), params)
+
+
 def run_path(root: PathLike, key: RunKey) -> str:
     """``<root>/<graph>/<strategy>/<motivation>/seed<k>.tsv`` (:func:`parse_run_path`'s
     inverse; ``root`` is a ``runs`` folder; :func:`rliac.layout.run_path`)."""
