@@ -72,7 +72,9 @@ for the claims and how each is graded).
     with ``none``, the decisive p-value itself). A row holds or is contradicted only if
     this is < ``alpha``. Empty when not computed.
 ``n``
-    seeds per compared group (the smallest group); 0 when not tested.
+    seeds per compared group (the smallest group): ``simulation.seeds``, or the row's
+    own number of seeds (``results.claim_seeds``, which its statistic then names); 0
+    when not tested.
 ``rule``
     how the effect is graded: ``better`` (> 0), ``much_better`` (> the margin),
     ``equivalent`` (inside (-margin, margin), two one-sided tests) or ``differ``
