@@ -123,6 +123,11 @@ def test_files_merge_onto_the_base_as_snakemake_merges_them(tmp_path):
         "synthetic": {"rooms": 2, "width": 320},
         "simulation": {"seeds": 3, "graphs": ["short"]},
     }
+    # in Snakemake's order: the files' keys first (it starts from them, merges the base
+    # into them, then them again), the base's other keys after them
+    assert list(merged) == ["simulation", "synthetic", "experiment"]
+    assert list(merged["simulation"]) == ["graphs", "seeds"]
+    assert list(merged["synthetic"]) == ["rooms", "width"]
     assert rc.merge_files([one], base=None) == yaml.safe_load(one.read_text())
 
 

@@ -508,7 +508,11 @@ def merge_files(
     """The configuration Snakemake runs for ``snakemake --configfile PATHS...``: the
     Snakefile's ``configfile:`` (``base``; ``True``: :func:`default_config_path`,
     ``None`` or ``False``: none), then the files in order, merged by Snakemake's own
-    ``update_config`` (mappings key by key, any other value replaced). Not validated."""
+    ``update_config`` (mappings key by key, any other value replaced), keys in the order
+    Snakemake gives them: it starts from the command line's files and merges the base
+    into them before merging them again, so their keys come first. Not validated."""
+    import copy
+
     from snakemake.utils import update_config
 
     if base is True:
@@ -516,7 +520,7 @@ def merge_files(
     overwrite: dict[str, Any] = {}
     for path in paths:
         update_config(overwrite, _read_file(Path(path)))
-    config: dict[str, Any] = {}
+    config: dict[str, Any] = copy.deepcopy(overwrite)
     if base:
         update_config(config, _read_file(Path(base)))
     update_config(config, overwrite)
