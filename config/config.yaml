@@ -24,6 +24,7 @@ results:
   # about 2 % worse than forward on the short corridor (200 seeds), too small an effect
   # for 20 seeds to resolve, so that row's verdict changed with the seed offset. 400
   # seeds give it 89 % power at Holm's strictest level over the 15 paper rows
-  # (README, "Seeds"); only its two groups run them (760 more runs).
+  # (README, "Whether a verdict depends on the seeds"); only its two groups run them
+  # (760 more runs).
   claim_seeds:
     fig7-backward-beats-forward: {short: 400}

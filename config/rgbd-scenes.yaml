@@ -36,5 +36,6 @@ camera:
 
 results:
   # the default experiment's 400 seeds for one row come from the synthetic building's
-  # effect size (README, "Seeds"); on real data every row has simulation.seeds
+  # effect size (README, "Whether a verdict depends on the seeds"); on real data
+  # every row has simulation.seeds
   claim_seeds: null

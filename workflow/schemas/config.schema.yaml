@@ -454,10 +454,10 @@ properties:
           claim id -> seeds (every graph of the claim) or claim id -> {graph: seeds}; null
           or {}: none. The sweep runs the further seeds of the groups such a row compares
           (and only those); the other rows, the figures and the summary keep
-          simulation.seeds. A scenario on fewer seeds than the experiment's grades every
+          simulation.seeds. A scenario on other seeds than the experiment's grades every
           row on those, unless it sets results.claim_seeds itself. The default
           experiment (config/config.yaml) grades fig7-backward-beats-forward on the
-          short corridor on 400 seeds (README, "Seeds").
+          short corridor on 400 seeds (README, "Whether a verdict depends on the seeds").
         propertyNames: {pattern: "^[a-z0-9][a-z0-9-]*$"}
         additionalProperties:
           oneOf:
