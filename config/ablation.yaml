@@ -30,12 +30,19 @@
 # and the ablation compares them with the default experiment graded on the same first
 # 10 seeds (results/default/scenarios/default/tables/claims.tsv), so that no verdict
 # differs by the number of seeds alone. 20 seeds for every scenario would double the
-# ablation's runs.
+# ablation's runs. The first scenario, other_seeds, changes no choice: it grades the
+# default on the other 10 seeds of its sweep (simulation.first_seed), with no run of its
+# own, and the sentences count it apart: which verdicts the draw of seeds alone moves.
 experiment: default
 
 scenarios:
   seeds: 10
   define:
+    other_seeds:
+      description: >-
+        a seed control, not a choice: the default itself on seeds 10-19 of its sweep (no
+        run of its own), so that a verdict the draw of 10 seeds alone moves is told apart
+      simulation: {first_seed: 10}
     uncertainty_paper:
       description: the uncertainty motivation as printed, mean(-|E - 0.5|)
       progress: {uncertainty: paper}

@@ -686,6 +686,45 @@ def test_a_row_with_seeds_of_its_own_is_graded_on_them():
     assert set(blocks[blocks.block == "all"].n) == {40}  # blocks grade every run
 
 
+def test_rows_are_graded_on_the_seeds_from_first_seed():
+    """simulation.first_seed: seeds 0-9 show no difference, seeds 10-39 a clear one.
+    From seed 10, every row is the table of seeds 10-19 alone and holds; a row with
+    seeds of its own counts them from there too, and its further runs start after the
+    sweep's last seed."""
+    same = around(0.5, n=10, seed=3)
+    lower, higher = around(0.40, n=30, seed=1), around(0.50, n=30, seed=2)
+    values = {}
+    for g in ("short", "long"):
+        values[(g, "iac", "progress")] = same + lower
+        values[(g, "rnd", "progress")] = same[::-1] + higher
+    runs = constructed(values)
+    claims = [claim_of("fig7-iac-beats-rnd")]
+    alone = dict(horizon_s=H, multiple_testing="none")
+    params = ClaimParams(**alone, seeds=10, first_seed=10)
+    assert list(params.seed_range(10)) == list(range(10, 20))
+    table = by_id(evaluate_claims(runs, params, claims))
+    chosen = {k: v for k, v in runs.items() if 10 <= k.seed < 20}
+    expected = by_id(evaluate_claims(chosen, ClaimParams(**alone), claims))
+    first = by_id(evaluate_claims(runs, ClaimParams(**alone, seeds=10), claims))
+    for g in ("short", "long"):
+        key = ("fig7-iac-beats-rnd", g)
+        pd.testing.assert_series_equal(table[key], expected[key])
+        assert table[key].verdict == "holds" and table[key].n == 10, key
+        assert first[key].verdict == "inconclusive", key  # seeds 0-9
+    own = ClaimParams(
+        **alone, seeds=10, first_seed=10, claim_seeds={"fig7-iac-beats-rnd": {"short": 30}}
+    )
+    row = by_id(evaluate_claims(runs, own, claims))[("fig7-iac-beats-rnd", "short")]
+    assert row.n == 30 and "graded on seeds 10-39 (results.claim_seeds)" in row.statistic
+    assert claim_seed_runs(["short"], own) == [
+        RunKey("short", s, "progress", k) for s in ("iac", "rnd") for k in range(20, 40)
+    ]
+    assert own.every_run().first_seed == 0
+    for bad in (-1, 2.5):
+        with pytest.raises(ConfigError, match=r"simulation.first_seed: must be a whole"):
+            ClaimParams(horizon_s=H, seeds=10, first_seed=bad)
+
+
 def test_claim_seeds_are_checked_naming_the_key():
     for bad, match in (
         ({"fig7-iac-beats-rnd": {"short": 1}}, r"results.claim_seeds.fig7-iac-beats-rnd.short"),

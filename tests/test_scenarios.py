@@ -25,10 +25,12 @@ from rliac.analysis.ablation import (
     ablation_job,
     ablation_table,
     claim_sentence,
+    claim_sentences,
+    is_seed_control,
     read_ablation,
     summary_sentences,
 )
-from rliac.analysis.runs import claim_runs
+from rliac.analysis.runs import claim_runs, parse_run_path
 from rliac.errors import ConfigError, DataError
 from rliac.formats.result_tables import read_claims
 from rliac.formats.samples import read_samples
@@ -127,6 +129,7 @@ def test_the_shipped_ablation_is_valid_and_switches_one_choice_each():
     chosen = sc.scenarios_to_run(cfg)
     names = [s.name for s in chosen]
     assert names == [
+        "other_seeds",  # the seed control: the default on seeds 10-19
         "uncertainty_paper",
         "epsilon_trip",
         "learn_grabs_fresh",
@@ -313,10 +316,10 @@ FAKE_SCENARIOS = {
 }
 
 
-def _fake_experiment(root: Path) -> tuple[Path, dict]:
-    """A fake sweep at ``root/runs``, the runs of scenario slow_rliac (RL-IAC 200 times
-    slower) at ``root/scenarios/slow_rliac/runs``, navigation graphs at ``root/graphs``
-    and the configuration at ``root/config.yaml``."""
+def _fake_experiment(root: Path, seeds: int = 5) -> tuple[Path, dict]:
+    """A fake sweep of ``seeds`` seeds at ``root/runs``, the runs of scenario slow_rliac
+    (RL-IAC 200 times slower; 5 seeds) at ``root/scenarios/slow_rliac/runs``, navigation
+    graphs at ``root/graphs`` and the configuration at ``root/config.yaml``."""
     from rliac.formats.graph import write_graph
 
     from .test_analysis import fake_graph
@@ -328,7 +331,7 @@ def _fake_experiment(root: Path) -> tuple[Path, dict]:
                 out[(g, "rliac_backward", m)] = {"speed": backward_speed, "corridor_share": share}
         return out
 
-    write_fake_sweep(root, combos(SPEEDS.items(), 2.0), seeds=5)
+    write_fake_sweep(root, combos(SPEEDS.items(), 2.0), seeds=seeds)
     slow = [(s, 0.05) for s in ("rliac_forward", "rliac_backward")]
     write_fake_sweep(root / "scenarios" / "slow_rliac", combos(slow, 0.05), seeds=5)
     (root / "graphs").mkdir()
@@ -336,7 +339,7 @@ def _fake_experiment(root: Path) -> tuple[Path, dict]:
         write_graph(root / "graphs" / f"{g}.json", fake_graph([False, True, True, False]))
     cfg = {
         "experiment": "t",
-        "simulation": FAKE_SIM,
+        "simulation": FAKE_SIM | {"seeds": seeds},
         # not the default experiment's row on 400 seeds (config/config.yaml)
         "results": {"bootstrap": 300, "claim_seeds": None},
         "scenarios": {"define": FAKE_SCENARIOS, "run": "all"},
@@ -440,6 +443,132 @@ def test_fewer_scenario_seeds_are_compared_with_the_default_on_the_same_seeds(tm
         loaded = rc.load_config(root / "config.yaml")
         assert sc.scenario_seeds(loaded) == 5 and sc.base_at_seeds(loaded) is None, seeds
         assert sc.ablation_base_table(loaded, "r") == "r/tables/claims.tsv"
+
+
+def test_a_seed_control_grades_the_default_on_other_seeds_of_its_sweep(tmp_path):
+    """A scenario that sets only simulation.first_seed (config/ablation.yaml's
+    other_seeds) reruns nothing and reads the base sweep's next seeds: its claims table is
+    that of those runs graded as a sweep of their own, and the ablation's sentences count
+    it apart from the scenarios of a choice, as the draw of seeds alone."""
+    import shutil
+
+    from rliac.analysis.jobs import claims_job
+    from rliac.cli import main
+
+    root, _ = _fake_experiment(tmp_path / "exp", seeds=10)
+    cfg = yaml.safe_load((root / "config.yaml").read_text())
+    cfg["scenarios"]["seeds"] = 5
+    cfg["scenarios"]["define"] = {
+        "other_seeds": {"description": "seeds 5-9", "simulation": {"first_seed": 5}},
+        **cfg["scenarios"]["define"],
+    }
+    (root / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    loaded = rc.load_config(root / "config.yaml")
+    control = sc.scenarios_to_run(loaded)[0]
+    assert control.keys == ["simulation.first_seed"] and sc.rerun_combos(control) == []
+    read = sc.scenario_runs(control, str(root))
+    assert read and not any(rerun for _, rerun in read)
+    seeds = {parse_run_path(path).seed for path, _ in read}
+    assert seeds == {5, 6, 7, 8, 9}
+    base = sc.scenario_runs(sc.base_at_seeds(loaded), str(root))
+    assert {parse_run_path(p).seed for p, _ in base} == {0, 1, 2, 3, 4}
+    assert {parse_run_path(p).combo for p, _ in base} == {parse_run_path(p).combo for p, _ in read}
+
+    out = root / "ablation"
+    args = ["results", "ablation", "--runs", str(root / "runs"), "--config"]
+    assert main([*args, str(root / "config.yaml"), "--out", str(out)]) == 0
+    mine = out / "scenarios/other_seeds/claims.tsv"
+    # the same runs numbered 0-4 in a sweep of their own give the same table, byte for byte
+    alone = tmp_path / "alone/runs"
+    for path, _ in read:
+        key = parse_run_path(path)
+        dst = alone / key.graph / key.strategy / key.motivation / f"seed{key.seed - 5}.tsv"
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(path, dst)
+    sim = dict(control.config["simulation"], first_seed=0)
+    again = tmp_path / "alone/claims.tsv"
+    claims_job(
+        sorted(str(p) for p in alone.rglob("*.tsv")),
+        sim,
+        control.config["results"],
+        loaded["seed"],
+        again,
+        again.with_suffix(".html"),
+        again.with_name("claims_verdicts.rst"),
+        graph_paths=[root / "graphs" / f"{g}.json" for g in sim["graphs"]],
+    )
+    assert again.read_bytes() == mine.read_bytes()
+    default = read_claims(out / "scenarios/default/claims.tsv")
+    other = read_claims(mine)
+    assert set(other.n[other.verdict != "not tested"]) == {5}
+    assert not np.allclose(other.effect, default.effect, equal_nan=True)  # other runs
+
+    table = read_ablation(out / "ablation.tsv")
+    assert table[table.scenario == "other_seeds"].changes.iloc[0] == "simulation.first_seed=5"
+    summary = summary_sentences(table)
+    paper = default[default.scope == "paper"]
+    assert summary[0].startswith(f"Of the {len(paper)} claims as the paper states them")
+    assert summary[0].endswith("under all 2 scenarios.")  # the control is not counted
+    assert summary[-1].startswith("On other seeds alone (other_seeds), ")
+    moved = table[
+        (table.scenario == "other_seeds")
+        & (table.scope == "paper")
+        & (table.verdict != table.default_verdict)
+    ]
+    if len(moved):
+        assert f", {len(moved)} of the {len(paper)} paper verdicts change: " in summary[-1]
+    else:
+        assert summary[-1].endswith(f"none of the {len(paper)} paper verdicts changes.")
+    sentences = claim_sentences(table)
+    assert len(sentences) == len(default)
+    for (key, rows), sentence in zip(_claim_groups(table), sentences, strict=True):
+        by = {r["scenario"]: r for r in rows}
+        kept = by["other_seeds"]["verdict"] == by["default"]["verdict"]
+        assert ("It keeps this verdict on other seeds alone, under other_seeds" in sentence) == (
+            kept
+        ), key
+        assert ("On other seeds alone it " in sentence) == (not kept), key
+        assert "under all 3 scenarios" not in sentence and "of the 3" not in sentence, key
+    # a verdict that the seeds alone move
+    flipped = table.copy()
+    at = (flipped.scenario == "other_seeds") & (flipped.id == "fig6-rooms-differ")
+    assert at.sum() == 1 and flipped.verdict[at].iloc[0] == "holds"
+    flipped.loc[at, "verdict"] = "inconclusive"
+    first = claim_sentences(flipped)[0]
+    assert "On other seeds alone it is inconclusive under other_seeds (effect " in first
+    assert first.endswith(
+        "the draw of seeds moves this verdict, so a scenario may change it by chance."
+    )
+    n_moved = len(moved) + 1
+    assert f", {n_moved} of the {len(paper)} paper verdicts " in summary_sentences(flipped)[-1]
+    assert "fig6-rooms-differ (short)" in summary_sentences(flipped)[-1]
+    # a table of seed controls only (config/stability.yaml) counts them as the scenarios
+    only = table[table.scenario.isin(["default", "other_seeds"])]
+    assert not any("other seeds alone" in s for s in claim_sentences(only))
+    assert summary_sentences(only)[0].endswith("under other_seeds.")
+
+
+def _claim_groups(table: pd.DataFrame) -> list[tuple[tuple[str, str], list[dict]]]:
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for rec in table.to_dict("records"):
+        groups.setdefault((rec["id"], rec["graph"]), []).append(rec)
+    return list(groups.items())
+
+
+@pytest.mark.parametrize(
+    ("changes", "control"),
+    [
+        ("simulation.first_seed=10", True),
+        ("simulation_seed=1", True),
+        ("simulation.seeds=20, simulation_seed=1", True),
+        ("simulation.seeds=20", False),
+        ("planner.gamma=0.3, simulation_seed=1", False),
+        ("results.multiple_testing=none", False),
+        ("", False),
+    ],
+)
+def test_a_seed_control_is_a_scenario_of_seed_keys_only(changes, control):
+    assert is_seed_control(changes) is control
 
 
 def test_the_sentences_are_generated_from_the_numbers(fake_ablation):
@@ -861,13 +990,14 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = job_counts(proc.stdout)
     # per seed: 5 scenarios rerun the 16 groups the claims read (all 18 but the
-    # time-aware planner's), 3 the 10 of RL-IAC, 2 two, 3 none
+    # time-aware planner's), 3 the 10 of RL-IAC, 2 two, 4 none (other_seeds among them:
+    # seeds 10-19 of the default's own sweep)
     assert jobs["simulate_scenario"] == expected == (5 * 16 + 3 * 10 + 2 * 2) * 10
     # the sweep, and the further seeds of the default's row on seeds of its own
     extra = claim_runs(cfg)
     assert len(extra) == 2 * (400 - sim["seeds"])
     assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"] + len(extra)
-    assert jobs["scenario_claims"] == len(chosen) + 1 == 14 and jobs["ablation"] == 1
+    assert jobs["scenario_claims"] == len(chosen) + 1 == 15 and jobs["ablation"] == 1
     assert "results/default/scenarios/default/tables/claims.tsv" in proc.stdout
     assert not (tmp_path / "results").exists()
 
@@ -883,7 +1013,9 @@ def test_claim_seeds_go_with_the_experiments_seeds():
     for scenario in [*sc.scenarios_to_run(ablation), sc.base_at_seeds(ablation)]:
         assert scenario.config["simulation"]["seeds"] == 10, scenario.name
         assert scenario.config["results"]["claim_seeds"] == {}, scenario.name
-        assert all("seed10.tsv" not in p for p, _ in sc.scenario_runs(scenario, "r")), scenario.name
+        seeds = {parse_run_path(p).seed for p, _ in sc.scenario_runs(scenario, "r")}
+        first = 10 if scenario.name == "other_seeds" else 0
+        assert seeds == set(range(first, first + 10)), scenario.name
     (repeat,) = sc.scenarios_to_run(rc.load_config(REPO / "config" / "stability.yaml"))
     assert repeat.config["results"]["claim_seeds"] == own
     runs = dict(sc.scenario_runs(repeat, "r"))

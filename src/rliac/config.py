@@ -443,7 +443,7 @@ def sweep_combos(config: dict[str, Any]) -> list[tuple[str, str]]:
     ]
 
 
-SWEEP_KEYS = ("graphs", "seeds", "strategies", "motivations", "motivation_strategy")
+SWEEP_KEYS = ("graphs", "seeds", "first_seed", "strategies", "motivations", "motivation_strategy")
 """The keys of ``simulation`` that say which runs the sweep makes, not how one run goes:
 a run's graph, strategy, motivation and number are its own (its path), so none of these
 changes it."""

@@ -15,13 +15,16 @@ key by key, anything else replaced), validated against the schema before any job
 (:func:`load_scenarios`): an error names the key as written, e.g.
 ``scenarios.define.gamma_03.planner.gama``. Overrides may touch only the stages after
 perception: the run-level keys of ``simulation`` (not the sweep's own ``graphs``,
-``strategies``, ``motivations``, ``motivation_strategy``; ``seeds`` may be overridden),
-``learner``, ``progress``, ``planner`` and ``results``, and the top-level
-``simulation_seed`` (the seeds of the runs: a scenario that changes only it repeats the
-experiment with other runs, which says whether a verdict depends on the seeds,
-``config/stability.yaml``). The data and the perception are the base experiment's; so
-are the learning samples, unless the scenario sets another ``simulation.grid``: it then
-samples the base experiment's caches on its own grid, under its own folder
+``strategies``, ``motivations``, ``motivation_strategy``; ``seeds`` and ``first_seed``
+may be overridden: a scenario that changes only ``first_seed`` grades the same
+configuration on other runs of the base sweep, a control of how much a verdict moves
+with the seeds alone, ``config/ablation.yaml``'s ``other_seeds``), ``learner``,
+``progress``, ``planner`` and ``results``, and the top-level ``simulation_seed`` (the
+seeds of the runs: a scenario that changes only it repeats the experiment with other
+runs, which says whether a verdict depends on the seeds, ``config/stability.yaml``).
+The data and the perception are the base experiment's; so are the learning samples,
+unless the scenario sets another ``simulation.grid``: it then samples the base
+experiment's caches on its own grid, under its own folder
 (:meth:`Scenario.own_samples`), and reruns every run.
 
 Only what differs is rerun. :data:`AFFECTS` says which runs each configuration key can
@@ -119,6 +122,7 @@ UNCERTAINTY_RUNS = Runs(
 AFFECTS: tuple[tuple[str, Runs], ...] = (
     ("simulation_seed", EVERY_RUN),
     ("simulation.seeds", NO_RUN),
+    ("simulation.first_seed", NO_RUN),
     ("simulation.grid", EVERY_RUN),
     ("simulation.epsilon", RLIAC_RUNS),
     ("simulation.epsilon_move", RLIAC_RUNS),
@@ -132,8 +136,8 @@ AFFECTS: tuple[tuple[str, Runs], ...] = (
 changes every run (conservative). Each entry is what the code reads: only RL-IAC's
 ``plan`` reads ``epsilon`` and ``epsilon_move``, only IAC's ``iac_epsilon``, only RL-IAC
 builds a planner, only the uncertainty motivation reads the uncertainty's form, the
-results stage reads ``results`` after the runs, ``seeds`` says how many runs there
-are, not what one run does, ``grid`` makes the samples every run learns and is
+results stage reads ``results`` after the runs, ``seeds`` and ``first_seed`` say which
+runs there are, not what one run does, ``grid`` makes the samples every run learns and is
 evaluated on, and ``simulation_seed`` gives every run another seed.
 ``tests/test_scenarios.py`` checks each entry on a small world: a run that a key does
 not affect is byte-identical with and without it.
@@ -393,7 +397,7 @@ def build_scenario(
     overrides = _plain({k: spec[k] for k in OVERRIDABLE if k in spec})
     merged = merge(_base_config(config, scenario_seeds(config)), overrides)
     own = "claim_seeds" in (overrides.get("results") or {})
-    if int(merged["simulation"]["seeds"]) != int(config["simulation"]["seeds"]) and not own:
+    if _seeds(merged) != _seeds(config) and not own:
         merged["results"] = dict(merged["results"], claim_seeds={})
     prefix = f"scenarios.define.{name}"
     validate_config(merged, source=source, key_prefix=prefix, consistency=False)
@@ -405,6 +409,13 @@ def build_scenario(
         reruns=str(spec.get("reruns", "auto")),
         description=str(spec.get("description", "") or ""),
     )
+
+
+def _seeds(config: Mapping[str, Any]) -> range:
+    """The seed numbers of the sweep of ``config`` (:func:`rliac.analysis.runs.sweep_seeds`)."""
+    from rliac.analysis.runs import sweep_seeds
+
+    return sweep_seeds(config["simulation"])
 
 
 def _base_config(config: Mapping[str, Any], seeds: int) -> dict[str, Any]:
@@ -493,13 +504,13 @@ def claims_table(experiment_dir: str, name: str) -> str:
 def _sweep(config: Mapping[str, Any]) -> Iterable[tuple[str, str, str, int]]:
     """The runs of the sweep, then the further seeds of the claim rows graded on seeds
     of their own (``results.claim_seeds``)."""
-    from rliac.analysis.runs import claim_runs
+    from rliac.analysis.runs import claim_runs, sweep_seeds
     from rliac.config import sweep_combos
 
     sim = config["simulation"]
     for graph in sim["graphs"]:
         for strategy, motivation in sweep_combos(config):
-            for k in range(int(sim["seeds"])):
+            for k in sweep_seeds(sim):
                 yield graph, strategy, motivation, k
     for key in claim_runs(config):
         yield key.graph, key.strategy, key.motivation, key.seed

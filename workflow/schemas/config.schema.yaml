@@ -301,6 +301,18 @@ properties:
           offsets at 20 (with 10, one did); with the 12 x 12 grid one did, and the
           default experiment grades that row on 400 seeds (results.claim_seeds; README,
           "Whether a verdict depends on the seeds").
+      first_seed:
+        type: integer
+        minimum: 0
+        maximum: 99000
+        default: 0
+        description: >-
+          The number of the sweep's first seed: its runs are those of seeds first_seed ..
+          first_seed + seeds - 1 (run k has seed simulation_seed * 100003 + k, whatever
+          first_seed), and the claims, figures and summary read those (the rows of
+          results.claim_seeds too, from first_seed). A scenario that sets only it grades
+          the same configuration on other runs of the base sweep, with none of its own
+          (config/ablation.yaml's other_seeds: seeds 10-19).
       strategies:
         type: array
         items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}

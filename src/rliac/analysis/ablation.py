@@ -8,6 +8,14 @@ columns, each cell coloured by its verdict with the effect written in it);
 :func:`claim_sentences` says, for each claim row, under which scenarios its verdict
 differs from the default's, from the numbers. Nothing here is written by hand.
 
+A scenario whose overrides are only seed keys (:data:`SEED_KEYS`: the same
+configuration on other runs, e.g. ``config/ablation.yaml``'s ``other_seeds``, the
+default on seeds 10-19) is a *seed control* (:func:`is_seed_control`): the sentences
+count the verdicts that change under the scenarios of a choice apart from it, and say,
+for each claim row, whether the draw of seeds alone moves its verdict, so that a
+reader can tell a choice's effect from the seeds' (a scenario set of seed controls
+only, such as ``config/stability.yaml``'s, is counted as any scenarios).
+
 ``ablation.tsv`` (tab-separated, header line, ``\\n`` line ends, floats ``%.6g``, NaN an
 empty cell), in the order of the default's claims, then of the scenarios (``default``
 first):
@@ -81,6 +89,31 @@ VERDICT_COLORS: dict[str, str] = {
     NOT_TESTED: "#d9d9d9",
 }
 """The colour of each verdict in the figure (and the HTML view)."""
+
+SEED_KEYS = ("simulation.first_seed", "simulation_seed")
+"""The overrides that change which runs a scenario grades and nothing else: a scenario
+whose keys are only these (and ``simulation.seeds``) grades the default's configuration
+on other seeds, a seed control (:func:`is_seed_control`)."""
+
+
+def is_seed_control(changes: str) -> bool:
+    """Whether a scenario of overrides ``changes`` (its ``changes`` cell, ``key=value``
+    separated by ``, ``) is a seed control: it sets a key of :data:`SEED_KEYS`, and no
+    key but those and ``simulation.seeds``."""
+    keys = [part.split("=", 1)[0] for part in str(changes or "").split(", ") if "=" in part]
+    return any(k in SEED_KEYS for k in keys) and all(
+        k in SEED_KEYS or k == "simulation.seeds" for k in keys
+    )
+
+
+def _controls(table: pd.DataFrame) -> list[str]:
+    """The seed controls among the scenarios of ``table``, in its order; none when every
+    scenario is one (they are then counted as the scenarios)."""
+    changes = dict(zip(table["scenario"], table["changes"], strict=True))
+    scenarios = [s for s in changes if s != BASE]
+    controls = [s for s in scenarios if is_seed_control(changes[s])]
+    return [] if len(controls) == len(scenarios) else controls
+
 
 _PHRASE = {
     HOLDS: "holds",
@@ -229,15 +262,36 @@ def _changes(differ: Sequence[Mapping]) -> str:
     return "it " + parts[0]
 
 
-def claim_sentence(rows: Sequence[Mapping]) -> str:
+def _control_clause(base: Mapping, controls: Sequence[Mapping]) -> str:
+    """What the seed controls' rows say of a claim row's default verdict: kept, or
+    changed by the draw of seeds alone."""
+    differ = [r for r in controls if r["verdict"] != base["verdict"]]
+    if not differ:
+        return f" It keeps this verdict on other seeds alone, under {_under(controls)}."
+    return (
+        f" On other seeds alone {_changes(differ)}: the draw of seeds moves this verdict, "
+        "so a scenario may change it by chance."
+    )
+
+
+def claim_sentence(rows: Sequence[Mapping], controls: Sequence[str] = ()) -> str:
     """One sentence on one claim row (its rows of the ablation table, ``default``
     first): its default verdict and effect, and the scenarios under which the verdict
     differs, with their effects. Three cases: no scenario changes the verdict (the
     range of their effects), some do (how many keep it, then those that change it),
-    every one does (a single scenario by name)."""
+    every one does (a single scenario by name). The seed controls among the scenarios
+    (``controls``, by name: :func:`_controls`) are left out of those and get a
+    sentence of their own: whether the draw of seeds alone changes the verdict."""
     base = next((r for r in rows if r["scenario"] == BASE), None)
     if base is None:
         raise DataError("ablation: a claim row without the default's")
+    checks = [r for r in rows if r["scenario"] in set(controls)]
+    sentence = _choice_sentence(base, [r for r in rows if r["scenario"] not in set(controls)])
+    return sentence + (_control_clause(base, checks) if checks else "")
+
+
+def _choice_sentence(base: Mapping, rows: Sequence[Mapping]) -> str:
+    """:func:`claim_sentence` without the seed controls."""
     label = _label(base["id"], base["graph"])
     others = [r for r in rows if r["scenario"] != BASE]
     head = f"{label} {_PHRASE[base['verdict']]} by default ({_effect(base)})"
@@ -266,7 +320,8 @@ def claim_sentence(rows: Sequence[Mapping]) -> str:
 
 def claim_sentences(table: pd.DataFrame) -> list[str]:
     """:func:`claim_sentence` for every claim row of an ablation table, in its order."""
-    return [claim_sentence(rows) for _, rows in _claim_rows(table)]
+    controls = _controls(table)
+    return [claim_sentence(rows, controls) for _, rows in _claim_rows(table)]
 
 
 def _ranked(rows: pd.DataFrame, scenarios: Sequence[str]) -> str:
@@ -280,7 +335,36 @@ def summary_sentences(table: pd.DataFrame) -> list[str]:
     """Sentences on the ``paper`` rows: how many keep their default verdict under every
     scenario, which scenarios change how many, and (if any) which leave rows the
     default tests ``not tested`` (a scenario that lacks runs, e.g. a stand-in the sweep
-    does not run with every motivation): those rows are not counted as changed."""
+    does not run with every motivation): those rows are not counted as changed. The
+    seed controls (:func:`_controls`) are not counted among the scenarios; a last
+    sentence says which paper verdicts the draw of seeds alone changes."""
+    controls = _controls(table)
+    out = _choice_summary(table[~table["scenario"].isin(controls)])
+    if controls:
+        out.append(_control_summary(table, controls))
+    return out
+
+
+def _control_summary(table: pd.DataFrame, controls: Sequence[str]) -> str:
+    """The paper rows whose verdict a seed control changes, as a sentence."""
+    paper = table[table["scope"] == PAPER]
+    keys = list(dict.fromkeys(zip(paper["id"], paper["graph"], strict=True)))
+    mine = paper[paper["scenario"].isin(controls)]
+    moved = mine[(mine["verdict"] != mine["default_verdict"]) & (mine["verdict"] != NOT_TESTED)]
+    labels = [_label(i, g) for i, g in dict.fromkeys(zip(moved["id"], moved["graph"], strict=True))]
+    under = f"On other seeds alone ({_join(list(controls))})"
+    if not labels:
+        return f"{under}, none of the {len(keys)} paper verdicts changes."
+    verb = "changes" if len(labels) == 1 else "change"
+    return (
+        f"{under}, {len(labels)} of the {len(keys)} paper verdicts {verb}: {_join(labels)}; "
+        "a scenario that changes one of these may do so by the draw of seeds, not by its "
+        "choice."
+    )
+
+
+def _choice_summary(table: pd.DataFrame) -> list[str]:
+    """:func:`summary_sentences` without the seed controls' sentence."""
     paper = table[table["scope"] == PAPER]
     scenarios = [s for s in dict.fromkeys(table["scenario"]) if s != BASE]
     keys = list(dict.fromkeys(zip(paper["id"], paper["graph"], strict=True)))
@@ -333,7 +417,7 @@ def ablation_figure(table: pd.DataFrame) -> Figure:
     """The ablation at a glance: claim rows (``paper`` rows first) as rows, scenarios
     (``default`` first) as columns, each cell coloured by its verdict with the effect
     written in it; a cell whose verdict differs from the default's has a black frame
-    (an unfilled rectangle over the cell)."""
+    (an unfilled rectangle over the cell); a seed control's column is named in italics."""
     import matplotlib.style
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -374,6 +458,10 @@ def ablation_figure(table: pd.DataFrame) -> Figure:
         ax.set_ylim(n_rows, 0)
         ax.set_xticks(np.arange(n_cols) + 0.5)
         ax.set_xticklabels(scenarios, rotation=45, ha="left", fontsize=8)
+        controls = _controls(table)
+        for label in ax.get_xticklabels():
+            if label.get_text() in controls:
+                label.set_fontstyle("italic")
         ax.xaxis.tick_top()
         ax.set_yticks(np.arange(n_rows) + 0.5)
         ax.set_yticklabels(
@@ -391,6 +479,10 @@ def ablation_figure(table: pd.DataFrame) -> Figure:
         handles.append(
             Patch(facecolor="white", edgecolor="black", label="verdict differs from default")
         )
+        if controls:
+            handles.append(
+                Patch(facecolor="white", edgecolor="white", label="italics: default, other seeds")
+            )
         fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8)
         fig.suptitle(
             "Which choices decide which claims (effect in each cell; paper rows above the line)",
@@ -514,7 +606,9 @@ __all__ = [
     "ablation_html",
     "ablation_job",
     "ablation_table",
+    "SEED_KEYS",
     "claim_sentence",
+    "is_seed_control",
     "claim_sentences",
     "plot_ablation",
     "read_ablation",

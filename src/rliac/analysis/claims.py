@@ -242,11 +242,12 @@ class ClaimParams:
     of a claim is read from ``(stand-in, m)``; a mapping, stored as sorted pairs);
     ``multiple_testing``: the correction of the verdicts for the number of rows of a
     scope (:data:`CORRECTIONS`: ``holm``, or ``none``); ``seeds``: the seeds a row is
-    graded on, those numbered ``0 .. seeds - 1`` of each compared group
-    (``simulation.seeds``; None: every run given); ``claim_seeds``: the rows graded on
-    a number of seeds of their own (``results.claim_seeds``): ``(claim id, graph,
-    seeds)`` triples, from a mapping claim id -> seeds (every graph of the claim) or
-    claim id -> {graph: seeds}."""
+    graded on, those numbered ``first_seed .. first_seed + seeds - 1`` of each compared
+    group (``simulation.seeds``; None: every run given); ``first_seed``: the number of
+    the first of them (``simulation.first_seed``); ``claim_seeds``: the rows graded on
+    a number of seeds of their own (``results.claim_seeds``, also from ``first_seed``):
+    ``(claim id, graph, seeds)`` triples, from a mapping claim id -> seeds (every graph
+    of the claim) or claim id -> {graph: seeds}."""
 
     horizon_s: float
     alpha: float = 0.05
@@ -261,6 +262,7 @@ class ClaimParams:
     multiple_testing: str = HOLM
     seeds: int | None = None
     claim_seeds: Mapping[str, Any] | tuple[tuple[str, str, int], ...] = ()
+    first_seed: int = 0
 
     def __post_init__(self) -> None:
         if self.multiple_testing not in CORRECTIONS:
@@ -323,6 +325,11 @@ class ClaimParams:
         object.__setattr__(self, "stand_in", tuple(sorted(stand_in)))
         if self.seeds is not None and not (_whole(self.seeds) and self.seeds >= 1):
             raise ConfigError(f"simulation.seeds: must be a whole number >= 1, got {self.seeds}")
+        if not (_whole(self.first_seed) and self.first_seed >= 0):
+            raise ConfigError(
+                f"simulation.first_seed: must be a whole number >= 0, got {self.first_seed}"
+            )
+        object.__setattr__(self, "first_seed", int(self.first_seed))
         object.__setattr__(self, "claim_seeds", _claim_seed_triples(self.claim_seeds))
 
     @classmethod
@@ -351,6 +358,7 @@ class ClaimParams:
             multiple_testing=str(results.get("multiple_testing", cls.multiple_testing)),
             seeds=None if simulation.get("seeds") is None else int(simulation["seeds"]),
             claim_seeds=results.get("claim_seeds") or {},
+            first_seed=int(simulation.get("first_seed", cls.first_seed)),
         )
 
     def read_as(self, strategy: str) -> str:
@@ -359,15 +367,22 @@ class ClaimParams:
         return dict(self.stand_in).get(strategy, strategy)
 
     def row_seeds(self, claim_id: str, graph: str) -> int | None:
-        """The seeds the row of ``claim_id`` on ``graph`` is graded on: its own
-        (``claim_seeds``), else ``seeds`` (None: every run given)."""
+        """How many seeds the row of ``claim_id`` on ``graph`` is graded on: its own
+        (``claim_seeds``), else ``seeds`` (None: every run given); they are the seeds
+        numbered from ``first_seed`` (:meth:`seed_range`)."""
         own = {g: n for cid, g, n in self.claim_seeds if cid == claim_id}
         return own.get(graph, own.get(ANY_GRAPH, self.seeds))
 
+    def seed_range(self, n: int) -> range:
+        """The seed numbers of a row graded on ``n`` seeds (:meth:`row_seeds`):
+        ``first_seed .. first_seed + n - 1``."""
+        return range(self.first_seed, self.first_seed + n)
+
     def every_run(self) -> ClaimParams:
         """These parameters grading every row on every run given (no ``seeds``, no
-        ``claim_seeds``): for tables of a chosen set of runs (:func:`claims_by_seed_block`)."""
-        return replace(self, seeds=None, claim_seeds=())
+        ``claim_seeds``, seeds from 0): for tables of a chosen set of runs
+        (:func:`claims_by_seed_block`)."""
+        return replace(self, seeds=None, claim_seeds=(), first_seed=0)
 
     def region_share(self, graph: str) -> float | None:
         """The corridor's share of the regions of ``graph``, None if unknown."""
@@ -1268,11 +1283,11 @@ def evaluate_claims(
     arm of a strategy that has a stand-in is read from the stand-in's runs with the
     same motivation, and the row's statistic says so; an arm whose stand-in's runs
     the sweep lacks makes the row ``not tested``, naming them. A row is graded on the
-    runs of seeds ``0 .. n - 1``, ``n`` its own number of seeds
-    (:meth:`ClaimParams.row_seeds`: ``params.claim_seeds``, else ``params.seeds``; every
-    run when None); a row with seeds of its own says so in its statistic. Deterministic: equal
-    inputs give equal tables. :class:`DataError` if a run ends before
-    ``params.horizon_s``."""
+    runs of seeds ``f .. f + n - 1``, ``f`` the first seed (``params.first_seed``) and
+    ``n`` its own number of seeds (:meth:`ClaimParams.row_seeds`: ``params.claim_seeds``,
+    else ``params.seeds``; every run when None); a row with seeds of its own says so in
+    its statistic. Deterministic: equal inputs give equal tables. :class:`DataError` if
+    a run ends before ``params.horizon_s``."""
     claims = CLAIMS if claims is None else list(claims)
     ids = [c.id for c in claims]
     if len(set(ids)) != len(ids):
@@ -1282,7 +1297,8 @@ def evaluate_claims(
 
     def sweep_of(n: int | None) -> Sweep:
         if n not in sweeps:
-            chosen = {k: v for k, v in runs.items() if k.seed < n}
+            seeds = params.seed_range(n)
+            chosen = {k: v for k, v in runs.items() if k.seed in seeds}
             sweeps[n] = Sweep(chosen, params.horizon_s, params.stand_in)
         return sweeps[n]
 
@@ -1303,7 +1319,8 @@ def evaluate_claims(
                     reason, out = str(e), None
             notes = [_stand_in_note(needed, params)]
             if n != params.seeds:
-                notes.append(f"graded on seeds 0-{n - 1} (results.claim_seeds)")
+                seeds = params.seed_range(n)
+                notes.append(f"graded on seeds {seeds[0]}-{seeds[-1]} (results.claim_seeds)")
             tested.append((claim, graph, scope, out, reason, "; ".join(x for x in notes if x)))
     adjusted, family = corrected([t[3] for t in tested], [t[2] for t in tested], params)
     rows = []
@@ -1396,9 +1413,10 @@ def claim_seed_runs(
 ) -> list[RunKey]:
     """The runs that the rows with seeds of their own (``params.claim_seeds``) read
     beyond the ``params.seeds`` seeds of a sweep over ``graphs``: for each such row
-    with ``n`` seeds, the seeds ``params.seeds .. n - 1`` of every combination it
-    compares (read through ``params.stand_in``), in the order of :func:`combos_read`,
-    each once. ``[]`` without ``params.seeds`` or ``params.claim_seeds``."""
+    with ``n`` seeds, the seeds ``f + params.seeds .. f + n - 1`` (``f``:
+    ``params.first_seed``) of every combination it compares (read through
+    ``params.stand_in``), in the order of :func:`combos_read`, each once. ``[]``
+    without ``params.seeds`` or ``params.claim_seeds``."""
     if params.seeds is None or not params.claim_seeds:
         return []
     claims = CLAIMS if claims is None else list(claims)
@@ -1418,7 +1436,7 @@ def claim_seed_runs(
         RunKey(*combo, k)
         for combo in combos_read(graphs, params, claims)
         if combo in most
-        for k in range(params.seeds, most[combo])
+        for k in range(params.first_seed + params.seeds, params.first_seed + most[combo])
     ]
 
 

@@ -163,14 +163,16 @@ def _log_seeds(runs: Mapping, params: ClaimParams, logger: logging.Logger) -> No
     if params.seeds is None:
         return
     own = ", ".join(f"{cid} ({g}): {n}" for cid, g, n in params.claim_seeds)
+    seeds = params.seed_range(params.seeds)
     logger.info(
-        "claim rows graded on seeds 0-%d (simulation.seeds)%s",
-        params.seeds - 1,
+        "claim rows graded on seeds %d-%d (simulation.first_seed, simulation.seeds)%s",
+        seeds[0],
+        seeds[-1],
         f"; on seeds of their own (results.claim_seeds): {own}" if own else "",
     )
     graphs = sorted({k.graph for k in runs})
     read = set(claim_seed_runs(graphs, params))
-    unread = [k for k in runs if k.seed >= params.seeds and k not in read]
+    unread = [k for k in runs if k.seed not in seeds and k not in read]
     if unread:
         logger.info(
             "%d of %d run tables are of seeds that no claim row is graded on; left out",

@@ -97,22 +97,31 @@ def figure_combos(figure: str, simulation: Mapping, results: Mapping) -> list[tu
     return [(g, s, m) for g in simulation["graphs"] for s, m in keep]
 
 
+def sweep_seeds(simulation: Mapping) -> range:
+    """The seed numbers of the sweep of the ``simulation`` section: ``simulation.seeds``
+    of them from ``simulation.first_seed`` (0 when missing)."""
+    first = int(simulation.get("first_seed", 0))
+    return range(first, first + int(simulation["seeds"]))
+
+
 def figure_runs(figure: str, simulation: Mapping, results: Mapping) -> list[RunKey]:
-    """Every run ``figure`` reads (:func:`figure_combos`, every seed), in sweep order."""
+    """Every run ``figure`` reads (:func:`figure_combos`, every seed of
+    :func:`sweep_seeds`), in sweep order."""
     return [
         RunKey(g, s, m, k)
         for g, s, m in figure_combos(figure, simulation, results)
-        for k in range(int(simulation["seeds"]))
+        for k in sweep_seeds(simulation)
     ]
 
 
 def sweep_runs(simulation: Mapping) -> list[RunKey]:
-    """Every run of the sweep: graphs x (strategy, motivation) pairs x seeds, in order."""
+    """Every run of the sweep: graphs x (strategy, motivation) pairs x seeds
+    (:func:`sweep_seeds`), in order."""
     return [
         RunKey(g, s, m, k)
         for g in simulation["graphs"]
         for s, m in _sweep_combos(simulation)
-        for k in range(int(simulation["seeds"]))
+        for k in sweep_seeds(simulation)
     ]
 
 
