@@ -529,6 +529,12 @@ def test_a_seed_control_grades_the_default_on_other_seeds_of_its_sweep(tmp_path)
         ), key
         assert ("On other seeds alone it " in sentence) == (not kept), key
         assert "under all 3 scenarios" not in sentence and "of the 3" not in sentence, key
+    # the figure names the control in italics, parted from the choices by a line
+    (ax,) = ablation_figure(table).axes
+    styles = {t.label2.get_text(): t.label2.get_fontstyle() for t in ax.xaxis.get_major_ticks()}
+    assert styles["other_seeds"] == "italic" and styles["slow_rliac"] == "normal"
+    vertical = [x[0] for x in (line.get_xdata() for line in ax.get_lines()) if x[0] == x[1]]
+    assert vertical == [2]
     # a verdict that the seeds alone move
     flipped = table.copy()
     at = (flipped.scenario == "other_seeds") & (flipped.id == "fig6-rooms-differ")

@@ -417,7 +417,8 @@ def ablation_figure(table: pd.DataFrame) -> Figure:
     """The ablation at a glance: claim rows (``paper`` rows first) as rows, scenarios
     (``default`` first) as columns, each cell coloured by its verdict with the effect
     written in it; a cell whose verdict differs from the default's has a black frame
-    (an unfilled rectangle over the cell); a seed control's column is named in italics."""
+    (an unfilled rectangle over the cell); a seed control's column is named in italics
+    (and a line parts the seed controls from the choices when they come first)."""
     import matplotlib.style
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -459,9 +460,8 @@ def ablation_figure(table: pd.DataFrame) -> Figure:
         ax.set_xticks(np.arange(n_cols) + 0.5)
         ax.set_xticklabels(scenarios, rotation=45, ha="left", fontsize=8)
         controls = _controls(table)
-        for label in ax.get_xticklabels():
-            if label.get_text() in controls:
-                label.set_fontstyle("italic")
+        if controls and scenarios[1 : 1 + len(controls)] == controls:
+            ax.axvline(1 + len(controls), color="black", linewidth=1.2)  # then the choices
         ax.xaxis.tick_top()
         ax.set_yticks(np.arange(n_rows) + 0.5)
         ax.set_yticklabels(
@@ -472,6 +472,10 @@ def ablation_figure(table: pd.DataFrame) -> Figure:
             fontsize=8,
         )
         ax.tick_params(length=0)
+        for name, tick in zip(scenarios, ax.xaxis.get_major_ticks(), strict=True):
+            if name in controls:
+                tick.label1.set_fontstyle("italic")
+                tick.label2.set_fontstyle("italic")
         for side in ax.spines.values():
             side.set_visible(False)
         present = [v for v in VERDICT_COLORS if v in set(table["verdict"])]
@@ -481,7 +485,7 @@ def ablation_figure(table: pd.DataFrame) -> Figure:
         )
         if controls:
             handles.append(
-                Patch(facecolor="white", edgecolor="white", label="italics: default, other seeds")
+                Patch(facecolor="white", edgecolor="white", label="in italics: a seed control")
             )
         fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8)
         fig.suptitle(
