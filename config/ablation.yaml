@@ -32,7 +32,9 @@
 # differs by the number of seeds alone. 20 seeds for every scenario would double the
 # ablation's runs. The first scenario, other_seeds, changes no choice: it grades the
 # default on the other 10 seeds of its sweep (simulation.first_seed), with no run of its
-# own, and the sentences count it apart: which verdicts the draw of seeds alone moves.
+# own, and the sentences count it apart: which verdicts the draw of seeds alone moves
+# (over an experiment of fewer seeds, e.g. config/ci.yaml's 2, it makes its seeds from 10
+# as runs of the base sweep).
 experiment: default
 
 scenarios:

@@ -108,7 +108,10 @@ def is_seed_control(changes: str) -> bool:
 
 def _controls(table: pd.DataFrame) -> list[str]:
     """The seed controls among the scenarios of ``table``, in its order; none when every
-    scenario is one (they are then counted as the scenarios)."""
+    scenario is one (they are then counted as the scenarios), or the table does not say
+    what the scenarios change."""
+    if "changes" not in table.columns:
+        return []
     changes = dict(zip(table["scenario"], table["changes"], strict=True))
     scenarios = [s for s in changes if s != BASE]
     controls = [s for s in scenarios if is_seed_control(changes[s])]
