@@ -646,18 +646,24 @@ def _twin_of_iac_beats_rnd():
     )
 
 
-def test_a_row_with_seeds_of_its_own_is_graded_on_them():
-    """results.claim_seeds: seeds 0-9 show no difference, seeds 10-39 a clear one. With
-    10 seeds per row and 40 for fig7-iac-beats-rnd on the short corridor, that row is
-    the claims table of all 40 seeds and holds; its twin and the long-corridor row are
-    the table of the first 10 and are inconclusive."""
+def _iac_below_rnd_from_seed_10() -> dict:
+    """Runs of IAC and RND on both graphs, 40 seeds: seeds 0-9 show no difference,
+    seeds 10-39 IAC's error clearly below RND's."""
     same = around(0.5, n=10, seed=3)
     lower, higher = around(0.40, n=30, seed=1), around(0.50, n=30, seed=2)
     values = {}
     for g in ("short", "long"):
         values[(g, "iac", "progress")] = same + lower
         values[(g, "rnd", "progress")] = same[::-1] + higher
-    runs = constructed(values)
+    return constructed(values)
+
+
+def test_a_row_with_seeds_of_its_own_is_graded_on_them():
+    """results.claim_seeds: seeds 0-9 show no difference, seeds 10-39 a clear one. With
+    10 seeds per row and 40 for fig7-iac-beats-rnd on the short corridor, that row is
+    the claims table of all 40 seeds and holds; its twin and the long-corridor row are
+    the table of the first 10 and are inconclusive."""
+    runs = _iac_below_rnd_from_seed_10()
     claims = [claim_of("fig7-iac-beats-rnd"), _twin_of_iac_beats_rnd()]
     alone = dict(horizon_s=H, multiple_testing="none")  # rows compared one by one
     params = ClaimParams(**alone, seeds=10, claim_seeds={"fig7-iac-beats-rnd": {"short": 40}})
@@ -691,13 +697,7 @@ def test_rows_are_graded_on_the_seeds_from_first_seed():
     From seed 10, every row is the table of seeds 10-19 alone and holds; a row with
     seeds of its own counts them from there too, and its further runs start after the
     sweep's last seed."""
-    same = around(0.5, n=10, seed=3)
-    lower, higher = around(0.40, n=30, seed=1), around(0.50, n=30, seed=2)
-    values = {}
-    for g in ("short", "long"):
-        values[(g, "iac", "progress")] = same + lower
-        values[(g, "rnd", "progress")] = same[::-1] + higher
-    runs = constructed(values)
+    runs = _iac_below_rnd_from_seed_10()
     claims = [claim_of("fig7-iac-beats-rnd")]
     alone = dict(horizon_s=H, multiple_testing="none")
     params = ClaimParams(**alone, seeds=10, first_seed=10)
