@@ -88,4 +88,9 @@ scenarios:
         every claim row graded on its own, without the correction for the number of
         rows (Holm's, by default)
       results: {multiple_testing: none}
+    unpaired:
+      description: >-
+        every group a claim compares resampled on its own, not paired by seed (the
+        runs of one seed share its random streams)
+      results: {pairing: none}
   run: all

@@ -21,10 +21,11 @@ synthetic:
 
 results:
   # One paper row graded on more seeds than simulation.seeds (20): RL-IAC backward is
-  # about 2 % worse than forward on the short corridor (200 seeds), too small an effect
-  # for 20 seeds to resolve, so that row's verdict changed with the seed offset. 400
-  # seeds give it 89 % power at Holm's strictest level over the 15 paper rows
-  # (README, "Whether a verdict depends on the seeds"); only its two groups run them
-  # (760 more runs).
+  # about 2 % worse than forward on the short corridor, too small an effect for 20
+  # seeds to resolve, so that row's verdict changed with the seed offset. 400 seeds,
+  # with the paired bootstrap (results.pairing: seed), give it 88 % power at Holm's
+  # strictest level over the 15 paper rows for the effect its 1 200 seeds at three
+  # offsets measure, -1.7 % (README, "Whether a verdict depends on the seeds"); only its
+  # two groups run them (760 more runs).
   claim_seeds:
     fig7-backward-beats-forward: {short: 400}

@@ -21,6 +21,7 @@ from rliac.analysis.claims import (
     MUCH_BETTER,
     ClaimParams,
     Estimate,
+    Sweep,
     after_correction,
     check_claim_seeds,
     claim_seed_runs,
@@ -31,6 +32,7 @@ from rliac.analysis.claims import (
     graded,
     holm,
     ordering_claim,
+    paired_values,
     verdict_counts,
     verdict_sentences,
 )
@@ -502,10 +504,10 @@ def marginal_runs() -> dict:
 def test_the_correction_for_many_claims_on_constructed_runs():
     ids = ["fig7-iac-beats-rnd", "fig7-rndlearn-beats-iac", "fig7-backward-beats-forward"]
     claims = [claim_of(i) for i in ids]
-    runs = marginal_runs()
-    params = ClaimParams(horizon_s=H, multiple_testing="none")
+    runs = marginal_runs()  # independent groups: each resampled on its own
+    params = ClaimParams(horizon_s=H, multiple_testing="none", pairing="none")
     alone = by_id(evaluate_claims(runs, params, claims))
-    corrected = by_id(evaluate_claims(runs, ClaimParams(horizon_s=H), claims))
+    corrected = by_id(evaluate_claims(runs, ClaimParams(horizon_s=H, pairing="none"), claims))
     marginal, strong, null = ((i, "short") for i in ids)
     # the constructed data are what they say: Holm compares the marginal row, second
     # smallest, with alpha / 2
@@ -539,9 +541,8 @@ def test_the_correction_for_many_claims_on_constructed_runs():
     assert ext["fig7-iac-beats-rnd"].p_adjusted == alone[(ids[0], "long")].p_value > 0.025
     assert {ext[i].verdict for i in ids[1:]} == {"not tested"}
     # alone, the marginal row holds: the same claim evaluated by itself is a family of 1
-    assert by_id(evaluate_claims(runs, ClaimParams(horizon_s=H), claims[:1]))[marginal].verdict == (
-        "holds"
-    )
+    single = evaluate_claims(runs, ClaimParams(horizon_s=H, pairing="none"), claims[:1])
+    assert by_id(single)[marginal].verdict == "holds"
     with pytest.raises(ConfigError, match="results.multiple_testing: expected one of holm, none"):
         ClaimParams(horizon_s=H, multiple_testing="bonferoni")
 
@@ -591,6 +592,65 @@ def test_interval_bounds_are_the_one_sided_tests():
         for t in np.concatenate([np.unique(b[~np.isnan(b)]), [-9.0, 9.0]]):
             assert (low > t) == (est.p_at_most(t) < alpha), (alpha, t)
             assert (high < t) == (est.p_at_least(t) < alpha), (alpha, t)
+
+
+def shared_by_seed(effect: float, n: int = 12) -> tuple[list[float], list[float]]:
+    """Two groups whose seeds share most of their spread (sd 0.05 across seeds, 0.002
+    within a seed), the first ``effect`` (relative) below the second."""
+    rng = np.random.default_rng(31)
+    common = 0.5 + rng.normal(0, 0.05, n)
+    higher = common + rng.normal(0, 0.002, n)
+    lower = (1 - effect) * common + rng.normal(0, 0.002, n)
+    return list(lower), list(higher)
+
+
+def test_a_paired_bootstrap_resolves_a_difference_the_seeds_share():
+    """A 2 % effect under a 10 % spread that both groups share seed by seed: paired
+    (the default), the seeds' own spread cancels and the claim holds; each group
+    resampled on its own, it is lost in that spread. Same effect either way; the paired
+    interval is that of an independent paired resampling."""
+    iac, rnd = shared_by_seed(0.02)
+    runs = constructed({("short", "iac", "progress"): iac, ("short", "rnd", "progress"): rnd})
+    paired = row_of(runs, "fig7-iac-beats-rnd", "short")
+    alone = row_of(runs, "fig7-iac-beats-rnd", "short", pairing="none")
+    assert ClaimParams(horizon_s=H).pairing == "seed"
+    assert (paired.verdict, alone.verdict) == ("holds", "inconclusive")
+    assert paired.effect == alone.effect == pytest.approx(reduction_of(iac, rnd))
+    assert paired.ci_high - paired.ci_low < (alone.ci_high - alone.ci_low) / 5
+    assert "resamples, paired by seed" in paired.statistic
+    assert "paired" not in alone.statistic
+    # independent: resample seed indices, the same ones for both groups
+    rng = np.random.default_rng(5)
+    lo, hi = np.array(iac), np.array(rnd)
+    idx = rng.integers(0, lo.size, (20000, lo.size))
+    boot = 1 - lo[idx].mean(axis=1) / hi[idx].mean(axis=1)
+    want = np.quantile(boot, [0.05, 0.95])
+    assert paired.ci_low == pytest.approx(want[0], abs=0.002)
+    assert paired.ci_high == pytest.approx(want[1], abs=0.002)
+    with pytest.raises(ConfigError, match="results.pairing: expected one of seed, none"):
+        ClaimParams(horizon_s=H, pairing="seeds")
+
+
+def test_pairs_are_the_seeds_both_groups_have():
+    """Pairing matches runs by seed number: a group's seeds that the other lacks, and
+    seeds whose value is undefined in either group, are left out of the pairs."""
+    iac, rnd = shared_by_seed(0.02)
+    runs = constructed({("short", "iac", "progress"): iac, ("short", "rnd", "progress"): rnd})
+    runs[RunKey("short", "rnd", "progress", 40)] = constant_run(5.0)  # no IAC seed 40
+    del runs[RunKey("short", "iac", "progress", 3)]  # no IAC seed 3
+    row = row_of(runs, "fig7-iac-beats-rnd", "short")
+    kept = [k for k in range(12) if k != 3]
+    assert row.n == 11
+    assert row.effect == pytest.approx(reduction_of([iac[k] for k in kept], [rnd[k] for k in kept]))
+    alone = row_of(runs, "fig7-iac-beats-rnd", "short", pairing="none")
+    assert alone.effect == pytest.approx(reduction_of([iac[k] for k in kept], [*rnd, 5.0]))
+    sweep = Sweep(runs, H)
+    a, b = ("short", "iac", "progress"), ("short", "rnd", "progress")
+    values = {a: sweep.auc_time(a).copy(), b: sweep.auc_time(b)}
+    values[a][0] = np.nan  # seed 0 undefined in one group: out of every pair
+    lo, hi = paired_values(sweep, values, [a, b])
+    assert lo.tolist() == pytest.approx([iac[k] for k in kept[1:]])
+    assert hi.tolist() == pytest.approx([rnd[k] for k in kept[1:]])
 
 
 def test_claims_by_seed_block_grade_each_block_as_a_table_of_its_seeds():
@@ -891,9 +951,12 @@ def test_claims_deterministic_and_file_roundtrip(tmp_path):
         alone = evaluate_claims(runs, params, [claim])
         together = first[first.id == claim.id].reset_index(drop=True)
         pd.testing.assert_frame_equal(alone, together)
-    # another seed: other resamples, the same effects
+    # another seed: other resamples, the same effects (a row of several pairs shows the
+    # effect of the pair its resamples find weakest, which another draw may change)
     other = evaluate_claims(runs, dataclasses.replace(params, seed=8))
-    np.testing.assert_array_equal(other.effect, first.effect)
+    one_pair = ~first.statistic.str.contains(" pairs: ").to_numpy()
+    assert one_pair.sum() >= 10
+    np.testing.assert_array_equal(other.effect[one_pair], first.effect[one_pair])
     assert not np.array_equal(other.ci_low.to_numpy(), first.ci_low.to_numpy(), equal_nan=True)
     back = read_claims(a)
     assert list(back.columns) == CLAIMS_COLUMNS

@@ -143,6 +143,7 @@ def test_the_shipped_ablation_is_valid_and_switches_one_choice_each():
         "iac_epsilon_03",
         "time_aware_planner",
         "each_claim_alone",
+        "unpaired",
     ]
     assert cfg["experiment"] == "default"  # its base runs are the default experiment's
     for s in chosen:
@@ -340,7 +341,7 @@ def _fake_experiment(root: Path, seeds: int = 5) -> tuple[Path, dict]:
     cfg = {
         "experiment": "t",
         "simulation": FAKE_SIM | {"seeds": seeds},
-        # not the default experiment's row on 400 seeds (config/config.yaml)
+        # not the default experiment's row on seeds of its own (config/config.yaml)
         "results": {"bootstrap": 300, "claim_seeds": None},
         "scenarios": {"define": FAKE_SCENARIOS, "run": "all"},
     }
@@ -996,14 +997,15 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = job_counts(proc.stdout)
     # per seed: 5 scenarios rerun the 16 groups the claims read (all 18 but the
-    # time-aware planner's), 3 the 10 of RL-IAC, 2 two, 4 none (other_seeds among them:
+    # time-aware planner's), 3 the 10 of RL-IAC, 2 two, 5 none (other_seeds among them:
     # seeds 10-19 of the default's own sweep)
     assert jobs["simulate_scenario"] == expected == (5 * 16 + 3 * 10 + 2 * 2) * 10
     # the sweep, and the further seeds of the default's row on seeds of its own
     extra = claim_runs(cfg)
-    assert len(extra) == 2 * (400 - sim["seeds"])
+    row_seeds = cfg["results"]["claim_seeds"]["fig7-backward-beats-forward"]["short"]
+    assert len(extra) == 2 * (row_seeds - sim["seeds"]) > 0
     assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"] + len(extra)
-    assert jobs["scenario_claims"] == len(chosen) + 1 == 15 and jobs["ablation"] == 1
+    assert jobs["scenario_claims"] == len(chosen) + 1 == 16 and jobs["ablation"] == 1
     assert "results/default/scenarios/default/tables/claims.tsv" in proc.stdout
     assert not (tmp_path / "results").exists()
 
@@ -1027,6 +1029,7 @@ def test_claim_seeds_go_with_the_experiments_seeds():
     runs = dict(sc.scenario_runs(repeat, "r"))
     for strategy in ("rliac_forward", "rliac_backward"):
         assert runs[f"r/scenarios/seeds_1/runs/short/{strategy}/progress/seed399.tsv"] is True
+        assert f"r/scenarios/seeds_1/runs/short/{strategy}/progress/seed400.tsv" not in runs
     assert "r/scenarios/seeds_1/runs/long/rliac_backward/progress/seed20.tsv" not in runs
     spec = {"results": {"claim_seeds": {"fig7-backward-beats-forward": 30}}}
     kept = sc.build_scenario(ablation, "thirty", spec)

@@ -458,6 +458,15 @@ properties:
           The correction of the claims' verdicts for the number of rows: holm (Holm's
           step-down correction within each scope, paper and extension), or none (each row
           on its own, at alpha per direction).
+      pairing:
+        type: string
+        enum: [seed, none]
+        default: seed
+        description: >-
+          How the bootstrap resamples the groups a claim compares: seed (a paired
+          bootstrap: the seeds the groups share are drawn together, since the runs of
+          one seed share its random streams and their errors are correlated), or none
+          (each group resampled on its own). Only the claims read it.
       claim_seeds:
         type: [object, "null"]
         default: {}

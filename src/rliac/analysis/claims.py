@@ -181,6 +181,11 @@ BETTER, MUCH_BETTER, EQUIVALENT, DIFFER = "better", "much_better", "equivalent",
 RULES = (BETTER, MUCH_BETTER, EQUIVALENT, DIFFER)
 HOLM, NO_CORRECTION = "holm", "none"
 CORRECTIONS = (HOLM, NO_CORRECTION)
+#: how the bootstrap resamples compared groups (``results.pairing``): ``seed`` draws the
+#: same seeds for every group (the groups' runs of one seed share its random streams),
+#: ``none`` resamples each group on its own
+BY_SEED, UNPAIRED = "seed", "none"
+PAIRINGS = (BY_SEED, UNPAIRED)
 
 
 def _whole(x: object) -> bool:
@@ -247,7 +252,10 @@ class ClaimParams:
     the first of them (``simulation.first_seed``); ``claim_seeds``: the rows graded on
     a number of seeds of their own (``results.claim_seeds``, also from ``first_seed``):
     ``(claim id, graph, seeds)`` triples, from a mapping claim id -> seeds (every graph
-    of the claim) or claim id -> {graph: seeds}."""
+    of the claim) or claim id -> {graph: seeds}; ``pairing``: how a comparison of
+    groups is resampled (:data:`PAIRINGS`): ``seed``, the seeds the groups share drawn
+    together (a paired bootstrap: the runs of one seed share their random streams,
+    so their errors are correlated), or ``none``, each group on its own."""
 
     horizon_s: float
     alpha: float = 0.05
@@ -263,8 +271,13 @@ class ClaimParams:
     seeds: int | None = None
     claim_seeds: Mapping[str, Any] | tuple[tuple[str, str, int], ...] = ()
     first_seed: int = 0
+    pairing: str = BY_SEED
 
     def __post_init__(self) -> None:
+        if self.pairing not in PAIRINGS:
+            raise ConfigError(
+                f"results.pairing: expected one of {', '.join(PAIRINGS)}, got {self.pairing!r}"
+            )
         if self.multiple_testing not in CORRECTIONS:
             raise ConfigError(
                 f"results.multiple_testing: expected one of {', '.join(CORRECTIONS)}, got "
@@ -359,6 +372,7 @@ class ClaimParams:
             seeds=None if simulation.get("seeds") is None else int(simulation["seeds"]),
             claim_seeds=results.get("claim_seeds") or {},
             first_seed=int(simulation.get("first_seed", cls.first_seed)),
+            pairing=str(results.get("pairing", cls.pairing)),
         )
 
     def read_as(self, strategy: str) -> str:
@@ -615,11 +629,14 @@ def bootstrap(
     statistic: Callable[..., np.ndarray],
     params: ClaimParams,
     rng: np.random.Generator,
+    paired: bool = False,
 ) -> Estimate:
     """The statistic of ``samples`` (each (n_i,) float, n_i >= 2, no NaN) and its
     bootstrap distribution: ``params.bootstrap`` resamples, each sample resampled with
-    replacement on its own (``scipy.stats.bootstrap``). ``statistic(*samples, axis)``
-    must be vectorised along ``axis``."""
+    replacement on its own (``scipy.stats.bootstrap``), or with ``paired`` (samples of
+    equal length, element i of each from the same seed: :func:`paired_values`) the
+    same elements drawn from every sample. ``statistic(*samples, axis)`` must be
+    vectorised along ``axis``."""
     samples = tuple(np.asarray(s, float) for s in samples)
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -631,12 +648,45 @@ def bootstrap(
             statistic,
             n_resamples=int(params.bootstrap),
             vectorized=True,
+            paired=paired,
             method="percentile",
             rng=rng,
         )
     boot = np.asarray(res.bootstrap_distribution, float)
     boot[~np.isfinite(boot)] = math.nan
     return Estimate(effect if math.isfinite(effect) else math.nan, boot)
+
+
+def paired_values(
+    sweep: Sweep, values: Mapping[Combo, np.ndarray], combos: Sequence[Combo]
+) -> list[np.ndarray]:
+    """The per-seed ``values`` of ``combos`` (each in the order of ``sweep.seeds``)
+    restricted to the seeds that every one of them has, with a finite value in each,
+    in increasing seed order: element i of every array comes from the same seed, as a
+    paired bootstrap needs."""
+    seeds = [sweep.seeds(c) for c in combos]
+    common = sorted(set(seeds[0]).intersection(*seeds[1:]))
+    arrays = []
+    for combo, own in zip(combos, seeds, strict=True):
+        at = {seed: i for i, seed in enumerate(own)}
+        v = np.asarray(values[combo], float)
+        arrays.append(v[np.array([at[seed] for seed in common], dtype=np.intp)])
+    keep = np.logical_and.reduce([np.isfinite(a) for a in arrays])
+    return [a[keep] for a in arrays]
+
+
+def compared_samples(
+    sweep: Sweep,
+    values: Mapping[Combo, np.ndarray],
+    combos: Sequence[Combo],
+    params: ClaimParams,
+) -> tuple[list[np.ndarray], bool]:
+    """The samples a bootstrap compares for ``combos`` and whether they are paired:
+    by seed (:func:`paired_values`) under ``params.pairing == "seed"``, else each
+    combination's finite values on their own."""
+    if params.pairing == BY_SEED and len(combos) > 1:
+        return paired_values(sweep, values, combos), True
+    return [_finite(values[c]) for c in combos], False
 
 
 def reduction(lower: np.ndarray, higher: np.ndarray, axis: int = -1) -> np.ndarray:
@@ -667,12 +717,14 @@ def graded(
     n: int,
     params: ClaimParams,
     note: str = "",
+    paired: bool = False,
 ) -> Outcome:
     """The outcome of a claim made of one or more comparisons (``estimates``, named by
     ``names``) under ``rule``: holds when every comparison holds (p = the largest),
     contradicted when one is significantly the opposite after Bonferroni (p_contra = k x
     the smallest), inconclusive otherwise; effect and interval of the comparison that
-    decides."""
+    decides; ``paired``: the estimates' resamples were paired by seed (said in the
+    note)."""
     tests = [_tests(rule, e, params.margin) for e in estimates]
     k = len(tests)
     p = max(t[0] for t in tests)
@@ -694,7 +746,7 @@ def graded(
 
     def shown(i: int, which: str) -> tuple[float, float, float, str]:
         low, high = estimates[i].interval(params.alpha)
-        parts = [_level(params, rule)]
+        parts = [_level(params, rule, paired)]
         if k > 1:
             parts.append(f"{which} of {k} pairs: {names[i]}")
         if note:
@@ -706,8 +758,10 @@ def graded(
     return Outcome(effect_, low, high, p, p_contra, n, verdict, text, alt)
 
 
-def _level(params: ClaimParams, rule: str) -> str:
+def _level(params: ClaimParams, rule: str, paired: bool = False) -> str:
     text = f"{100 * params.confidence:g} % CI, {params.bootstrap} resamples"
+    if paired:
+        text += ", paired by seed"
     if rule in (MUCH_BETTER, EQUIVALENT):
         text += f", margin {params.margin:g}"
     return text
@@ -842,22 +896,22 @@ def ordering_claim(
 
     def test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Generator) -> Outcome:
         raw, note = metric.values(sweep, runs(graph, params))
-        values = {c: _finite(v) for c, v in raw.items()}
-        n = min(v.size for v in values.values())
         pairs = [(lo, hi) for lo in lower for hi in higher]
+        compared = [
+            compared_samples(sweep, raw, [(graph, *lo), (graph, *hi)], params) for lo, hi in pairs
+        ]
+        n = min(s.size for samples, _ in compared for s in samples)
         if n < params.min_seeds:
-            observed = [
-                float(reduction(values[(graph, *lo)], values[(graph, *hi)])) if n else math.nan
-                for lo, hi in pairs
-            ]
+            observed = [float(reduction(*samples)) if n else math.nan for samples, _ in compared]
             effect = math.nan if any(math.isnan(e) for e in observed) else min(observed)
             return too_few(n, effect, params, note)
         estimates = [
-            bootstrap([values[(graph, *lo)], values[(graph, *hi)]], reduction, params, rng)
-            for lo, hi in pairs
+            bootstrap(samples, reduction, params, rng, paired=paired)
+            for samples, paired in compared
         ]
         names = [f"{lab[lo]} vs {lab[hi]}" for lo, hi in pairs]
-        return graded(rule, estimates, names, n, params, note)
+        paired = all(p for _, p in compared)
+        return graded(rule, estimates, names, n, params, note, paired=paired)
 
     statistic = _ordering_text(lower, higher, metric, rule)
     return Claim(id, figure, text, rule, statistic, graphs, runs, test, tuple(paper))
@@ -959,12 +1013,12 @@ def _gap(*samples: np.ndarray, axis: int = -1) -> np.ndarray:
 
 def _gap_test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Generator):
     combos = _gap_runs(graph, params)
-    values = [_finite(sweep.auc_time(c)) for c in combos]
+    values, paired = compared_samples(sweep, {c: sweep.auc_time(c) for c in combos}, combos, params)
     n = min(v.size for v in values)
     if n < params.min_seeds:
         return too_few(n, float(_gap(*values)) if n else math.nan, params)
-    est = bootstrap(values, _gap, params, rng)
-    return graded(MUCH_BETTER, [est], ["long vs short"], n, params)
+    est = bootstrap(values, _gap, params, rng, paired=paired)
+    return graded(MUCH_BETTER, [est], ["long vs short"], n, params, paired=paired)
 
 
 def _novelty_test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Generator):
@@ -1109,7 +1163,7 @@ CLAIMS: list[Claim] = [
         "gap(graph) = 1 - mean AUC(progress) / the smallest mean AUC among error, novelty, "
         "uncertainty (RL-IAC backward), the relative advantage of progress; effect = "
         f"gap(long) - gap(short); {_RULE_TEXT[MUCH_BETTER]}; percentile bootstrap over "
-        "seeds, resampled within each of the 8 graph x motivation groups; "
+        "seeds of the 8 graph x motivation groups; "
         f"{AUC_TIME.meaning}",
         only("both"),
         _gap_runs,
