@@ -27,8 +27,13 @@ each correction of ``results.multiple_testing`` (``none``, ``holm``):
 ``tables kept``
     how often the two repetitions give the same verdict on every row.
 
+The two groups of a row may share their seeds (``--correlation``: the correlation of
+their values seed by seed, as the runs of one seed share its random streams) and be
+graded paired by seed or each on its own (``--pairing``, ``results.pairing``).
+
 Every draw comes from one numpy Generator (``--seed``), so a run is reproducible. Run as
-``python benchmarks/claims_calibration.py [--replications R] [--seeds 5 10 20]``.
+``python benchmarks/claims_calibration.py [--replications R] [--seeds 5 10 20]
+[--correlation 0.4 --pairing seed]``.
 """
 
 from __future__ import annotations
@@ -41,11 +46,13 @@ import numpy as np
 
 from rliac.analysis.claims import (
     BETTER,
+    BY_SEED,
     CONTRADICTED,
     CORRECTIONS,
     EQUIVALENT,
     HOLDS,
     INCONCLUSIVE,
+    PAIRINGS,
     ClaimParams,
     after_correction,
     bootstrap,
@@ -56,8 +63,20 @@ from rliac.analysis.claims import (
 
 
 def verdict(rule: str, x: np.ndarray, y: np.ndarray, params: ClaimParams, rng) -> str:
-    est = bootstrap([x, y], reduction, params, rng)
-    return graded(rule, [est], ["x vs y"], x.size, params).verdict
+    paired = params.pairing == BY_SEED
+    est = bootstrap([x, y], reduction, params, rng, paired=paired)
+    return graded(rule, [est], ["x vs y"], x.size, params, paired=paired).verdict
+
+
+def follow(rng, first, mean: float, sd: float, rho: float) -> np.ndarray:
+    """A sample of N(``mean``, ``sd``) correlated ``rho`` seed by seed with
+    ``first = (values, their mean, their sd)``, a sample of a normal distribution of
+    that mean and sd; ``rho = 0``: independent of it."""
+    values, loc, scale = first
+    z = rng.standard_normal(values.size)
+    if rho:
+        z = rho * (values - loc) / scale + np.sqrt(1 - rho * rho) * z
+    return mean + sd * z
 
 
 def claim_params(args) -> ClaimParams:
@@ -68,17 +87,24 @@ def claim_params(args) -> ClaimParams:
         margin=args.margin,
         min_seeds=2,
         bootstrap=args.bootstrap,
+        pairing=args.pairing,
     )
 
 
-def table_verdicts(effects, n: int, mean: float, sd: float, params: ClaimParams, rng):
+def table_verdicts(
+    effects, n: int, mean: float, sd: float, params: ClaimParams, rng, rho: float = 0.0
+):
     """One experiment: a ``better`` row per effect (the first group's mean lower by that
-    share), graded alone and then corrected as one family, for each correction."""
+    share; the groups correlated ``rho`` seed by seed), graded alone and then corrected
+    as one family, for each correction."""
     outcomes = []
+    paired = params.pairing == BY_SEED
     for effect in effects:
-        x = rng.normal((1 - effect) * mean, (1 - effect) * sd, n)
-        est = bootstrap([x, rng.normal(mean, sd, n)], reduction, params, rng)
-        outcomes.append(graded(BETTER, [est], ["x vs y"], n, params))
+        loc, scale = (1 - effect) * mean, (1 - effect) * sd
+        x = rng.normal(loc, scale, n)
+        y = follow(rng, (x, loc, scale), mean, sd, rho)
+        est = bootstrap([x, y], reduction, params, rng, paired=paired)
+        outcomes.append(graded(BETTER, [est], ["x vs y"], n, params, paired=paired))
     verdicts = {}
     for correction in CORRECTIONS:
         p = replace(params, multiple_testing=correction)
@@ -111,8 +137,8 @@ def repetitions(args, rng) -> None:
         changed = dict.fromkeys(CORRECTIONS, 0)
         kept = dict.fromkeys(CORRECTIONS, 0)
         for _ in range(r):
-            first = table_verdicts(effects, n, mean, sd, params, rng)
-            second = table_verdicts(effects, n, mean, sd, params, rng)
+            first = table_verdicts(effects, n, mean, sd, params, rng, args.correlation)
+            second = table_verdicts(effects, n, mean, sd, params, rng, args.correlation)
             for c in CORRECTIONS:
                 fwer[c] += any(first[c][i] != INCONCLUSIVE for i in null)
                 diff = sum(a != b for a, b in zip(first[c], second[c], strict=True))
@@ -141,12 +167,27 @@ def main() -> None:
         help="the effects of the table's rows (0: no true difference)",
     )
     ap.add_argument("--table-replications", type=int, default=200)
+    ap.add_argument(
+        "--correlation",
+        type=float,
+        default=0.0,
+        help="correlation of a row's two groups seed by seed (0: independent)",
+    )
+    ap.add_argument(
+        "--pairing",
+        choices=PAIRINGS,
+        default="none",
+        help="results.pairing of the grading: seed (paired bootstrap) or none",
+    )
     args = ap.parse_args()
+    if not -1 < args.correlation < 1:
+        ap.error(f"--correlation must be in (-1, 1), got {args.correlation}")
     rng = np.random.default_rng(args.seed)
     mean, sd, r = 0.5, 0.05, args.replications
     print(
         f"{r} replications, {args.bootstrap} resamples, alpha {args.alpha:g}, margin "
-        f"{args.margin:g}; samples N({mean}, {sd}); nominal error rate {args.alpha:g}"
+        f"{args.margin:g}; samples N({mean}, {sd}), correlated {args.correlation:g} by "
+        f"seed, pairing {args.pairing}; nominal error rate {args.alpha:g}"
     )
     print(
         f"{'seeds':>5}  {'no diff: holds':>14}  {'contradicted':>12}  {'10 % effect: holds':>18}"
@@ -156,15 +197,17 @@ def main() -> None:
         params = claim_params(args)
         t0 = time.perf_counter()
         counts = dict.fromkeys(["null_holds", "null_contra", "power", "margin_holds"], 0)
+        rho = args.correlation
         for _ in range(r):
             y = rng.normal(mean, sd, n)
-            v = verdict(BETTER, rng.normal(mean, sd, n), y, params, rng)
+            first = (y, mean, sd)
+            v = verdict(BETTER, follow(rng, first, mean, sd, rho), y, params, rng)
             counts["null_holds"] += v == HOLDS
             counts["null_contra"] += v == CONTRADICTED
-            x = rng.normal(0.9 * mean, 0.9 * sd, n)
+            x = follow(rng, first, 0.9 * mean, 0.9 * sd, rho)
             counts["power"] += verdict(BETTER, x, y, params, rng) == HOLDS
             lower = 1 - args.margin
-            x = rng.normal(lower * mean, lower * sd, n)
+            x = follow(rng, first, lower * mean, lower * sd, rho)
             counts["margin_holds"] += verdict(EQUIVALENT, x, y, params, rng) == HOLDS
         rate = {k: v / r for k, v in counts.items()}
         print(

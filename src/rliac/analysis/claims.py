@@ -34,13 +34,18 @@ Verdicts and effects
 --------------------
 Every effect is computed over seeds (one value per run) and comes with a percentile
 bootstrap confidence interval at level ``1 - 2 alpha`` (90 % for ``alpha = 0.05``):
-``params.bootstrap`` resamples, seeds drawn with replacement within each group, from a
+``params.bootstrap`` resamples, seeds drawn with replacement, from a
 numpy Generator seeded by (``params.seed``, claim id, graph), so equal inputs give
 identical tables and one row does not depend on the others. The interval's bounds are the
 one-sided tests at level ``alpha``: ``p_value`` is the share of resamples on the wrong
 side of the claim's bound (the claim holds iff ``p_value < alpha``, iff the interval is on
 the claim's side of the bound) and ``p_contra`` the same for the opposite statement
-(contradicted iff ``p_contra < alpha``). Verdicts are three-way, plus ``not tested``:
+(contradicted iff ``p_contra < alpha``). The groups a claim compares are resampled
+together, paired by seed (``params.pairing == "seed"``, the default): their runs of one
+seed share its random streams, so their values are correlated, and each resample draws
+seed numbers and takes every group's value of them (:func:`paired_values`: the seeds all
+of them have, with a defined value); ``"none"`` draws each group's seeds on its own.
+Verdicts are three-way, plus ``not tested``:
 
 ``holds``
     the claim's test is significant (``p_value < alpha``);
