@@ -203,6 +203,40 @@ def test_backward_remeasures_every_region_of_the_learner_after_the_update():
     assert t.regions_of("L") == [0, 1] and t.learner_of(2) == "M"
 
 
+@pytest.mark.parametrize("mode", ["forward", "backward"])
+def test_a_tracker_measures_only_what_it_is_asked(mode):
+    X, y = frame([2, 3, 9], [1, 1, 0])
+    trackers = {
+        m: ProgressTracker([0, 0], mode=mode, random_state=0, measures=m)
+        for m in [("error", "uncertainty"), ("error",), ("uncertainty",), ()]
+    }
+    learners = {m: Threshold(cut=5) for m in trackers}
+    for _ in range(4):
+        for m, t in trackers.items():
+            t.before_update(0, X, y, learners[m])
+            learners[m].partial_fit(X, y)
+            t.after_update(0, learners[m])
+    full = trackers[("error", "uncertainty")]
+    assert len(full.errors(0)) == 4 and full.uncertainty(0) is not None
+    # each measurement is the same whether or not the other is made
+    assert trackers[("error",)].errors(0) == full.errors(0)
+    assert trackers[("error",)].uncertainty(0) is None
+    assert trackers[("uncertainty",)].uncertainty(0) == full.uncertainty(0)
+    assert trackers[("uncertainty",)].errors(0) == []
+    assert trackers[("uncertainty",)].lp(0) == full.rmax_lp  # no error, no progress
+    # measuring nothing never asks the learner; frames are still counted (and stored)
+    assert learners[()].calls == 0 and trackers[()].errors(0) == []
+    assert trackers[()].n_frames(0) == full.n_frames(0) == 4
+    assert len(trackers[()].monitors[0].frames) == len(full.monitors[0].frames)
+
+
+def test_measures_must_be_known():
+    with pytest.raises(ValueError, match="measures"):
+        ProgressTracker([0], measures=("errors",))
+    with pytest.raises(ValueError, match="measures"):
+        ProgressTracker([0], measures="error")
+
+
 def test_backward_error_pools_the_stored_frames():
     t = ProgressTracker([0], mode="backward")
     L = Constant(1.0)  # everything salient

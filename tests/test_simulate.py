@@ -160,7 +160,9 @@ def test_every_strategy_runs_and_learns(world, strategy):
     # moves follow the graph: consecutive regions are neighbours or the same
     reg = table.region.to_numpy()
     assert np.all(np.abs(np.diff(reg)) <= 1)
-    assert records and len(records[0]["lp"]) == 5
+    # what the strategy saw: a strategy that reads no motivation measures nothing
+    n = 5 if STRATEGIES[strategy].reads else 0
+    assert records and len(records[0]["lp"]) == len(records[0]["motivation"]) == n
 
 
 def test_same_seed_same_table_other_seed_other_table(world, tmp_path):
@@ -248,3 +250,45 @@ def test_a_strategy_in_a_file_of_its_own_is_found(world, tmp_path, monkeypatch):
         assert table.region.nunique() == 1
     finally:
         STRATEGIES.pop("learn_here_test", None)
+
+
+def _measure_everything(monkeypatch):
+    """Every motivation read as measuring both, every strategy as reading it."""
+    from rliac.explore.motivations import MEASURES, MOTIVATIONS
+
+    for cls in MOTIVATIONS.values():
+        monkeypatch.setattr(cls, "measures", MEASURES)
+    for cls in STRATEGIES.values():
+        monkeypatch.setattr(cls, "reads", frozenset({"motivation", "progress"}))
+
+
+@pytest.mark.parametrize(
+    "strategy, motivation",
+    [(s, "progress") for s in sorted(STRATEGIES)]
+    + [("rliac_backward", m) for m in ("error", "novelty", "uncertainty")]
+    + [("iac", m) for m in ("error", "novelty", "uncertainty")],
+)
+def test_measuring_only_what_is_read_leaves_the_run_as_it_is(
+    world, tmp_path, monkeypatch, strategy, motivation
+):
+    lean, _ = _run(world, strategy, motivation, seed=1)
+    with monkeypatch.context() as m:
+        _measure_everything(m)
+        full, full_records = _run(world, strategy, motivation, seed=1)
+    write_run_table(tmp_path / "lean.tsv", lean)
+    write_run_table(tmp_path / "full.tsv", full)
+    assert (tmp_path / "lean.tsv").read_bytes() == (tmp_path / "full.tsv").read_bytes()
+    # a choice decides in the lean run only where it does when all is measured
+    assert all(full.attrs["decided"][k] or not v for k, v in lean.attrs["decided"].items())
+    assert len(full_records[0]["lp"]) == 5
+
+
+def test_a_motivation_that_hides_what_it_reads_changes_the_run(world, tmp_path, monkeypatch):
+    """The check above can fail: uncertainty said to read nothing sees only its
+    unmeasured value, and RL-IAC then explores otherwise."""
+    from rliac.explore.motivations import UncertaintyMotivation
+
+    right, _ = _run(world, "rliac_backward", "uncertainty", seed=1)
+    monkeypatch.setattr(UncertaintyMotivation, "measures", frozenset())
+    wrong, _ = _run(world, "rliac_backward", "uncertainty", seed=1)
+    assert not right.equals(wrong)

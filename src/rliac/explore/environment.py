@@ -59,7 +59,7 @@ the same seed start in the same region with the same learner seeds.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -379,6 +379,12 @@ class ExplorationEnv:
         How the meta-learners measure progress (the strategy's choice).
     motivation : str
         The intrinsic motivation the strategies see (:data:`rliac.explore.progress.MOTIVATIONS`).
+    reads : collection of str
+        What the strategy reads of the meta-learners (its
+        :attr:`~rliac.explore.strategies.Strategy.reads`): they measure what the
+        motivation reads (:attr:`rliac.explore.motivations.Motivation.measures`) if it
+        holds ``"motivation"``, the errors if it holds ``"progress"``, nothing else
+        (:attr:`measures`).
     """
 
     def __init__(
@@ -392,6 +398,7 @@ class ExplorationEnv:
         progress_config: Mapping[str, Any] | None = None,
         progress_mode: str = "backward",
         motivation: str = "progress",
+        reads: Collection[str] = frozenset({"motivation", "progress"}),
     ) -> None:
         if len(regions) != graph.n_regions():
             raise DataError(
@@ -405,6 +412,10 @@ class ExplorationEnv:
         self.progress_config = dict(progress_config or {})
         self.progress_mode = progress_mode
         self.motivation = progress_mod.get_motivation(motivation)
+        self.reads = frozenset(reads)
+        self.measures = (
+            self.motivation.measures if "motivation" in self.reads else frozenset()
+        ) | (frozenset({"error"}) if "progress" in self.reads else frozenset())
         self.neighbours = graph.neighbour_array()
         self.travel_time_s = graph.travel_time_array()
         _, self.next_hop = graph.shortest_paths()
@@ -439,6 +450,7 @@ class ExplorationEnv:
             [int(v) for v in self.learner_of],
             mode=self.progress_mode,
             random_state=np.random.default_rng(meta_ss),
+            measures=self.measures,
         )
         self.evaluator = Evaluator(self.evaluation, self.n_learners)
         self.region = int(self.rng.integers(self.n_regions))

@@ -17,6 +17,12 @@ region (Eq. 5), read from the region's meta-learner in the
     (:func:`rliac.explore.progress.frame_uncertainty`; the top of the form's range
     before any measurement).
 
+A motivation also says which of the meta-learners' measurements it reads
+(:attr:`Motivation.measures`: ``"error"``, ``"uncertainty"``, both or none): a run
+measures only those, which leaves every decision, and so the run, as it is (novelty
+reads neither and its runs measure nothing).  A new motivation that does not say reads
+both.
+
 A new motivation is one class in a file of its own, ``motivation_<name>.py`` beside
 this module (:mod:`rliac.explore.plugins`), and its name in ``simulation.motivations``::
 
@@ -38,7 +44,12 @@ from rliac.errors import ConfigError
 if TYPE_CHECKING:
     from rliac.explore.progress import ProgressTracker
 
+MEASURES = frozenset({"error", "uncertainty"})
+"""What a meta-learner can measure on a region's frames: its error (``Err_i``, whose
+history gives ``LP_i``) and the uncertainty of the learner's saliency maps."""
+
 __all__ = [
+    "MEASURES",
     "MOTIVATIONS",
     "ErrorMotivation",
     "Motivation",
@@ -58,6 +69,12 @@ class Motivation:
     """
 
     name: ClassVar[str] = ""
+    measures: ClassVar[frozenset[str]] = MEASURES
+    """The tracker's measurements :meth:`value` reads (a subset of :data:`MEASURES`):
+    a run measures only these, so a measurement no value reads costs nothing.  The
+    default is both, which is always right; a smaller set must hold every measurement
+    :meth:`value` depends on, or the motivation would read unmeasured (initial)
+    values."""
 
     def value(self, tracker: ProgressTracker, region: Hashable) -> float:
         """The motivation of ``region`` given the tracker's current state."""
@@ -121,6 +138,8 @@ def get_motivation(name: str) -> Motivation:
 class ProgressMotivation(Motivation):
     """``LP_i`` (Eq. 3, R-MAX start included); ``|LP_i| x (1 + t_i)`` in the authors' variant."""
 
+    measures = frozenset({"error"})
+
     def value(self, tracker: ProgressTracker, region: Hashable) -> float:
         lp = tracker.lp(region)
         if tracker.weighted_progress:
@@ -132,6 +151,8 @@ class ProgressMotivation(Motivation):
 class ErrorMotivation(Motivation):
     """``Err_i``: the region's latest error (backward error in backward mode); 1.0 before any."""
 
+    measures = frozenset({"error"})
+
     def value(self, tracker: ProgressTracker, region: Hashable) -> float:
         err = tracker.latest_error(region)
         return 1.0 if err is None else err
@@ -140,6 +161,8 @@ class ErrorMotivation(Motivation):
 @register_motivation("novelty")
 class NoveltyMotivation(Motivation):
     """``Nov_i = 1 / t_i``, ``t_i`` the frames learnt in the region; 1.0 when ``t_i = 0``."""
+
+    measures = frozenset()
 
     def value(self, tracker: ProgressTracker, region: Hashable) -> float:
         return 1.0 / max(tracker.n_frames(region), 1)
@@ -156,6 +179,8 @@ class UncertaintyMotivation(Motivation):
     starts every region at 1; 0 for ``"paper"``), as error and novelty start at
     theirs, so that every region is tried.
     """
+
+    measures = frozenset({"uncertainty"})
 
     def value(self, tracker: ProgressTracker, region: Hashable) -> float:
         unc = tracker.uncertainty(region)

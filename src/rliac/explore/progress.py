@@ -41,6 +41,10 @@ Call order, for every ``learn`` action in region ``i`` whose learner is ``L``::
     L.partial_fit(X_labelled, y01)       # the caller trains the learner
     tracker.after_update(i, L)           # backward: re-measures every region of L
 
+The tracker measures only what the run reads (``measures``: the error, the
+uncertainty, both or neither, from the run's motivation and strategy); a measurement
+left out changes no decision, since nothing reads it.
+
 ``X`` holds the frame's feature vectors (n, d) and ``y`` their labels, either in
 {0, 1} (what the learner is trained on) or in the mask encoding of
 :mod:`rliac.formats.cache` (255 / 0 / 128 = unknown); rows labelled unknown do not
@@ -102,6 +106,7 @@ import numpy as np
 from rliac.errors import ConfigError
 from rliac.explore.learner import is_not_fitted_error
 from rliac.explore.motivations import (
+    MEASURES,
     MOTIVATIONS,
     ErrorMotivation,
     Motivation,
@@ -547,6 +552,14 @@ class ProgressTracker:
         The error recorded when F1 is undefined (:data:`UNDEFINED_F1`).
     random_state : int, numpy Generator or None
         Seed of the generator choosing which stored frame a new one replaces.
+    measures : collection of str, default both of :data:`MEASURES`
+        What the meta-learners measure: ``"error"`` (the error histories, so ``LP``),
+        ``"uncertainty"``, both or neither.  Not a configuration key: the run's
+        (:attr:`Motivation.measures <rliac.explore.motivations.Motivation.measures>`
+        of its motivation, none for a strategy that reads no motivation); a
+        measurement left out is never made, so its queries keep their initial values
+        (no error, ``rmax_lp``, no uncertainty).  Frames are counted and stored the
+        same way whatever it is, and nothing else depends on it.
 
     Attributes
     ----------
@@ -572,6 +585,7 @@ class ProgressTracker:
         uncertainty: str = "authors",
         undefined_f1: str = "zero",
         random_state: Any = None,
+        measures: Any = MEASURES,
     ) -> None:
         given = {
             "tau": tau,
@@ -588,6 +602,11 @@ class ProgressTracker:
                 _check_tracker_param(name, value)
             except ValueError as exc:
                 raise ValueError(f"{name}: {exc}") from None
+        if isinstance(measures, str) or not set(measures) <= MEASURES:
+            raise ValueError(f"measures: expected a subset of {sorted(MEASURES)}, got {measures!r}")
+        self.measures = frozenset(measures)
+        self._measures_error = "error" in self.measures
+        self._measures_uncertainty = "uncertainty" in self.measures
         preset = VARIANTS[variant]
         self.variant = variant
         self.mode = mode
@@ -637,6 +656,7 @@ class ProgressTracker:
         *,
         mode: str | None = None,
         random_state: Any = None,
+        measures: Any = MEASURES,
     ) -> ProgressTracker:
         """Build a tracker from the ``progress`` section of a configuration.
 
@@ -651,6 +671,8 @@ class ProgressTracker:
         mode : str or None
             Overrides ``d["mode"]`` (default "backward") when given.
         random_state : int, Generator or None
+        measures : collection of str
+            What the meta-learners measure (see :class:`ProgressTracker`).
 
         Raises
         ------
@@ -670,7 +692,7 @@ class ProgressTracker:
                 _check_tracker_param(key, value)
             except ValueError as exc:
                 raise ConfigError(f"config: invalid value for 'progress.{key}': {exc}") from None
-        return cls(region_learners, random_state=random_state, **params)
+        return cls(region_learners, random_state=random_state, measures=measures, **params)
 
     # ------------------------------------------------------------ bookkeeping
     def _monitor(self, region: Hashable) -> RegionMonitor:
@@ -694,16 +716,24 @@ class ProgressTracker:
         X: np.ndarray,
         labels: np.ndarray,
         bounds: np.ndarray,
-    ) -> tuple[float, float]:
-        """Error (with the ``undefined_f1`` rule) and uncertainty of frames of ``mon``."""
+    ) -> tuple[float | None, float | None]:
+        """Error (with the ``undefined_f1`` rule) and uncertainty of frames of ``mon``,
+        each None when :attr:`measures` leaves it out."""
+        if not (self._measures_error or self._measures_uncertainty):
+            return None, None
         s = learner_saliency(learner, X)
-        err = f1_error(s, labels, undefined=np.nan)
-        if np.isnan(err):
-            previous = mon.errors[-1] if mon.errors else 1.0
-            if previous != 1.0:
-                self.undefined_f1_decided = True  # "zero" and "repeat" differ here only
-            err = previous if self.undefined_f1 == "repeat" else 1.0
-        return err, frame_uncertainty(s, bounds, self.uncertainty_form)
+        err = None
+        if self._measures_error:
+            err = f1_error(s, labels, undefined=np.nan)
+            if np.isnan(err):
+                previous = mon.errors[-1] if mon.errors else 1.0
+                if previous != 1.0:
+                    self.undefined_f1_decided = True  # "zero" and "repeat" differ here only
+                err = previous if self.undefined_f1 == "repeat" else 1.0
+        unc = None
+        if self._measures_uncertainty:
+            unc = frame_uncertainty(s, bounds, self.uncertainty_form)
+        return err, unc
 
     def before_update(
         self,
@@ -739,7 +769,8 @@ class ProgressTracker:
         Returns
         -------
         float or None
-            The forward error, or None in backward mode.
+            The forward error, or None in backward mode or when errors are not
+            measured (:attr:`measures`).
 
         Raises
         ------
@@ -765,8 +796,9 @@ class ProgressTracker:
         if self.mode == "forward":
             bounds = np.array([0, X_arr.shape[0]])
             err, unc = self._measure(mon, learner, X_arr, labels, bounds)
-            mon.errors.append(err)
-            if X_arr.shape[0]:
+            if err is not None:
+                mon.errors.append(err)
+            if X_arr.shape[0] and unc is not None:
                 mon.uncertainty = unc
             result = err
         elif X_arr.shape[0]:
@@ -780,9 +812,9 @@ class ProgressTracker:
         """Close the update of ``region`` (call after training its learner).
 
         Backward mode: measures again, with the updated ``learner``, the error and the
-        uncertainty of every region sharing ``region``'s learner on its stored frames
-        (regions without frames are skipped) and appends the errors to their
-        histories.  Forward mode: nothing to measure.
+        uncertainty (those of :attr:`measures`) of every region sharing ``region``'s
+        learner on its stored frames (regions without frames are skipped) and appends
+        the errors to their histories.  Forward mode: nothing to measure.
 
         Parameters
         ----------
@@ -808,7 +840,7 @@ class ProgressTracker:
             )
         self._has_pending = False
         self._pending = None
-        if self.mode == "forward":
+        if self.mode == "forward" or not self.measures:
             return {}
         key = self._monitor(region).learner
         measured: dict[Hashable, float] = {}
@@ -817,9 +849,11 @@ class ProgressTracker:
                 continue
             X, labels, bounds = mon.history()
             err, unc = self._measure(mon, learner, X, labels, bounds)
-            mon.errors.append(err)
-            mon.uncertainty = unc
-            measured[r] = err
+            if err is not None:
+                mon.errors.append(err)
+                measured[r] = err
+            if unc is not None:
+                mon.uncertainty = unc
         return measured
 
     # --------------------------------------------------------------- queries
@@ -891,6 +925,7 @@ class ProgressTracker:
 
 
 __all__ = [
+    "MEASURES",
     "MODES",
     "MOTIVATIONS",
     "VARIANTS",

@@ -60,7 +60,9 @@ def simulate(
     """Run one exploration; return the run table and the planning records for the log.
 
     Each planning record is ``{"time_s", "region", "lp", "motivation"}``: what the
-    strategy saw when it made a plan.  The table's ``attrs["decided"]`` says which of
+    strategy saw when it made a plan (``lp`` empty when the run measures no error,
+    ``motivation`` empty when the strategy reads none: :attr:`ExplorationEnv.measures
+    <rliac.explore.environment.ExplorationEnv>`).  The table's ``attrs["decided"]`` says which of
     the choices read only under a condition decided anything in the run
     (:meth:`ExplorationEnv.decided_choices`; written to the run log).
     """
@@ -83,6 +85,7 @@ def simulate(
         progress_config=progress_config,
         progress_mode=cls.progress_mode,
         motivation=motivation,
+        reads=cls.reads,
     )
     env.reset(seed)
     strat_ss = seed_streams(seed)[3]
@@ -107,8 +110,8 @@ def simulate(
                 {
                     "time_s": env.time_s,
                     "region": env.region,
-                    "lp": view.progress.tolist(),
-                    "motivation": view.motivation.tolist(),
+                    "lp": view.progress.tolist() if "error" in env.measures else [],
+                    "motivation": view.motivation.tolist() if "motivation" in env.reads else [],
                 }
             )
         step = env.step(plan.pop(0))

@@ -104,6 +104,13 @@ class Strategy:
 
     name: ClassVar[str] = ""
     progress_mode: ClassVar[str] = "backward"  # how the meta-learners measure progress
+    reads: ClassVar[frozenset[str]] = frozenset({"motivation", "progress"})
+    """What :meth:`plan` reads of the meta-learners through its view: ``"motivation"``
+    (``view.motivation``), ``"progress"`` (``view.progress``, the regions' LP), both
+    (the default, always right) or neither.  A run's meta-learners measure what the
+    motivation reads (:attr:`rliac.explore.motivations.Motivation.measures`) if the
+    strategy reads it, and the errors if it reads the progress; nothing else, since
+    no decision depends on it."""
 
     def __init__(
         self,
@@ -138,6 +145,8 @@ class Strategy:
 class Random(Strategy):
     """RND: a random region, reached along the shortest path, then learn."""
 
+    reads = frozenset()
+
     def plan(self, view: View) -> list[int]:
         return self._go_and_learn(view, random_region(view), learn_on_way=False)
 
@@ -150,6 +159,7 @@ class IAC(Strategy):
     """
 
     progress_mode = "forward"
+    reads = frozenset({"motivation"})
 
     def plan(self, view: View) -> list[int]:
         eps = self.params.iac_epsilon
@@ -164,6 +174,8 @@ class IAC(Strategy):
 class RandomLearn(Strategy):
     """RND+learn: as RND, learning once in every region passed on the way."""
 
+    reads = frozenset()
+
     def plan(self, view: View) -> list[int]:
         return self._go_and_learn(view, random_region(view), learn_on_way=True)
 
@@ -173,6 +185,8 @@ class RLIAC(Strategy):
     """RL-IAC: one action at a time, greedy on the Q matrix of the planner (Eq. 5-7),
     re-planned after every action; with probability ``epsilon`` a random move instead
     (``epsilon_move``: one random displacement action, or a trip to a random region)."""
+
+    reads = frozenset({"motivation"})
 
     planner_mode: ClassVar[str] = "paper"
 

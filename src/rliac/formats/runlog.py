@@ -16,7 +16,10 @@ messages described by JSON schemas, on two channels:
 ``/progress/regions`` (schema ``rliac.RegionValues``)
     one message per plan of the strategy: ``time_s``, ``region`` (where the robot was),
     and the ``lp`` (learning progress) and ``motivation`` of every region, in region
-    order, that the strategy saw.
+    order, that the strategy saw; ``lp`` is empty in a run that measures no error
+    (its motivation reads none, e.g. novelty) and ``motivation`` in a run whose
+    strategy reads none (RND, RND+learn): such runs do not measure what nothing reads
+    (:attr:`rliac.explore.motivations.Motivation.measures`).
 
 and one metadata record, ``rliac.decided`` (:data:`DECIDED_METADATA`): for each
 configuration choice that a run reads only under a condition
