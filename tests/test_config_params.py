@@ -163,7 +163,9 @@ def test_the_learner_and_the_tracker_take_the_schema_keys():
     from rliac.explore.progress import ProgressTracker
 
     forest = _signature(OnlineRandomForest.__init__, {"random_state"})
-    tracker = _signature(ProgressTracker.__init__, {"region_learners", "mode", "random_state"})
+    # mode and measures are the run's (its strategy's and motivation's), not keys
+    skip = {"region_learners", "mode", "measures", "random_state"}
+    tracker = _signature(ProgressTracker.__init__, skip)
     assert _compare("learner", forest, set(), exact_types=False) == []
     assert _compare("progress", tracker, set(), exact_types=False) == []
 
