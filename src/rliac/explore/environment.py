@@ -156,7 +156,12 @@ class SimulationParams:
 
 @dataclass
 class View:
-    """What a strategy may look at when it decides."""
+    """What a strategy may look at when it decides.
+
+    ``motivation`` and ``progress`` are measured only for a strategy that says it
+    reads them (:attr:`rliac.explore.strategies.Strategy.reads`, both by default);
+    otherwise they hold their unmeasured values (e.g. ``rmax_lp`` for progress).
+    """
 
     region: int  # where the robot is
     neighbours: np.ndarray  # (S, 5) int: next region per move (itself if not allowed)
