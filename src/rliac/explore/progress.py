@@ -555,8 +555,9 @@ class ProgressTracker:
     measures : collection of str, default both of :data:`MEASURES`
         What the meta-learners measure: ``"error"`` (the error histories, so ``LP``),
         ``"uncertainty"``, both or neither.  Not a configuration key: the run's
-        (:attr:`Motivation.measures <rliac.explore.motivations.Motivation.measures>`
-        of its motivation, none for a strategy that reads no motivation); a
+        (``ExplorationEnv.measures``, from the
+        :attr:`Motivation.measures <rliac.explore.motivations.Motivation.measures>`
+        of its motivation and what its strategy reads); a
         measurement left out is never made, so its queries keep their initial values
         (no error, ``rmax_lp``, no uncertainty).  Frames are counted and stored the
         same way whatever it is, and nothing else depends on it.
