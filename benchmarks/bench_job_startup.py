@@ -6,9 +6,13 @@ calls, writing the outputs) is paid once per run.  In fresh processes this measu
 CPU time (user + system, of the whole process) of
 
 (a) the imports of the job: what ``workflow/scripts/simulate.py`` imports, and
-(b) one whole short job: the workflow script itself, run as Snakemake runs it (a
-    ``snakemake`` object holding the rule's inputs, outputs, params and log), for one
-    ``--strategy`` run of ``--budget`` simulated seconds,
+(b) one whole short job: the job's program run as Snakemake runs it, for one
+    ``--strategy`` run of ``--budget`` simulated seconds: the command
+    ``python workflow/scripts/simulate.py REQUEST --log FILE`` of the rule's ``shell:``
+    (:mod:`rliac.explore.run_command`), or, for a version whose rule ran it as a
+    ``script:``, the script with a ``snakemake`` object holding the rule's inputs,
+    outputs, params and log, after ``import snakemake.script`` (what Snakemake's
+    preamble of a Python script imports first),
 
 for this checkout and for the code of a baseline git revision (``--baseline``, default
 ``HEAD``: the last commit, exported with ``bench_simulation._export``), alternating the
@@ -45,8 +49,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_simulation import DEFAULT_CONFIG, REPO, _export  # noqa: E402
 
 SCRIPT = "workflow/scripts/simulate.py"
-IMPORTS = "from rliac.explore.jobs import simulate_job\nfrom rliac.logs import run_script"
-"""What the workflow script imports (besides ``sys`` and ``pathlib``)."""
+IMPORTS = {
+    "command": "from rliac.explore.run_command import main\n"
+    "from rliac.explore.jobs import simulate_job",
+    "script": "import snakemake.script\n"
+    "from rliac.explore.jobs import simulate_job\nfrom rliac.logs import run_script",
+}
+"""What the job imports when it runs the run itself (besides ``sys`` and ``pathlib``),
+by the rule's kind of job: a command, or a Snakemake script (with its preamble's
+import)."""
 
 FLOOR = "import numpy, numba, pandas"
 """The third-party imports of the job that its own code cannot avoid (numba runs the
@@ -73,9 +84,12 @@ def _import_worker(code: str) -> None:
 
 
 def _job_worker(spec_path: str) -> None:
-    """Run the workflow script as Snakemake does, with the rule's ``snakemake`` object."""
+    """Run a workflow script as Snakemake does, with the rule's ``snakemake`` object
+    (for a version whose rule ran the job as a ``script:``)."""
     import runpy
     from types import SimpleNamespace as NS
+
+    import snakemake.script  # noqa: F401  (Snakemake's preamble of every Python script)
 
     spec = json.loads(Path(spec_path).read_text())
     smk = NS(
@@ -233,20 +247,41 @@ class Version:
         }
         self.spec = out / "job.json"
         self.spec.write_text(json.dumps(spec))
+        self.kind = "command" if "run_command" in (root / SCRIPT).read_text() else "script"
+        request = {
+            "kwargs": {
+                "graph_path": inputs["graph"],
+                "frames_paths": inputs["frames"],
+                "centroids_paths": inputs["centroids"],
+                "samples_paths": inputs["samples"],
+                "strategy": args.strategy,
+                "motivation": args.motivation,
+                "seed": args.seed,
+                "simulation": params["simulation"],
+                "out_table": self.out["table"],
+                "out_log": self.out["log"],
+                **{k: params[k] for k in ("learner", "progress", "planner")},
+            }
+        }
+        self.argv = [sys.executable, str(root / SCRIPT), json.dumps(request), "--log"]
+        self.argv.append(spec["log"])
+        if self.kind == "script":
+            self.argv = [sys.executable, __file__, "--job-worker", str(self.spec)]
 
-    def imports(self, code: str = IMPORTS) -> tuple[float, dict]:
+    def imports(self, code: str | None = None) -> tuple[float, dict]:
+        code = IMPORTS[self.kind] if code is None else code
         cpu, out = _child([sys.executable, __file__, "--import-worker", code], self.src)
         return cpu, json.loads(out)
 
     def job(self) -> float:
-        return _child([sys.executable, __file__, "--job-worker", str(self.spec)], self.src)[0]
+        return _child(self.argv, self.src)[0]
 
     def warm_job(self, sockets: Path) -> float | None:
         """The job as the workflow runs it on this machine (``RLIAC_WARM_WORKER=1``): the
         CPU of the job's process plus that of the warm worker's child (from the job's
         log); None if no worker ran it (the first job starts the server)."""
         env = {"RLIAC_WARM_WORKER": "1", "RLIAC_WARM_WORKER_DIR": str(sockets)}
-        cpu = _child([sys.executable, __file__, "--job-worker", str(self.spec)], self.src, **env)[0]
+        cpu = _child(self.argv, self.src, **env)[0]
         text = Path(self.out["log"]).with_name("simulate.log").read_text()
         found = re.search(r"the warm worker's child used ([0-9.]+) s of CPU", text)
         return None if found is None else cpu + float(found.group(1))
@@ -351,6 +386,7 @@ def main() -> None:
         f"{where}: {args.strategy} / {args.motivation}, seed {args.seed}, "
         f"{args.budget:g} s simulated; CPU s of a whole process, median of {args.repeats}"
     )
+    print("the job: " + ", ".join(f"{v.name} a {v.kind}" for v in versions))
     print(f"{'':<10} {'baseline':>9} {'now':>9} {'now / baseline':>15}")
     for key, label in (("imports", "imports"), ("job", "whole job")):
         b, n = _median(times["baseline"][key]), _median(times["now"][key])

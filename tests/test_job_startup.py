@@ -50,9 +50,30 @@ def _loaded_after(code: str) -> list[str]:
 
 
 def test_the_simulate_scripts_imports_load_none_of_the_heavy_modules():
-    # what workflow/scripts/simulate.py imports
-    code = "from rliac.explore.jobs import simulate_job\nfrom rliac.logs import run_script"
+    # what workflow/scripts/simulate.py imports when it runs the job itself
+    code = "from rliac.explore.run_command import main\nfrom rliac.explore.jobs import simulate_job"
     assert _loaded_after(code) == []
+
+
+def test_the_simulate_command_hands_a_run_to_the_worker_with_the_standard_library_only():
+    """Before it runs a job itself, the command imports neither Snakemake (it is a shell
+    command, not a script) nor the simulation's libraries."""
+    probe = (
+        "import sys, json\n"
+        "from rliac.explore.run_command import main, parse_request\n"
+        "import rliac.worker\n"
+        "print(json.dumps(sorted(m.split('.')[0] for m in sys.modules)))"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", probe],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, PYTHONPATH=str(SRC)),
+        check=True,
+    )
+    loaded = set(json.loads(proc.stdout.strip().splitlines()[-1]))
+    assert "rliac" in loaded
+    assert not loaded & {"snakemake", "numpy", "numba", "pandas", "yaml", "mcap"}
 
 
 def test_the_light_modules_stay_light():

@@ -1,7 +1,7 @@
 # Workflow profile used by default (`snakemake` picks profiles/default up by itself).
 # Machine-specific settings live here, not in config/.
 cores: 2
-printshellcmds: true
+printshellcmds: false  # the one shell command, an exploration job, is a long JSON request
 show-failed-logs: true
 rerun-incomplete: true
 keep-going: false

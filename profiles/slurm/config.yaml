@@ -68,7 +68,7 @@ executor: slurm
 jobs: 4
 cores: 1
 latency-wait: 60
-printshellcmds: true
+printshellcmds: false  # the one shell command, an exploration job, is a long JSON request
 show-failed-logs: true
 rerun-incomplete: true
 keep-going: false

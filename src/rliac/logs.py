@@ -1,9 +1,10 @@
 """Logging set-up shared by the ``rliac`` command and the workflow scripts.
 
-A workflow script runs its work through :func:`run_script`: log lines go to the rule's
-``log:`` file, and an error caused by bad input (a :class:`~rliac.errors.RliacError`) is
-written there as one clear message and ends the job with a non-zero exit, without a
-Python traceback.  Unexpected errors keep their traceback.
+A workflow script runs its work through :func:`run_script` (a job's command through
+:func:`run_logged`): log lines go to the rule's ``log:`` file, and an error caused by
+bad input (a :class:`~rliac.errors.RliacError`) is written there as one clear message
+and ends the job with a non-zero exit, without a Python traceback.  Unexpected errors
+keep their traceback.
 """
 
 from __future__ import annotations
@@ -41,15 +42,21 @@ def configure(
 
 
 def run_script(snakemake: Any, main: Callable[[Any, logging.Logger], None]) -> None:
-    """Run ``main(snakemake, logger)`` with logging to the rule's log file.
+    """Run ``main(snakemake, logger)`` with logging to the rule's log file
+    (:func:`run_logged`)."""
+    log_path = snakemake.log[0] if len(snakemake.log) else None
+    run_logged(log_path, lambda logger: main(snakemake, logger))
+
+
+def run_logged(log_path: str | Path | None, main: Callable[[logging.Logger], None]) -> None:
+    """Run ``main(logger)`` with logging to ``log_path`` (or standard error).
 
     On a :class:`RliacError`, the message is logged (and echoed to standard error, so it
     is shown in Snakemake's own output) and the process exits with status 1.
     """
-    log_path = snakemake.log[0] if len(snakemake.log) else None
     logger = configure(log_path)
     try:
-        main(snakemake, logger)
+        main(logger)
     except RliacError as exc:
         logger.error("%s", exc)
         print(f"rliac error: {exc}", file=sys.stderr)

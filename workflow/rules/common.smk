@@ -1,14 +1,17 @@
 # Configuration validation, path conventions and input functions shared by every stage.
 
+import sys
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
+from snakemake.settings.types import DeploymentMethod
 
 import rliac.analysis.runs
 import rliac.config
 import rliac.data.fingerprint
 import rliac.data.prepare
 import rliac.errors
+import rliac.explore.run_command
 import rliac.layout as layout
 import rliac.scenarios
 import rliac.scheduling
@@ -160,6 +163,58 @@ def perception_targets():
 def run_seed(wildcards):
     """The seed of one run (rliac.config.run_seed, as `rliac simulate --seed K`)."""
     return rliac.config.run_seed(config, int(wildcards.seed))
+
+
+# The Python of the exploration jobs' shell command (workflow/scripts/simulate.py), as
+# Snakemake chooses it for a script: the environment's with --sdm conda or apptainer,
+# else Snakemake's own.
+JOB_PYTHON = (
+    "python"
+    if {DeploymentMethod.CONDA, DeploymentMethod.APPTAINER}
+    & set(workflow.deployment_settings.deployment_method)
+    else sys.executable
+)
+SIMULATE_COMMAND = str(Path(workflow.basedir) / "workflow" / "scripts" / "simulate.py")
+
+
+def simulate_request(wildcards, input, output):
+    """One exploration job as the JSON request of its command
+    (rliac.explore.run_command): its paths, strategy, motivation and seed, and the
+    sections of the configuration a run reads (the sweep's own keys, seeds, graphs...,
+    change no run); for a scenario, its merged configuration and the conditional keys
+    whose base run it copies when they decided nothing."""
+    scenario = getattr(wildcards, "scenario", None)
+    if scenario is None:
+        section = lambda name: config[name]  # noqa: E731
+        seed = run_seed(wildcards)
+        conditional = []
+    else:
+        section = lambda name: scenario_section(wildcards, name)  # noqa: E731
+        seed = rliac.config.run_seed(SCENARIOS[scenario].config, int(wildcards.seed))
+        conditional = SCENARIOS[scenario].conditional_keys(
+            wildcards.strategy, wildcards.motivation
+        )
+    kwargs = dict(
+        graph_path=input.graph,
+        frames_paths=list(input.frames),
+        centroids_paths=list(input.centroids),
+        samples_paths=list(input.samples),
+        strategy=wildcards.strategy,
+        motivation=wildcards.motivation,
+        seed=int(seed),
+        simulation=rliac.config.run_section(section("simulation")),
+        out_table=output.table,
+        out_log=output.log,
+        learner=section("learner"),
+        progress=section("progress"),
+        planner=section("planner"),
+    )
+    return rliac.explore.run_command.request_json(
+        kwargs,
+        conditional,
+        input.get("base_table"),
+        input.get("base_log"),
+    )
 
 
 def run_targets():

@@ -82,14 +82,12 @@ rule simulate:
         mem_mb=2000,
         runtime=30,
     params:
-        # what one run reads: the sweep's own keys (seeds, graphs...) change no run
-        simulation=rliac.config.run_section(config["simulation"]),
-        learner=config["learner"],
-        progress=config["progress"],
-        planner=config["planner"],
-        seed=lambda w: run_seed(w),
-    script:
-        "../scripts/simulate.py"
+        # the job as its command reads it (rliac.explore.run_command): what one run
+        # reads, so the sweep's own keys (seeds, graphs...) change no run
+        job=simulate_request,
+    shell:
+        # a command, not a `script:`: no job imports snakemake.script (0.35 s each)
+        "{JOB_PYTHON} {SIMULATE_COMMAND:q} {params.job:q} --log {log:q}"
 
 
 rule learnability:

@@ -37,15 +37,9 @@ use rule simulate as simulate_scenario with:
     benchmark:
         layout.benchmark_path(config, "scenarios/{scenario}/simulate", RUN_NAME)
     params:
-        simulation=lambda w: rliac.config.run_section(scenario_section(w, "simulation")),
-        learner=lambda w: scenario_section(w, "learner"),
-        progress=lambda w: scenario_section(w, "progress"),
-        planner=lambda w: scenario_section(w, "planner"),
-        # the scenario's own simulation_seed (config/stability.yaml changes only it)
-        seed=lambda w: rliac.config.run_seed(SCENARIOS[w.scenario].config, int(w.seed)),
-        conditional=lambda w: SCENARIOS[w.scenario].conditional_keys(
-            w.strategy, w.motivation
-        ),
+        # the scenario's merged configuration, its own simulation_seed
+        # (config/stability.yaml changes only it) and its conditional keys
+        job=simulate_request,
 
 
 use rule claims as scenario_claims with:
