@@ -72,9 +72,6 @@ scenarios:
     gamma_03:
       description: the authors' discount, gamma 0.3
       planner: {gamma: 0.3}
-    planner_exact:
-      description: RL-IAC's planner solved exactly (value iteration), not by 1000 simulated episodes
-      planner: {mode: exact}
     iac_epsilon_03:
       description: IAC picks a random region 30 % of the time (authors' code)
       simulation: {iac_epsilon: 0.3}
@@ -93,4 +90,25 @@ scenarios:
         every group a claim compares resampled on its own, not paired by seed (the
         runs of one seed share its random streams)
       results: {pairing: none}
-  run: all
+    # Defined, not run by default: a check of how closely the planner's 1000 simulated
+    # episodes approach the exact values, not a choice on which the paper, the authors'
+    # code and other readings differ (it changed no verdict on 2026-12-24, README); its
+    # 100 runs of RL-IAC are about 7 min of the 2 cores. Add it to `run` to include it.
+    planner_exact:
+      description: RL-IAC's planner solved exactly (value iteration), not by 1000 simulated episodes
+      planner: {mode: exact}
+  run:
+    - other_seeds
+    - uncertainty_paper
+    - epsilon_trip
+    - learn_grabs_fresh
+    - learn_grabs_authors
+    - features_4
+    - one_class_train
+    - error_all_frames
+    - undefined_f1_repeat
+    - gamma_03
+    - iac_epsilon_03
+    - time_aware_planner
+    - each_claim_alone
+    - unpaired
