@@ -8,7 +8,8 @@ CPU time (user + system, of the whole process) of
 (a) the imports of the job: what ``workflow/scripts/simulate.py`` imports, and
 (b) one whole short job: the job's program run as Snakemake runs it, for one
     ``--strategy`` run of ``--budget`` simulated seconds: the command
-    ``python workflow/scripts/simulate.py REQUEST --log FILE`` of the rule's ``shell:``
+    ``python workflow/scripts/simulate.py REQUEST --graph ... --log FILE`` of the rule's
+    ``shell:``
     (:mod:`rliac.explore.run_command`), or, for a version whose rule ran it as a
     ``script:``, the script with a ``snakemake`` object holding the rule's inputs,
     outputs, params and log, after ``import snakemake.script`` (what Snakemake's
@@ -249,22 +250,16 @@ class Version:
         self.spec.write_text(json.dumps(spec))
         self.kind = "command" if "run_command" in (root / SCRIPT).read_text() else "script"
         request = {
-            "kwargs": {
-                "graph_path": inputs["graph"],
-                "frames_paths": inputs["frames"],
-                "centroids_paths": inputs["centroids"],
-                "samples_paths": inputs["samples"],
-                "strategy": args.strategy,
-                "motivation": args.motivation,
-                "seed": args.seed,
-                "simulation": params["simulation"],
-                "out_table": self.out["table"],
-                "out_log": self.out["log"],
-                **{k: params[k] for k in ("learner", "progress", "planner")},
-            }
+            "strategy": args.strategy,
+            "motivation": args.motivation,
+            "seed": args.seed,
+            **{k: params[k] for k in ("simulation", "learner", "progress", "planner")},
         }
-        self.argv = [sys.executable, str(root / SCRIPT), json.dumps(request), "--log"]
-        self.argv.append(spec["log"])
+        self.argv = [sys.executable, str(root / SCRIPT), json.dumps(request)]
+        self.argv += ["--graph", inputs["graph"], "--frames", *inputs["frames"]]
+        self.argv += ["--centroids", *inputs["centroids"], "--samples", *inputs["samples"]]
+        self.argv += ["--table", self.out["table"], "--mcap", self.out["log"]]
+        self.argv += ["--log", spec["log"]]
         if self.kind == "script":
             self.argv = [sys.executable, __file__, "--job-worker", str(self.spec)]
 

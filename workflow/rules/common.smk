@@ -165,55 +165,52 @@ def run_seed(wildcards):
     return rliac.config.run_seed(config, int(wildcards.seed))
 
 
-# The Python of the exploration jobs' shell command (workflow/scripts/simulate.py), as
-# Snakemake chooses it for a script: the environment's with --sdm conda or apptainer,
-# else Snakemake's own.
-JOB_PYTHON = (
-    "python"
-    if {DeploymentMethod.CONDA, DeploymentMethod.APPTAINER}
-    & set(workflow.deployment_settings.deployment_method)
-    else sys.executable
+# The exploration jobs' shell command, `$RLIAC_JOB_PYTHON $RLIAC_SIMULATE_COMMAND ...`
+# (workflow/scripts/simulate.py): environment variables, not params, so that a checkout or
+# an interpreter in another folder reruns no run. Its Python is the one Snakemake would
+# choose for a script: the environment's with --sdm conda or apptainer, else Snakemake's
+# own. Jobs on a cluster's nodes parse this file again and set them there.
+rliac.explore.run_command.set_command_environment(
+    (
+        "python"
+        if {DeploymentMethod.CONDA, DeploymentMethod.APPTAINER}
+        & set(workflow.deployment_settings.deployment_method)
+        else sys.executable
+    ),
+    Path(workflow.basedir) / "workflow" / "scripts" / "simulate.py",
 )
-SIMULATE_COMMAND = str(Path(workflow.basedir) / "workflow" / "scripts" / "simulate.py")
 
 
-def simulate_request(wildcards, input, output):
-    """One exploration job as the JSON request of its command
-    (rliac.explore.run_command): its paths, strategy, motivation and seed, and the
-    sections of the configuration a run reads (the sweep's own keys, seeds, graphs...,
-    change no run); for a scenario, its merged configuration and the conditional keys
-    whose base run it copies when they decided nothing."""
+def simulate_request(wildcards):
+    """One exploration job's request, the JSON argument of its command
+    (rliac.explore.run_command), from the wildcards alone (Snakemake compares only such
+    params to rerun a run whose parameters changed): strategy, motivation and seed, and
+    the sections of the configuration a run reads (the sweep's own keys, seeds,
+    graphs..., change no run); for a scenario, its merged configuration and the
+    conditional keys whose base run it copies when they decided nothing."""
     scenario = getattr(wildcards, "scenario", None)
     if scenario is None:
         section = lambda name: config[name]  # noqa: E731
         seed = run_seed(wildcards)
-        conditional = []
+        conditional, base = [], {}
     else:
         section = lambda name: scenario_section(wildcards, name)  # noqa: E731
         seed = rliac.config.run_seed(SCENARIOS[scenario].config, int(wildcards.seed))
         conditional = SCENARIOS[scenario].conditional_keys(
             wildcards.strategy, wildcards.motivation
         )
-    kwargs = dict(
-        graph_path=input.graph,
-        frames_paths=list(input.frames),
-        centroids_paths=list(input.centroids),
-        samples_paths=list(input.samples),
+        base = scenario_base_run(wildcards)
+    params = dict(
         strategy=wildcards.strategy,
         motivation=wildcards.motivation,
         seed=int(seed),
         simulation=rliac.config.run_section(section("simulation")),
-        out_table=output.table,
-        out_log=output.log,
         learner=section("learner"),
         progress=section("progress"),
         planner=section("planner"),
     )
     return rliac.explore.run_command.request_json(
-        kwargs,
-        conditional,
-        input.get("base_table"),
-        input.get("base_log"),
+        params, conditional, base.get("base_table"), base.get("base_log")
     )
 
 

@@ -82,12 +82,16 @@ rule simulate:
         mem_mb=2000,
         runtime=30,
     params:
-        # the job as its command reads it (rliac.explore.run_command): what one run
-        # reads, so the sweep's own keys (seeds, graphs...) change no run
+        # the run and what it reads of the configuration (rliac.explore.run_command), so
+        # the sweep's own keys (seeds, graphs...) change no run
         job=simulate_request,
     shell:
-        # a command, not a `script:`: no job imports snakemake.script (0.35 s each)
-        "{JOB_PYTHON} {SIMULATE_COMMAND:q} {params.job:q} --log {log:q}"
+        # a command, not a `script:`: no job imports snakemake.script
+        # (RLIAC_JOB_PYTHON, RLIAC_SIMULATE_COMMAND: common.smk)
+        '"$RLIAC_JOB_PYTHON" "$RLIAC_SIMULATE_COMMAND" {params.job:q}'
+        " --graph {input.graph:q} --frames {input.frames:q}"
+        " --centroids {input.centroids:q} --samples {input.samples:q}"
+        " --table {output.table:q} --mcap {output.log:q} --log {log:q}"
 
 
 rule learnability:

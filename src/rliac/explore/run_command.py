@@ -1,19 +1,24 @@
-"""The command of one exploration job: ``python workflow/scripts/simulate.py REQUEST``.
+"""The command of one exploration job (rules ``simulate`` and ``simulate_scenario``)::
 
-Rules ``simulate`` and ``simulate_scenario`` run it as a ``shell:`` command, not as a
-Snakemake ``script:``: a script job's process first imports ``snakemake.script`` to
-rebuild the ``snakemake`` object, about 0.35 s of CPU on a run of 1-3 s, paid by every
-one of the sweep's runs (``benchmarks/bench_job_startup.py``).  This process imports
-only the standard library, :mod:`rliac.logs` and :mod:`rliac.worker` before it hands the
-run to the warm worker; the simulation's own imports come only when it runs the job
-itself.
+    python workflow/scripts/simulate.py REQUEST --graph G --frames F... --centroids C...
+        --samples S... --table T --mcap M --log FILE
 
-``REQUEST`` is one JSON object (the rule's ``params.job``, built by the workflow's
-``simulate_request``):
+The rules run it as a ``shell:`` command, not as a Snakemake ``script:``: a script job's
+process first imports ``snakemake.script`` to rebuild the ``snakemake`` object, CPU paid
+by every one of the sweep's runs (``benchmarks/bench_job_startup.py``).  This process
+imports only the standard library, :mod:`rliac.logs` and :mod:`rliac.worker` before it
+hands the run to the warm worker; the simulation's own imports come only when it runs
+the job itself.
 
-``kwargs``       the keyword arguments of :func:`rliac.explore.jobs.simulate_job`
-                 (paths, strategy, motivation, seed, the run's configuration sections);
-``conditional``  the scenario keys that only decide in some runs
+The files are options (the rule's inputs and outputs); ``REQUEST`` is one JSON object,
+the rule's ``params.job`` (built from the wildcards alone, so that Snakemake reruns a
+run whose parameters changed), with
+
+``strategy``, ``motivation``, ``seed``
+                 the run;
+``simulation``, ``learner``, ``progress``, ``planner``
+                 the sections of the configuration a run reads;
+``conditional``  (optional) the scenario keys that only decide in some runs
                  (:data:`rliac.scenarios.CONDITIONAL`): when non-empty, the base run
                  (``base_table``, ``base_log``) is copied if its log says they decided
                  nothing (:func:`rliac.scenarios.reuse_base_run`), else simulated.
@@ -29,49 +34,58 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 from rliac.errors import ConfigError
 from rliac.logs import run_logged
 
-KWARGS = (
-    "graph_path",
-    "frames_paths",
-    "centroids_paths",
-    "samples_paths",
-    "strategy",
-    "motivation",
-    "seed",
-    "simulation",
-    "out_table",
-    "out_log",
-    "learner",
-    "progress",
-    "planner",
-)
-"""The keys of a request's ``kwargs``: every argument of the job but its logger."""
+PATHS = {
+    "graph_path": "--graph",
+    "frames_paths": "--frames",
+    "centroids_paths": "--centroids",
+    "samples_paths": "--samples",
+    "out_table": "--table",
+    "out_log": "--mcap",
+}
+"""The job's files: argument of :func:`rliac.explore.jobs.simulate_job` -> option."""
+
+REQUEST = ("strategy", "motivation", "seed", "simulation", "learner", "progress", "planner")
+"""The keys of a request: the job's other arguments (all but its logger)."""
+
+KWARGS = tuple(PATHS) + REQUEST
+"""Every argument of the job but its logger."""
+
+ENVIRONMENT = ("RLIAC_JOB_PYTHON", "RLIAC_SIMULATE_COMMAND")
+"""The variables of the rule's command, ``"$RLIAC_JOB_PYTHON" "$RLIAC_SIMULATE_COMMAND"
+REQUEST ...``: not params, so that a checkout or an interpreter in another folder reruns
+no run (Snakemake reruns a job whose params changed)."""
+
+
+def set_command_environment(python: str, command: str | os.PathLike) -> None:
+    """Set :data:`ENVIRONMENT` for the jobs this process starts: the Python that runs
+    the command and the command's file (the workflow calls it as it parses, also on a
+    cluster's nodes)."""
+    os.environ[ENVIRONMENT[0]] = str(python)
+    os.environ[ENVIRONMENT[1]] = str(command)
 
 
 def parse_request(text: str) -> dict[str, Any]:
-    """The request ``text`` (JSON) checked: its ``kwargs`` hold exactly :data:`KWARGS`,
-    and a non-empty ``conditional`` comes with ``base_table`` and ``base_log``."""
+    """The request ``text`` (JSON) checked: it holds exactly :data:`REQUEST` (and
+    optionally ``conditional``), and a non-empty ``conditional`` comes with
+    ``base_table`` and ``base_log``."""
     try:
         request = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ConfigError(f"simulate: the request is not JSON ({exc})") from None
-    if not isinstance(request, dict) or not isinstance(request.get("kwargs"), dict):
-        raise ConfigError("simulate: the request must be a JSON object with a 'kwargs' object")
-    unknown = sorted(set(request) - {"kwargs", "conditional", "base_table", "base_log"})
-    if unknown:
-        raise ConfigError(f"simulate: unknown request keys {unknown}")
-    kwargs = request["kwargs"]
-    missing = [k for k in KWARGS if k not in kwargs]
-    extra = sorted(set(kwargs) - set(KWARGS))
-    if missing or extra:
-        raise ConfigError(
-            f"simulate: the request's kwargs lack {missing} or have unknown keys {extra}"
-        )
+    if not isinstance(request, dict):
+        raise ConfigError("simulate: the request must be a JSON object")
+    optional = {"conditional", "base_table", "base_log"}
+    missing = [k for k in REQUEST if k not in request]
+    unknown = sorted(set(request) - set(REQUEST) - optional)
+    if missing or unknown:
+        raise ConfigError(f"simulate: the request lacks {missing} or has unknown keys {unknown}")
     conditional = request.get("conditional") or []
     if conditional and not (request.get("base_table") and request.get("base_log")):
         raise ConfigError(
@@ -82,22 +96,41 @@ def parse_request(text: str) -> dict[str, Any]:
 
 
 def request_json(
-    kwargs: Mapping[str, Any],
+    params: Mapping[str, Any],
     conditional: Sequence[str] = (),
     base_table: str | None = None,
     base_log: str | None = None,
 ) -> str:
-    """The request of one job as the command reads it (keys in a fixed order)."""
-    request: dict[str, Any] = {"kwargs": {k: kwargs[k] for k in KWARGS}}
+    """The request of one job (``params`` holds :data:`REQUEST`) as the command reads
+    it: canonical JSON (every object's keys sorted), so that the same job gives the
+    same text whatever the order of the configuration's keys."""
+    request: dict[str, Any] = {k: params[k] for k in REQUEST}
     if conditional:
         request.update(conditional=list(conditional), base_table=base_table, base_log=base_log)
-    return json.dumps(request, sort_keys=False, separators=(",", ":"))
+    return json.dumps(request, sort_keys=True, separators=(",", ":"))
 
 
-def run_request(request: Mapping[str, Any], log_path: str | None, logger: logging.Logger) -> None:
-    """Run one checked request: copy the base run, or simulate (by the warm worker when
-    there is one, else here)."""
-    kwargs = dict(request["kwargs"])
+def command_args(kwargs: Mapping[str, Any]) -> list[str]:
+    """The command's file options for the job of ``kwargs`` (:data:`KWARGS`), as the
+    rule writes them."""
+    args: list[str] = []
+    for key, option in PATHS.items():
+        value = kwargs[key]
+        args += (
+            [option, *map(str, value)] if isinstance(value, list | tuple) else [option, str(value)]
+        )
+    return args
+
+
+def run_request(
+    request: Mapping[str, Any],
+    paths: Mapping[str, Any],
+    log_path: str | None,
+    logger: logging.Logger,
+) -> None:
+    """Run one checked request on its files ``paths`` (:data:`PATHS`): copy the base
+    run, or simulate (by the warm worker when there is one, else here)."""
+    kwargs = {**dict(paths), **{k: request[k] for k in REQUEST}}
     if request["conditional"]:
         from rliac.scenarios import reuse_base_run
 
@@ -127,7 +160,13 @@ def main(argv: Sequence[str] | None = None) -> None:
     ap = argparse.ArgumentParser(
         prog="simulate.py", description="One exploration run of the workflow (rule simulate)."
     )
-    ap.add_argument("request", help="the job as one JSON object (the rule's params.job)")
+    ap.add_argument("request", help="the run and its configuration, one JSON object")
+    for key, option in PATHS.items():
+        many = key.endswith("_paths") and key != "graph_path"
+        ap.add_argument(option, dest=key, required=True, nargs="+" if many else None)
     ap.add_argument("--log", help="the job's log file (default: standard error)")
     args = ap.parse_args(argv)
-    run_logged(args.log, lambda logger: run_request(parse_request(args.request), args.log, logger))
+    paths = {key: getattr(args, key) for key in PATHS}
+    run_logged(
+        args.log, lambda logger: run_request(parse_request(args.request), paths, args.log, logger)
+    )
