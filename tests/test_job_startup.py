@@ -33,10 +33,10 @@ HEAVY = (
 JSON schemas, no protobuf)."""
 
 
-def _loaded_after(code: str) -> list[str]:
-    """The modules of :data:`HEAVY` loaded after ``code`` runs in a fresh interpreter."""
+def _loaded_after(code: str, modules: tuple[str, ...] = HEAVY) -> list[str]:
+    """The modules of ``modules`` loaded after ``code`` runs in a fresh interpreter."""
     probe = (
-        f"{code}\nimport json, sys\nprint(json.dumps([m for m in {HEAVY!r} if m in sys.modules]))"
+        f"{code}\nimport json, sys\nprint(json.dumps([m for m in {modules!r} if m in sys.modules]))"
     )
     proc = subprocess.run(
         [sys.executable, "-c", probe],
@@ -58,22 +58,11 @@ def test_the_simulate_scripts_imports_load_none_of_the_heavy_modules():
 def test_the_simulate_command_hands_a_run_to_the_worker_with_the_standard_library_only():
     """Before it runs a job itself, the command imports neither Snakemake (it is a shell
     command, not a script) nor the simulation's libraries."""
-    probe = (
-        "import sys, json\n"
-        "from rliac.explore.run_command import main, parse_request\n"
-        "import rliac.worker\n"
-        "print(json.dumps(sorted(m.split('.')[0] for m in sys.modules)))"
-    )
-    proc = subprocess.run(
-        [sys.executable, "-c", probe],
-        capture_output=True,
-        text=True,
-        env=dict(os.environ, PYTHONPATH=str(SRC)),
-        check=True,
-    )
-    loaded = set(json.loads(proc.stdout.strip().splitlines()[-1]))
-    assert "rliac" in loaded
-    assert not loaded & {"snakemake", "numpy", "numba", "pandas", "yaml", "mcap"}
+    code = "from rliac.explore.run_command import main, parse_request\nimport rliac.worker"
+    libraries = ("snakemake", "numpy", "numba", "pandas", "yaml", "mcap")
+    assert _loaded_after(code, ("rliac.explore.run_command", *libraries)) == [
+        "rliac.explore.run_command"
+    ]
 
 
 def test_the_light_modules_stay_light():
