@@ -4,7 +4,8 @@ nothing in it (rliac.scenarios), run by the warm worker when there is one
 (rliac.worker), else in this process. A shell command, not a Snakemake script, so that
 no job imports snakemake.script (rliac.explore.run_command):
 
-    python workflow/scripts/simulate.py REQUEST_JSON --log FILE
+    python workflow/scripts/simulate.py REQUEST_JSON --graph G --frames F... \
+        --centroids C... --samples S... --table T --mcap M --log FILE
 """
 
 import sys
