@@ -115,3 +115,37 @@ def test_the_schema_reads_the_same_with_the_c_loader():
     with open(path, encoding="utf-8") as fh:
         pure = yaml.load(fh, Loader=yaml.SafeLoader)
     assert json.dumps(rc.load_schema()) == json.dumps(pure)
+
+
+def test_a_job_run_in_its_own_process_leaves_its_imports_to_no_collection():
+    """Without the warm worker (a cluster's jobs, ``RLIAC_WARM_WORKER=0``) the command
+    imports the simulation itself; the objects the imports made are frozen
+    (``gc.freeze``), so that the garbage collector, on when the run starts, traverses
+    only what the run makes."""
+    code = """
+import gc, json, logging
+import rliac.explore.jobs as jobs
+from rliac.explore.run_command import PATHS, REQUEST, run_request
+seen = {}
+def job(**kwargs):
+    seen.update(enabled=gc.isenabled(), frozen=gc.get_freeze_count(),
+                tracked=len(gc.get_objects()), kwargs=sorted(kwargs))
+jobs.simulate_job = job
+request = {key: None for key in REQUEST}
+request["conditional"] = []
+run_request(request, {key: key for key in PATHS}, None, logging.getLogger("probe"))
+seen["kwargs"] = seen["kwargs"] == sorted([*PATHS, *REQUEST, "logger"])
+print(json.dumps(seen))
+"""
+    proc = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(SRC), "RLIAC_WARM_WORKER": "0"},
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    seen = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert seen["kwargs"] and seen["enabled"]
+    assert seen["frozen"] > 50_000  # numpy's, numba's, pandas' objects...
+    assert seen["tracked"] < seen["frozen"] / 20  # ...and not those a collection visits

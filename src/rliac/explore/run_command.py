@@ -32,6 +32,7 @@ standard error and exit status 1; an unexpected error keeps its traceback
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import logging
 import os
@@ -151,8 +152,16 @@ def run_request(
         if status:
             raise SystemExit(status)
         return
-    from rliac.explore.jobs import simulate_job  # the simulation's imports, only when it runs
-
+    # The simulation's imports, only when it runs.  What they make (about 200 000
+    # objects: numba's, pandas', the kernels') lives as long as the process, so the
+    # garbage collector is kept off while they run and then told to leave them alone
+    # (gc.freeze): its full collections traverse only the run's own objects.
+    gc.disable()
+    try:
+        from rliac.explore.jobs import simulate_job
+    finally:
+        gc.freeze()
+        gc.enable()
     simulate_job(**kwargs, logger=logger)
 
 
