@@ -93,7 +93,8 @@ scenarios:
     # Defined, not run by default: a check of how closely the planner's 1000 simulated
     # episodes approach the exact values, not a choice on which the paper, the authors'
     # code and other readings differ (it changed no verdict on 2026-12-24, README); its
-    # 100 runs of RL-IAC are about 7 min of the 2 cores. Add it to `run` to include it.
+    # 100 runs of RL-IAC are about 7 min of the 2 cores of a Zen 1 machine. Add it to
+    # `run` to include it.
     planner_exact:
       description: RL-IAC's planner solved exactly (value iteration), not by 1000 simulated episodes
       planner: {mode: exact}
