@@ -35,7 +35,7 @@ that has some (the main file and each ``@<tag>`` one)::
     snakemake --cores 2 results/ci/tables/summary.tsv --configfile config/ci.yaml
     rliac regression refresh results/ci/tables/summary.tsv
     rliac regression refresh results/ci/tables/summary.tsv \
-        --expected tests/regression/ci_summary@znver3.tsv   # and @znver1 on that CPU
+        --expected tests/regression/ci_summary@znver3.tsv   # @znver1, @znver5 on theirs
 """
 
 from __future__ import annotations
