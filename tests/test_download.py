@@ -22,6 +22,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
+from rliac.data import download as download_module
 from rliac.data.download import (
     MARKER,
     Archive,
@@ -553,6 +554,8 @@ def test_cve_2025_4517_pattern_is_a_real_attack_on_the_bare_data_filter(
 ) -> None:
     """The archive above is the real attack: Python's own ``'data'`` filter, alone,
     lets it overwrite the victim (on a Python without the fix)."""
+    if not hasattr(tarfile, "data_filter"):
+        pytest.skip("this Python's tarfile has no extraction filters (< 3.11.4)")
     archive, victim, out = _cve_layout(tmp_path)
     try:
         with tarfile.open(archive) as tf:
@@ -560,6 +563,113 @@ def test_cve_2025_4517_pattern_is_a_real_attack_on_the_bare_data_filter(
     except (tarfile.FilterError, OSError) as exc:
         pytest.skip(f"this Python's tarfile refuses the pattern itself ({exc})")
     assert victim.read_text() == "overwritten by the archive\n"
+
+
+@pytest.fixture
+def without_filters(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Extract as on a Python without tarfile's extraction filters (3.11.0-3.11.3)."""
+    monkeypatch.setattr(download_module, "_HAS_DATA_FILTER", False)
+    monkeypatch.setattr(download_module, "_REFUSED", download_module._UnsafeMemberError)
+
+
+def _tar_with_modes(files: dict[str, bytes], modes: dict[str, int]) -> bytes:
+    """A plain tar of ``files``, each member with its mode in ``modes`` (default
+    0o644), an owner that does not exist here, and a folder of mode 0o777."""
+    buf = io.BytesIO()
+    with tarfile.open(fileobj=buf, mode="w") as tf:
+        folder = tarfile.TarInfo("rgbd-scenes/desk")
+        folder.type, folder.mode = tarfile.DIRTYPE, 0o777
+        tf.addfile(folder)
+        for name, data in files.items():
+            info = tarfile.TarInfo(name)
+            info.size, info.mode = len(data), modes.get(name, 0o644)
+            info.uid = info.gid = 54321
+            info.uname = info.gname = "nobody-from-the-archive"
+            tf.addfile(info, io.BytesIO(data))
+    return buf.getvalue()
+
+
+#: file modes in an archive -> the modes the 'data' filter gives them
+FILTERED_MODES = {
+    0o4777: 0o755,  # setuid and world-writable: neither
+    0o2775: 0o755,  # setgid and group-writable: neither
+    0o644: 0o644,
+    0o400: 0o600,  # the owner may write
+    0o011: 0o600,  # executable by group and others only: by none
+    0o1700: 0o700,  # sticky: no
+}
+
+
+def test_extraction_without_filters_changes_modes_and_owners_as_the_filter_does(
+    tmp_path: Path, without_filters: None
+) -> None:
+    files = dataset_files()
+    names = sorted(files)
+    modes = dict(zip(names, FILTERED_MODES, strict=False))
+    archive = tmp_path / "modes.tar"
+    archive.write_bytes(_tar_with_modes(files, modes))
+    root = safe_extract(archive, tmp_path / "out" / "ds")
+    assert_same_files(root, files)
+    for name, mode in modes.items():
+        got = stat.S_IMODE((root / name).stat().st_mode)
+        assert got == FILTERED_MODES[mode], (name, oct(mode), oct(got))
+    folder = (root / "rgbd-scenes" / "desk").stat()
+    assert stat.S_IMODE(folder.st_mode) & 0o022 == 0
+    assert (folder.st_uid, folder.st_gid) == (os.getuid(), os.getgid())
+    for name in names:
+        st = (root / name).stat()
+        assert (st.st_uid, st.st_gid) == (os.getuid(), os.getgid())
+
+
+@pytest.mark.skipif(not hasattr(tarfile, "data_filter"), reason="no extraction filters")
+def test_the_filter_gives_the_modes_of_the_extraction_without_it(tmp_path: Path) -> None:
+    """The other half of the test above: what Python's 'data' filter itself makes of the
+    same archive, so that the two extractions are known to agree."""
+    files = dataset_files()
+    modes = dict(zip(sorted(files), FILTERED_MODES, strict=False))
+    archive = tmp_path / "modes.tar"
+    archive.write_bytes(_tar_with_modes(files, modes))
+    root = safe_extract(archive, tmp_path / "out" / "ds")
+    for name, mode in modes.items():
+        got = stat.S_IMODE((root / name).stat().st_mode)
+        assert got == FILTERED_MODES[mode], (name, oct(mode), oct(got))
+
+
+@pytest.mark.parametrize("case", [*HOSTILE_TARS, "tar symlink", "tar hardlink"])
+def test_hostile_tar_refused_without_filters(
+    case: str, tmp_path: Path, without_filters: None
+) -> None:
+    member = HOSTILE_TARS[case](tmp_path) if case in HOSTILE_TARS else LINKS_INSIDE[case][1][0]
+    archive = tmp_path / "hostile.tar"
+    archive.write_bytes(make_tar(dataset_files(), "w", extra=[member]))
+    with pytest.raises(DownloadError, match="Nothing was extracted") as info:
+        safe_extract(archive, tmp_path / "out" / "ds")
+    assert str(archive) in str(info.value) and member[0].name in str(info.value)
+    assert listing(tmp_path / "out") == []
+
+
+def test_a_member_refused_while_writing_without_filters(
+    tmp_path: Path, without_filters: None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The check made again just before a member is written (here made to fail for the
+    third member) refuses it, names it, and leaves no extraction behind."""
+    files = dataset_files()
+    archive = tmp_path / "a.tar"
+    archive.write_bytes(make_tar(files, "w"))
+    check = download_module._tar_member_problem
+    calls: list[str] = []
+
+    def third_fails(member: tarfile.TarInfo, target: str) -> str | None:
+        calls.append(member.name)
+        if len(calls) == len(files) + 3:  # every member once, then the third again
+            return "changed while extracting"
+        return check(member, target)
+
+    monkeypatch.setattr(download_module, "_tar_member_problem", third_fails)
+    with pytest.raises(DownloadError, match="changed while extracting") as info:
+        safe_extract(archive, tmp_path / "out" / "ds")
+    assert calls[len(files) + 2] in str(info.value)
+    assert listing(tmp_path / "out") == []
 
 
 @pytest.mark.parametrize("kind", ["tar.gz", "tar", "zip"])

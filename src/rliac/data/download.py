@@ -14,8 +14,10 @@ folder, e.g. CVE-2025-4517, which defeats the ``'data'`` filter of Python < 3.11
 absolute paths, no ``..``, no device files, and every member's resolved destination
 must lie inside the extraction folder; a tar archive must end with its end-of-archive
 marker (an archive cut short between two members is refused).  The ``'data'`` filter
-is applied on top.  A download never deletes what it did not make: the extraction
-folder must be absent, empty or an earlier extraction (it holds :data:`MARKER`).
+is applied on top (Python 3.11.4 and newer; on older 3.11 releases, which lack
+extraction filters, members get the same changes of mode and owner here).  A download
+never deletes what it did not make: the extraction folder must be absent, empty or an
+earlier extraction (it holds :data:`MARKER`).
 
 Without network access, download the archives by other means and put them in the
 cache directory (they are picked up there), or extract them and set the
@@ -25,6 +27,7 @@ configuration key ``dataset.root`` to the folder that holds the scene folders.
 from __future__ import annotations
 
 import contextlib
+import copy
 import hashlib
 import http.client
 import json
@@ -47,7 +50,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rliac.atomic import atomic_dir, atomic_path
-from rliac.errors import ConfigError, DataError, DownloadError, RliacError
+from rliac.errors import ConfigError, DataError, DownloadError
 from rliac.formats.frames import index_dataset
 from rliac.progressbar import Progress
 
@@ -377,12 +380,22 @@ def download(
 # --------------------------------------------------------------------------- extraction
 
 
-class _UnsafeMemberError(tarfile.FilterError):
+#: Whether :mod:`tarfile` has extraction filters (PEP 706: Python 3.11.4 and newer). Without
+#: them, members are checked and sanitised here (:func:`_sanitised`) instead.
+_HAS_DATA_FILTER = hasattr(tarfile, "data_filter")
+
+
+class _UnsafeMemberError(getattr(tarfile, "FilterError", tarfile.TarError)):
     """A tar member refused before the standard ``'data'`` filter is even applied."""
 
     def __init__(self, tarinfo: tarfile.TarInfo, reason: str) -> None:
         self.tarinfo = tarinfo
         super().__init__(f"{tarinfo.name!r} {reason}")
+
+
+#: What refuses a member during extraction: the filters' errors, ours among them (without
+#: filters only ours, whose base is then every tar error).
+_REFUSED = tarfile.FilterError if _HAS_DATA_FILTER else _UnsafeMemberError
 
 
 def _unsafe_member_name(name: str) -> str | None:
@@ -454,6 +467,36 @@ def _tar_filter(member: tarfile.TarInfo, dest: str) -> tarfile.TarInfo | None:
     if problem is not None:
         raise _UnsafeMemberError(member, problem)
     return tarfile.data_filter(member, dest)
+
+
+def _sanitised(member: tarfile.TarInfo) -> tarfile.TarInfo:
+    """A copy of the checked file or folder ``member`` changed as the ``'data'`` filter
+    changes it, for Pythons without extraction filters (< 3.11.4): no setuid, setgid or
+    sticky bit and no write bit for group or others; a file its owner may read and write,
+    executable by none if not by its owner; a folder ``rwxr-xr-x`` (the filter leaves a
+    folder's mode to the umask); no owner from the archive (files belong to whoever
+    extracts)."""
+    safe = copy.copy(member)
+    if member.isdir():
+        safe.mode = 0o755
+    else:
+        mode = member.mode & 0o755
+        if not mode & 0o100:
+            mode &= ~0o111
+        safe.mode = mode | 0o600
+    safe.uid, safe.gid = os.getuid(), os.getgid()
+    safe.uname = safe.gname = ""
+    return safe
+
+
+def _checked_again(members: Iterator[tarfile.TarInfo], root: str) -> Iterator[tarfile.TarInfo]:
+    """``members`` checked again just before each is written (as :func:`_tar_filter`
+    does), then sanitised (:func:`_sanitised`): the extraction without filters."""
+    for member in members:
+        problem = _tar_member_problem(member, root)
+        if problem is not None:
+            raise _UnsafeMemberError(member, problem)
+        yield _sanitised(member)
 
 
 def _is_zip(archive: Path) -> bool:
@@ -534,8 +577,6 @@ def _extract_tar(archive: Path, target: Path, log: logging.Logger) -> None:
     Every member is read and checked (:func:`_tar_member_problem`) and the archive's
     end is checked before anything is written.
     """
-    if not hasattr(tarfile, "data_filter"):  # pragma: no cover (Python < 3.11.4)
-        raise RliacError("Extracting tar archives safely needs Python 3.11.4 or newer.")
     root = os.path.realpath(target)
     with open(archive, "rb") as raw:
         tf = _open_tar(archive, raw)
@@ -564,8 +605,11 @@ def _extract_tar(archive: Path, target: Path, log: logging.Logger) -> None:
                         progress.update()
 
                 try:
-                    tf.extractall(target, members=counted(), filter=_tar_filter)
-                except tarfile.FilterError as exc:
+                    if _HAS_DATA_FILTER:
+                        tf.extractall(target, members=counted(), filter=_tar_filter)
+                    else:
+                        tf.extractall(target, members=_checked_again(counted(), root))
+                except _REFUSED as exc:
                     member = getattr(exc, "tarinfo", None)
                     name = member.name if member is not None else "?"
                     detail = str(exc)
