@@ -1,10 +1,11 @@
 """How often the claims' rules give a wrong verdict, by seeds per group (Monte Carlo).
 
-The claims (:mod:`rliac.analysis.claims`) grade effects by percentile bootstrap over
-seeds; a percentile bootstrap is somewhat liberal with few values. This script measures
-it on normal samples (mean 0.5, standard deviation 0.05, the scale of a time-averaged
-error), with the rules and parameters of the claims table (``alpha``, the margin,
-``bootstrap`` resamples), for several numbers of seeds per group:
+The claims (:mod:`rliac.analysis.claims`) grade effects by bootstrap over seeds; a plain
+percentile bootstrap is somewhat liberal with few values, which the expanded percentile
+bootstrap (the default) corrects. This script measures either (``--interval``) on normal
+samples (mean 0.5, standard deviation 0.05, the scale of a time-averaged error), with
+the rules and parameters of the claims table (``alpha``, the margin, ``bootstrap``
+resamples), for several numbers of seeds per group:
 
 ``better, no difference``
     both groups from the same distribution: how often ``better`` holds, and how often it
@@ -29,7 +30,8 @@ each correction of ``results.multiple_testing`` (``none``, ``holm``):
 
 The two groups of a row may share their seeds (``--correlation``: the correlation of
 their values seed by seed, as the runs of one seed share its random streams) and be
-graded paired by seed or each on its own (``--pairing``, ``results.pairing``).
+graded paired by seed or each on its own (``--pairing``, ``results.pairing``), with the
+expanded or the plain percentile bootstrap (``--interval``, ``results.interval``).
 
 Every draw comes from one numpy Generator (``--seed``), so a run is reproducible. Run as
 ``python benchmarks/claims_calibration.py [--replications R] [--seeds 5 10 20]
@@ -52,6 +54,7 @@ from rliac.analysis.claims import (
     EQUIVALENT,
     HOLDS,
     INCONCLUSIVE,
+    INTERVALS,
     PAIRINGS,
     ClaimParams,
     after_correction,
@@ -88,6 +91,7 @@ def claim_params(args) -> ClaimParams:
         min_seeds=2,
         bootstrap=args.bootstrap,
         pairing=args.pairing,
+        interval=args.interval,
     )
 
 
@@ -179,6 +183,12 @@ def main() -> None:
         default="none",
         help="results.pairing of the grading: seed (paired bootstrap) or none",
     )
+    ap.add_argument(
+        "--interval",
+        choices=INTERVALS,
+        default="expanded",
+        help="results.interval of the grading: expanded (the default) or percentile",
+    )
     args = ap.parse_args()
     if not -1 < args.correlation < 1:
         ap.error(f"--correlation must be in (-1, 1), got {args.correlation}")
@@ -187,7 +197,8 @@ def main() -> None:
     print(
         f"{r} replications, {args.bootstrap} resamples, alpha {args.alpha:g}, margin "
         f"{args.margin:g}; samples N({mean}, {sd}), correlated {args.correlation:g} by "
-        f"seed, pairing {args.pairing}; nominal error rate {args.alpha:g}"
+        f"seed, pairing {args.pairing}, interval {args.interval}; nominal error rate "
+        f"{args.alpha:g}"
     )
     print(
         f"{'seeds':>5}  {'no diff: holds':>14}  {'contradicted':>12}  {'10 % effect: holds':>18}"

@@ -90,6 +90,11 @@ scenarios:
         every group a claim compares resampled on its own, not paired by seed (the
         runs of one seed share its random streams)
       results: {pairing: none}
+    percentile_interval:
+      description: >-
+        the claims' p-values and intervals from the plain percentile bootstrap, not
+        widened for the number of seeds (the expanded percentile bootstrap)
+      results: {interval: percentile}
     # Defined, not run by default: a check of how closely the planner's 1000 simulated
     # episodes approach the exact values, not a choice on which the paper, the authors'
     # code and other readings differ (it changed no verdict on 2026-12-24, README); its
@@ -113,3 +118,4 @@ scenarios:
     - time_aware_planner
     - each_claim_alone
     - unpaired
+    - percentile_interval

@@ -23,12 +23,15 @@ from rliac.analysis.claims import (
     Estimate,
     Sweep,
     after_correction,
+    bootstrap,
     check_claim_seeds,
     claim_seed_runs,
     claims_by_seed_block,
     combos_read,
     each_graph,
     evaluate_claims,
+    expanded_level,
+    expanded_p,
     graded,
     holm,
     ordering_claim,
@@ -308,7 +311,66 @@ def test_a_true_difference_holds():
     assert 0 < row.ci_low < row.effect < row.ci_high
     assert row.p_value < 0.05 and row.p_contra > 0.5
     assert_interval_agrees(row)
-    assert "90 % CI, 10000 resamples" in row.statistic
+    assert "90 % expanded percentile CI, 10000 resamples" in row.statistic
+
+
+@pytest.mark.parametrize("n", [5, 10, 20, 400])
+def test_the_expanded_p_value_of_a_normal_bootstrap_is_the_t_test(n: int):
+    # A mean's percentile bootstrap spreads as the plug-in standard error s sqrt((n-1)/n)
+    # / sqrt(n): for a t statistic t, its share of resamples below 0 is Phi(-t sqrt(n /
+    # (n - 1))), and the expansion turns it into the t-test's one-sided p-value.
+    for t in (0.3, 1.0, 1.8, 3.0):
+        q = stats.norm.cdf(-t * math.sqrt(n / (n - 1)))
+        assert expanded_p(q, n) == pytest.approx(stats.t.sf(t, n - 1), rel=1e-9)
+        assert expanded_p(q, n) > q  # wider: more conservative
+    assert expanded_p(0.5, n) == pytest.approx(0.5)
+    assert (expanded_p(0.0, n), expanded_p(1.0, n)) == (0.0, 1.0)
+    for alpha in (0.01, 0.05, 0.2):
+        level = expanded_level(alpha, n)
+        assert level < alpha and expanded_p(level, n) == pytest.approx(alpha, rel=1e-9)
+
+
+def test_the_expanded_bootstrap_of_a_mean_matches_the_t_test_on_real_resamples():
+    # 10 values, the test "mean > 0": the plain percentile bootstrap is liberal (smaller
+    # p than the t-test's), the expanded one agrees with the t-test within resampling
+    # noise, and its interval is wider, its bounds still the one-sided tests
+    x = np.random.default_rng(5).normal(0.3, 1.0, 10)
+    exact = stats.ttest_1samp(x, 0.0, alternative="greater").pvalue
+    assert 0.02 < exact < 0.3  # the sample is a case where the difference shows
+
+    def mean(v, axis=-1):
+        return np.mean(v, axis=axis)
+
+    est = {}
+    for interval in ("percentile", "expanded"):
+        params = ClaimParams(horizon_s=1.0, bootstrap=100_000, interval=interval)
+        est[interval] = bootstrap([x], mean, params, np.random.default_rng(0))
+    plain, wide = est["percentile"], est["expanded"]
+    assert (plain.n, wide.n) == (None, 10)
+    np.testing.assert_array_equal(plain.boot, wide.boot)  # the same resamples
+    assert plain.p_at_most(0.0) < 0.85 * exact
+    assert wide.p_at_most(0.0) == pytest.approx(exact, rel=0.1)
+    (lo_p, hi_p), (lo_w, hi_w) = plain.interval(0.05), wide.interval(0.05)
+    assert lo_w < lo_p < hi_p < hi_w
+    for bound in (lo_w - 1e-9, lo_w + 1e-9):
+        assert (bound < lo_w) == (wide.p_at_most(bound) < 0.05)
+
+
+def test_the_interval_method_is_checked_and_named_in_the_statistic():
+    with pytest.raises(ConfigError, match="results.interval: expected one of expanded, perc"):
+        ClaimParams(horizon_s=H, interval="bca")
+    iac, rnd = around(0.4915, seed=21), around(0.50, seed=11)
+    runs = constructed({("short", "iac", "progress"): iac, ("short", "rnd", "progress"): rnd})
+    claims = [claim_of("fig7-iac-beats-rnd")]
+    rows = {}
+    for interval in ("percentile", "expanded"):
+        table = evaluate_claims(runs, ClaimParams(horizon_s=H, interval=interval), claims)
+        rows[interval] = by_id(table)[("fig7-iac-beats-rnd", "short")]
+    plain, wide = rows["percentile"], rows["expanded"]
+    assert "90 % percentile CI" in plain.statistic
+    assert "90 % expanded percentile CI" in wide.statistic
+    assert plain.effect == wide.effect and plain.p_value < wide.p_value
+    assert wide.ci_low < plain.ci_low and plain.ci_high < wide.ci_high
 
 
 def test_no_difference_is_inconclusive():
@@ -483,11 +545,11 @@ def test_holm_adjusted_p_values_reject_as_the_step_down_procedure():
 
 
 def marginal_runs() -> dict:
-    """Short-corridor runs where IAC beats RND by 1.4 % with a seed-to-seed spread of 2 %
+    """Short-corridor runs where IAC beats RND by 1.7 % with a seed-to-seed spread of 2 %
     (significant alone, not among several claims), RND+learn beats IAC by 20 % (strong),
     and RL-IAC backward and forward do not differ; on the long corridor, only IAC and RND
     (the same values)."""
-    rnd, iac = around(0.50, seed=11), around(0.493, seed=21)
+    rnd, iac = around(0.50, seed=11), around(0.4915, seed=21)
     return constructed(
         {
             ("short", "rnd", "progress"): rnd,

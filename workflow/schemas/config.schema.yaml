@@ -467,6 +467,16 @@ properties:
           bootstrap: the seeds the groups share are drawn together, since the runs of
           one seed share its random streams and their errors are correlated), or none
           (each group resampled on its own). Only the claims read it.
+      interval:
+        type: string
+        enum: [expanded, percentile]
+        default: expanded
+        description: >-
+          How the bootstrap distribution gives the claims' p-values and intervals:
+          expanded (the percentile bootstrap widened for small samples, Hesterberg's
+          expanded percentile: for a mean of normal values exactly the t-test), or
+          percentile (the plain percentile bootstrap, liberal with few seeds). Only the
+          claims read it.
       claim_seeds:
         type: [object, "null"]
         default: {}

@@ -32,15 +32,16 @@ config/ablation.yaml) without a configuration that makes ``rliac_backward`` time
 
 Verdicts and effects
 --------------------
-Every effect is computed over seeds (one value per run) and comes with a percentile
-bootstrap confidence interval at level ``1 - 2 alpha`` (90 % for ``alpha = 0.05``):
+Every effect is computed over seeds (one value per run) and comes with a bootstrap
+confidence interval at level ``1 - 2 alpha`` (90 % for ``alpha = 0.05``):
 ``params.bootstrap`` resamples, seeds drawn with replacement, from a
 numpy Generator seeded by (``params.seed``, claim id, graph), so equal inputs give
 identical tables and one row does not depend on the others. The interval's bounds are the
 one-sided tests at level ``alpha``: ``p_value`` is the share of resamples on the wrong
-side of the claim's bound (the claim holds iff ``p_value < alpha``, iff the interval is on
-the claim's side of the bound) and ``p_contra`` the same for the opposite statement
-(contradicted iff ``p_contra < alpha``). The groups a claim compares are resampled
+side of the claim's bound, expanded for small samples (below; the claim holds iff
+``p_value < alpha``, iff the interval is on the claim's side of the bound) and
+``p_contra`` the same for the opposite statement (contradicted iff ``p_contra <
+alpha``). The groups a claim compares are resampled
 together, paired by seed (``params.pairing == "seed"``, the default): their runs of one
 seed share its random streams, so their values are correlated, and each resample draws
 seed numbers and takes every group's value of them (:func:`paired_values`: the seeds all
@@ -55,10 +56,16 @@ Verdicts are three-way, plus ``not tested``:
     neither, or fewer than ``params.min_seeds`` seeds in a compared group (the
     bootstrap of two or three values is no evidence).
 
-A percentile bootstrap is somewhat liberal with few values: with no true difference, a
-``better`` claim holds in about 7.5 % of experiments of 10 seeds per group, 6 % of 20 and
-5 % of 30, for a nominal 5 % (``benchmarks/claims_calibration.py`` measures it); claims
-over several pairs are more conservative (every pair must hold).
+The p-values and intervals are those of the expanded percentile bootstrap
+(``params.interval == "expanded"``, the default; :func:`expanded_p`): the plain
+percentile bootstrap is liberal with few values (with no true difference, a ``better``
+claim holds in about 7.5 % of experiments of 10 seeds per group, 6 % of 20 and 5 % of
+30, for a nominal 5 %), because its spread is the plug-in standard error's and its tails
+are normal; the expansion widens it by Student's t with ``n - 1`` degrees of freedom,
+``n`` the seeds of the smallest compared sample, and for a mean of normal values gives
+exactly the t-test. ``"percentile"`` keeps the plain percentile bootstrap
+(``benchmarks/claims_calibration.py`` measures both). Claims over several pairs are
+more conservative (every pair must hold).
 
 Many claims at once
 -------------------
@@ -191,6 +198,11 @@ CORRECTIONS = (HOLM, NO_CORRECTION)
 #: ``none`` resamples each group on its own
 BY_SEED, UNPAIRED = "seed", "none"
 PAIRINGS = (BY_SEED, UNPAIRED)
+#: how the bootstrap distribution gives p-values and intervals (``results.interval``):
+#: ``expanded``, the percentile bootstrap widened for small samples (:func:`expanded_p`),
+#: or ``percentile``, the plain percentile bootstrap
+EXPANDED, PERCENTILE = "expanded", "percentile"
+INTERVALS = (EXPANDED, PERCENTILE)
 
 
 def _whole(x: object) -> bool:
@@ -260,7 +272,9 @@ class ClaimParams:
     of the claim) or claim id -> {graph: seeds}; ``pairing``: how a comparison of
     groups is resampled (:data:`PAIRINGS`): ``seed``, the seeds the groups share drawn
     together (a paired bootstrap: the runs of one seed share their random streams,
-    so their errors are correlated), or ``none``, each group on its own."""
+    so their errors are correlated), or ``none``, each group on its own; ``interval``:
+    how p-values and intervals come from the bootstrap distribution
+    (:data:`INTERVALS`): ``expanded`` (:func:`expanded_p`) or ``percentile``."""
 
     horizon_s: float
     alpha: float = 0.05
@@ -277,8 +291,13 @@ class ClaimParams:
     claim_seeds: Mapping[str, Any] | tuple[tuple[str, str, int], ...] = ()
     first_seed: int = 0
     pairing: str = BY_SEED
+    interval: str = EXPANDED
 
     def __post_init__(self) -> None:
+        if self.interval not in INTERVALS:
+            raise ConfigError(
+                f"results.interval: expected one of {', '.join(INTERVALS)}, got {self.interval!r}"
+            )
         if self.pairing not in PAIRINGS:
             raise ConfigError(
                 f"results.pairing: expected one of {', '.join(PAIRINGS)}, got {self.pairing!r}"
@@ -378,6 +397,7 @@ class ClaimParams:
             claim_seeds=results.get("claim_seeds") or {},
             first_seed=int(simulation.get("first_seed", cls.first_seed)),
             pairing=str(results.get("pairing", cls.pairing)),
+            interval=str(results.get("interval", cls.interval)),
         )
 
     def read_as(self, strategy: str) -> str:
@@ -588,34 +608,73 @@ def only(graph: str) -> Callable[[Sequence[str], ClaimParams], list[str]]:
 # --- statistics -----------------------------------------------------------------------
 
 
+def expanded_p(q: float, n: int) -> float:
+    """The one-sided p-value of the expanded percentile bootstrap (Hesterberg, "What
+    teachers should know about the bootstrap", The American Statistician 69, 2015) from
+    the plain percentile bootstrap's ``q`` (the share of resamples on the wrong side of
+    a bound) on samples of ``n`` values: ``T(n - 1)(Phi^-1(q) sqrt((n - 1) / n))``, with
+    ``T(n - 1)`` Student's t distribution function and ``Phi`` the normal one.
+
+    The percentile bootstrap of a mean spreads as the plug-in standard error, too
+    narrow by ``sqrt((n - 1) / n)``, and its tails are normal where Student's t's are
+    heavier, so with few seeds it is liberal (a 5 % test rejects a true null about 7.5 %
+    of the time at 10 values). The expansion undoes both: for the mean of normal values
+    it is exactly the one-sample t-test, and it keeps the bootstrap's shape otherwise.
+    It is monotone in ``q``; ``q = 0`` stays 0 and ``q = 1`` stays 1."""
+    from scipy import special
+
+    if n < 2 or not 0 < q < 1:
+        return float(q)
+    return float(special.stdtr(n - 1, special.ndtri(q) * math.sqrt((n - 1) / n)))
+
+
+def expanded_level(alpha: float, n: int) -> float:
+    """The share ``q`` of resamples at which :func:`expanded_p` is ``alpha``: the
+    quantile level of the expanded percentile interval's bound at ``1 - 2 alpha``,
+    ``Phi(T(n - 1)^-1(alpha) sqrt(n / (n - 1)))`` (``alpha`` itself when ``n < 2``)."""
+    from scipy import special
+
+    if n < 2:
+        return float(alpha)
+    return float(special.ndtr(special.stdtrit(n - 1, alpha) * math.sqrt(n / (n - 1))))
+
+
 @dataclass(frozen=True)
 class Estimate:
     """An effect and its bootstrap distribution: ``effect`` (the statistic on the data),
-    ``boot`` (B,) float64 (the statistic on each resample; NaN where undefined)."""
+    ``boot`` (B,) float64 (the statistic on each resample; NaN where undefined), ``n``:
+    the seeds of the smallest sample when p-values and intervals are expanded for small
+    samples (:func:`expanded_p`, ``results.interval: expanded``), None for the plain
+    percentile bootstrap."""
 
     effect: float
     boot: np.ndarray
+    n: int | None = None
+
+    def _p(self, q: float) -> float:
+        return q if self.n is None else expanded_p(q, self.n)
 
     def p_at_most(self, bound: float) -> float:
-        """Share of resamples with effect <= ``bound`` (undefined ones included): the
-        one-sided p-value of "effect > bound"."""
+        """The one-sided p-value of "effect > bound": the share of resamples with effect
+        <= ``bound`` (undefined ones included), expanded if ``n`` is set."""
         b = self.boot
-        return float(np.mean(np.isnan(b) | (b <= bound)))
+        return self._p(float(np.mean(np.isnan(b) | (b <= bound))))
 
     def p_at_least(self, bound: float) -> float:
-        """Share of resamples with effect >= ``bound`` (undefined ones included): the
-        one-sided p-value of "effect < bound"."""
+        """The one-sided p-value of "effect < bound": the share of resamples with effect
+        >= ``bound`` (undefined ones included), expanded if ``n`` is set."""
         b = self.boot
-        return float(np.mean(np.isnan(b) | (b >= bound)))
+        return self._p(float(np.mean(np.isnan(b) | (b >= bound))))
 
     def interval(self, alpha: float) -> tuple[float, float]:
-        """The percentile interval at level ``1 - 2 alpha``, its bounds the one-sided
-        tests: ``low > t`` iff ``p_at_most(t) < alpha`` and ``high < t`` iff
+        """The (expanded) percentile interval at level ``1 - 2 alpha``, its bounds the
+        one-sided tests: ``low > t`` iff ``p_at_most(t) < alpha`` and ``high < t`` iff
         ``p_at_least(t) < alpha``. Undefined resamples count against either bound; a
         bound they decide is NaN."""
         b = self.boot
-        low = np.quantile(np.where(np.isnan(b), -np.inf, b), alpha, method="inverted_cdf")
-        high = -np.quantile(np.where(np.isnan(b), -np.inf, -b), alpha, method="inverted_cdf")
+        level = alpha if self.n is None else expanded_level(alpha, self.n)
+        low = np.quantile(np.where(np.isnan(b), -np.inf, b), level, method="inverted_cdf")
+        high = -np.quantile(np.where(np.isnan(b), -np.inf, -b), level, method="inverted_cdf")
         return (
             float(low) if np.isfinite(low) else math.nan,
             float(high) if np.isfinite(high) else math.nan,
@@ -659,7 +718,8 @@ def bootstrap(
         )
     boot = np.asarray(res.bootstrap_distribution, float)
     boot[~np.isfinite(boot)] = math.nan
-    return Estimate(effect if math.isfinite(effect) else math.nan, boot)
+    n = min(len(s) for s in samples) if params.interval == EXPANDED else None
+    return Estimate(effect if math.isfinite(effect) else math.nan, boot, n)
 
 
 def paired_values(
@@ -764,7 +824,8 @@ def graded(
 
 
 def _level(params: ClaimParams, rule: str, paired: bool = False) -> str:
-    text = f"{100 * params.confidence:g} % CI, {params.bootstrap} resamples"
+    method = "expanded percentile" if params.interval == EXPANDED else "percentile"
+    text = f"{100 * params.confidence:g} % {method} CI, {params.bootstrap} resamples"
     if paired:
         text += ", paired by seed"
     if rule in (MUCH_BETTER, EQUIVALENT):
@@ -870,7 +931,7 @@ def _ordering_text(lower: Sequence[Arm], higher: Sequence[Arm], metric: Metric, 
             f"if a pair is significantly reversed (p_contra = {k} x the smallest, "
             "Bonferroni); effect and CI of the deciding pair"
         )
-    return f"{effect}; {_RULE_TEXT[rule]}; percentile bootstrap over seeds; {metric.meaning}"
+    return f"{effect}; {_RULE_TEXT[rule]}; bootstrap over seeds; {metric.meaning}"
 
 
 def ordering_claim(
@@ -1067,7 +1128,7 @@ CLAIMS: list[Claim] = [
         "named below; holds if p_value < alpha, never contradicted (the test cannot show "
         "that rooms learn alike); effect = 1 - the smallest / the largest of the rooms' "
         "mean errors (how much lower the easiest room's error is than the hardest's), CI by "
-        "percentile bootstrap over seeds (a spread is never negative: its CI is no test)",
+        "bootstrap over seeds (a spread is never negative: its CI is no test)",
         _fig6_graph,
         _fig6_runs,
         _fig6_test,
@@ -1167,7 +1228,7 @@ CLAIMS: list[Claim] = [
         MUCH_BETTER,
         "gap(graph) = 1 - mean AUC(progress) / the smallest mean AUC among error, novelty, "
         "uncertainty (RL-IAC backward), the relative advantage of progress; effect = "
-        f"gap(long) - gap(short); {_RULE_TEXT[MUCH_BETTER]}; percentile bootstrap over "
+        f"gap(long) - gap(short); {_RULE_TEXT[MUCH_BETTER]}; bootstrap over "
         "seeds of the 8 graph x motivation groups; "
         f"{AUC_TIME.meaning}",
         only("both"),
@@ -1193,7 +1254,7 @@ CLAIMS: list[Claim] = [
         "regions.",
         EQUIVALENT,
         "effect = mean corridor share(novelty) / the corridor's share of the graph's "
-        f"regions - 1 (RL-IAC backward); {_RULE_TEXT[EQUIVALENT]}; percentile bootstrap "
+        f"regions - 1 (RL-IAC backward); {_RULE_TEXT[EQUIVALENT]}; bootstrap "
         f"over seeds; {CORRIDOR.meaning}",
         only("long"),
         lambda graph, params: [(graph, *_MOT["novelty"])],

@@ -57,8 +57,9 @@ for the claims and how each is graded).
     way, in the unit the statistic states (mostly a relative difference of means over
     seeds: 0.2 = 20 % lower; dimensionless). Empty when not tested.
 ``ci_low``, ``ci_high``
-    its percentile bootstrap confidence interval over seeds, at level ``1 - 2 alpha``
-    (each bound a one-sided test at level ``alpha``); empty when not computed.
+    its bootstrap confidence interval over seeds (``results.interval``: expanded or plain
+    percentile), at level ``1 - 2 alpha`` (each bound a one-sided test at level
+    ``alpha``); empty when not computed.
 ``p_value``
     the p-value of the claim's test (for ``equivalent`` claims the larger of the two
     one-sided tests; for a claim over several pairs the largest of theirs).
