@@ -75,7 +75,7 @@ case "$cmd" in
   env) setup_env ;;
   run)
     setup_env
-    export PATH="$PWD/$venv/bin:$PATH"
+    export PATH="$(cd "$venv" && pwd)/bin:$PATH"
     # the default experiment and its ablation, unless the arguments name a configuration
     own_config=no
     for a in "$@"; do
@@ -97,7 +97,7 @@ case "$cmd" in
     exec snakemake --report "results/$exp/report.html" "$@" ;;
   test)
     setup_env
-    export PATH="$PWD/$venv/bin:$PATH"
+    export PATH="$(cd "$venv" && pwd)/bin:$PATH"
     exec python -m pytest "$@" ;;
   *) say "unknown command '$cmd' (use: env, run, test)"; exit 2 ;;
 esac
