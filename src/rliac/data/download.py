@@ -458,14 +458,20 @@ def _tar_member_problem(member: tarfile.TarInfo, target: str) -> str | None:
     return _outside(member.name, target)
 
 
+def _check_again(member: tarfile.TarInfo, root: str) -> None:
+    """Refuse ``member`` (:class:`_UnsafeMemberError`) if it is unsafe to write into the
+    resolved folder ``root`` now, just before it is written."""
+    problem = _tar_member_problem(member, root)
+    if problem is not None:
+        raise _UnsafeMemberError(member, problem)
+
+
 def _tar_filter(member: tarfile.TarInfo, dest: str) -> tarfile.TarInfo | None:
     """Check ``member`` again just before it is written, then apply the ``'data'`` filter.
 
     (The ``'data'`` filter alone would silently strip a leading ``/``.)
     """
-    problem = _tar_member_problem(member, os.path.realpath(dest))
-    if problem is not None:
-        raise _UnsafeMemberError(member, problem)
+    _check_again(member, os.path.realpath(dest))
     return tarfile.data_filter(member, dest)
 
 
@@ -493,9 +499,7 @@ def _checked_again(members: Iterator[tarfile.TarInfo], root: str) -> Iterator[ta
     """``members`` checked again just before each is written (as :func:`_tar_filter`
     does), then sanitised (:func:`_sanitised`): the extraction without filters."""
     for member in members:
-        problem = _tar_member_problem(member, root)
-        if problem is not None:
-            raise _UnsafeMemberError(member, problem)
+        _check_again(member, root)
         yield _sanitised(member)
 
 
