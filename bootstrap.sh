@@ -10,7 +10,8 @@
 #
 # Needs only Python 3.11 and pip. Works as root or not; running it twice installs
 # nothing the second time. Environment variables: RLIAC_VENV (default .venv),
-# RLIAC_PYTHON (default: python3.11, else python3).
+# RLIAC_PYTHON (default: python3.11, else python3; an environment made by another
+# interpreter than the one it names is made again).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
@@ -20,7 +21,12 @@ stamp="$venv/.rliac-lock.sha256"
 say() { printf '[bootstrap] %s\n' "$*" >&2; }
 
 find_python() {
-  if [ -n "${RLIAC_PYTHON:-}" ]; then echo "$RLIAC_PYTHON"; return; fi
+  if [ -n "${RLIAC_PYTHON:-}" ]; then
+    if ! interpreter "$RLIAC_PYTHON" >/dev/null; then
+      say "RLIAC_PYTHON=$RLIAC_PYTHON does not run as a Python interpreter"; exit 1
+    fi
+    echo "$RLIAC_PYTHON"; return
+  fi
   for c in python3.11 python3; do
     if command -v "$c" >/dev/null 2>&1; then echo "$c"; return; fi
   done
@@ -46,10 +52,21 @@ system_libs() {
 
 lock_hash() { cat environment.lock pyproject.toml | sha256sum | cut -d' ' -f1; }
 
+# The interpreter a Python runs on: its base prefix and version (for a venv's python, the
+# interpreter the venv was made with).
+interpreter() { "$1" -c 'import sys; print(sys.base_prefix, sys.version)' 2>/dev/null; }
+
 setup_env() {
   system_libs
   local want; want=$(lock_hash)
-  if [ -x "$venv/bin/python" ] && [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
+  # an environment made by another interpreter than the one RLIAC_PYTHON names is made again
+  local other=no
+  if [ -x "$venv/bin/python" ] && [ -n "${RLIAC_PYTHON:-}" ] &&
+     [ "$(interpreter "$RLIAC_PYTHON")" != "$(interpreter "$venv/bin/python")" ]; then
+    other=yes
+  fi
+  if [ "$other" = no ] && [ -x "$venv/bin/python" ] && [ -f "$stamp" ] &&
+     [ "$(cat "$stamp")" = "$want" ]; then
     say "environment $venv is up to date"
     return
   fi
@@ -60,7 +77,12 @@ setup_env() {
   fi
   say "creating $venv from environment.lock (about 1.6 GB, a few minutes)"
   rm -f "$stamp"
-  "$py" -m venv "$venv"
+  if [ "$other" = yes ]; then
+    say "$venv was made with another Python than RLIAC_PYTHON=$RLIAC_PYTHON: making it again"
+    "$py" -m venv --clear "$venv"
+  else
+    "$py" -m venv "$venv"
+  fi
   "$venv/bin/python" -m pip install --quiet --require-hashes --no-deps -r environment.lock
   "$venv/bin/python" -m pip install --quiet --no-deps --no-build-isolation -e .
   "$venv/bin/python" -m pip check >&2

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import subprocess
 from pathlib import Path
@@ -62,6 +63,57 @@ def test_an_absolute_venv_path_runs_its_own_python(tmp_path):
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert Path(out.read_text()).parent == REPO / ".venv" / "bin"
+
+
+def _fake_python(path: Path, prefix: str, log: Path) -> Path:
+    """A stand-in for a Python interpreter: ``-c`` prints ``prefix`` and a 3.11 version
+    (or ``3.11`` for the version check), anything else is logged and fails."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(
+        "#!/bin/sh\n"
+        'if [ "$1" = -c ]; then\n'
+        '  case "$2" in *%d.%d*) echo 3.11 ;; *) echo "' + prefix + ' 3.11.9 (fake)" ;; esac\n'
+        "  exit 0\n"
+        "fi\n"
+        f'echo "$@" >> {log}\n'
+        "exit 3\n"
+    )
+    path.chmod(0o755)
+    return path
+
+
+def _run_env(tmp_path: Path, python: Path) -> subprocess.CompletedProcess:
+    """``bootstrap.sh env`` for the environment tmp_path/venv (up to date by its stamp,
+    its python the stand-in made with /opt/made-with) with ``RLIAC_PYTHON=python``."""
+    lock = (REPO / "environment.lock").read_bytes() + (REPO / "pyproject.toml").read_bytes()
+    venv = tmp_path / "venv"
+    _fake_python(venv / "bin" / "python", "/opt/made-with", tmp_path / "venv.log")
+    (venv / ".rliac-lock.sha256").write_text(hashlib.sha256(lock).hexdigest() + "\n")
+    env = {**os.environ, "RLIAC_VENV": str(venv), "RLIAC_PYTHON": str(python)}
+    return subprocess.run(
+        ["bash", str(REPO / "bootstrap.sh"), "env"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=env,
+    )
+
+
+def test_an_environment_made_by_another_python_than_rliac_python_is_made_again(tmp_path):
+    log = tmp_path / "python.log"
+    same = _run_env(tmp_path, _fake_python(tmp_path / "a" / "python3", "/opt/made-with", log))
+    assert same.returncode == 0, same.stderr
+    assert "is up to date" in same.stderr and not log.exists()
+    other = _run_env(tmp_path, _fake_python(tmp_path / "b" / "python3", "/opt/another", log))
+    assert other.returncode != 0  # the stand-in cannot make a venv
+    assert "was made with another Python than RLIAC_PYTHON" in other.stderr
+    assert log.read_text().split() == ["-m", "venv", "--clear", str(tmp_path / "venv")]
+    not_python = tmp_path / "not-python"
+    not_python.write_text("#!/bin/sh\nexit 1\n")
+    not_python.chmod(0o755)
+    bad = _run_env(tmp_path, not_python)
+    assert bad.returncode == 1
+    assert f"RLIAC_PYTHON={not_python} does not run as a Python interpreter" in bad.stderr
 
 
 def test_lock_pins_every_package_with_hashes():
