@@ -1153,13 +1153,26 @@ def test_fig6_rooms_differ(tmp_path):
     tables = [runs[k] for k in sorted(runs)]
     n = min(int(t[f"frames_{r}"].iloc[-1]) for t in tables for r in ROOMS)
     groups = [[t.loc[t[f"frames_{r}"] <= n, f"error_{r}"].iloc[-1] for t in tables] for r in ROOMS]
-    assert row.p_value == pytest.approx(stats.kruskal(*groups).pvalue)
+    # by default blocked by seed: every seed's rooms come from one run
+    assert len(ROOMS) > 2
+    assert row.p_value == pytest.approx(stats.friedmanchisquare(*groups).pvalue)
     means = [np.mean(g) for g in groups]
     assert row.effect == pytest.approx(1 - min(means) / max(means))
     assert row.ci_low <= row.effect <= row.ci_high
     assert (row.verdict, row.rule, row.scope, row.n) == ("holds", "differ", "paper", 8)
     assert math.isnan(row.p_contra)
     assert f"n = {n} frames per room" in row.statistic
+    assert "Friedman's test, blocked by seed (8 seeds with every room)" in row.statistic
+    assert "paired by seed" in row.statistic
+    # the rooms as independent groups
+    kw = by_id(evaluate_claims(runs, ClaimParams(horizon_s=300.0, fig6_test="kruskal")))[
+        ("fig6-rooms-differ", "short")
+    ]
+    assert kw.p_value == pytest.approx(stats.kruskal(*groups).pvalue)
+    assert kw.effect == row.effect and "Kruskal-Wallis test" in kw.statistic
+    assert "paired by seed" not in kw.statistic
+    with pytest.raises(ConfigError, match="results.fig6.test: expected one of friedman, kr"):
+        ClaimParams(horizon_s=1.0, fig6_test="anova")
     # an explicit frame count nobody reached: no room left to compare
     row = by_id(evaluate_claims(runs, ClaimParams(horizon_s=300.0, fig6_frames=10_000)))[
         ("fig6-rooms-differ", "short")
@@ -1176,6 +1189,32 @@ def test_fig6_identical_rooms_are_inconclusive():
     table = evaluate_claims(runs, ClaimParams(horizon_s=3.0))
     row = by_id(table)[("fig6-rooms-differ", "short")]
     assert row.verdict == "inconclusive" and row.effect == 0
+
+
+def test_fig6_blocked_by_seed_finds_rooms_that_differ_in_every_seed():
+    # Seeds differ a lot (0.2-0.8), room 2 is 0.02 above room 1 in every seed: blocked
+    # by seed the difference shows (Wilcoxon's signed-rank test for two rooms: 8 of 8
+    # seeds the same way), as independent groups it is lost in the spread between seeds.
+    runs = {}
+    levels = np.linspace(0.2, 0.8, 8)
+    for seed, level in enumerate(levels):
+        t = hand_table([0, 1, 2, 3], [1.0, 0.9, level, level], [0, 1, 2, 3], [0, 0, 0, 0])
+        t["error_room2_1"] = t["error_room1_1"] + [0.0, 0.0, 0.02, 0.02]
+        t["frames_room2_1"] = t["frames_room1_1"]
+        runs[RunKey("short", "rnd_learn", "progress", seed)] = t
+    rows = {}
+    for test in ("friedman", "kruskal"):
+        table = evaluate_claims(runs, ClaimParams(horizon_s=3.0, fig6_test=test))
+        rows[test] = by_id(table)[("fig6-rooms-differ", "short")]
+    blocked, apart = rows["friedman"], rows["kruskal"]
+    room1, room2 = levels, levels + 0.02
+    assert blocked.p_value == pytest.approx(stats.wilcoxon(room1, room2).pvalue)
+    assert blocked.verdict == "holds" and "Wilcoxon's signed-rank test" in blocked.statistic
+    assert apart.p_value == pytest.approx(stats.kruskal(room1, room2).pvalue)
+    assert apart.verdict == "inconclusive" and apart.p_value > 0.5
+    assert blocked.effect == apart.effect == pytest.approx(1 - room1.mean() / room2.mean())
+    # the paired bootstrap sees the same consistent difference: its interval is narrower
+    assert blocked.ci_high - blocked.ci_low < (apart.ci_high - apart.ci_low) / 2
 
 
 def test_fig8_compares_at_the_smallest_frame_count(fast_rliac):

@@ -507,6 +507,15 @@ properties:
           strategy: {type: string, pattern: "^[a-z][a-z0-9_]*$", default: rnd_learn}
           motivation: {type: string, pattern: "^[a-z][a-z0-9_]*$", default: progress}
           frames: {type: [integer, "null"], minimum: 1, default: null}
+          test:
+            type: string
+            enum: [friedman, kruskal]
+            default: friedman
+            description: >-
+              Fig. 6's test of whether rooms differ: friedman (Friedman's test blocked by
+              seed, since the rooms' errors of one seed come from the same run; Wilcoxon's
+              signed-rank test for two rooms), or kruskal (Kruskal-Wallis, the rooms as
+              independent groups).
       stand_in:
         type: object
         default: {}

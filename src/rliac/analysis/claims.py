@@ -104,8 +104,11 @@ that matters:
     two one-sided tests (TOST): holds if the effect is significantly inside (-m, m),
     contradicted if significantly outside it;
 ``differ`` (Fig. 6: rooms differ)
-    a Kruskal-Wallis test; holds if p < alpha, never contradicted (the test cannot show
-    that rooms learn alike).
+    a rank test across the rooms (``params.fig6_test``): Friedman's, blocked by seed, by
+    default, since the rooms' errors of one seed come from the same run (Wilcoxon's
+    signed-rank test for two rooms; the seeds with a value for every room), or
+    Kruskal-Wallis on the rooms as independent groups; holds if p < alpha, never
+    contradicted (the test cannot show that rooms learn alike).
 
 Effects are relative, so that one margin fits errors and time shares alike: a comparison
 "A is below B" has the effect ``1 - mean(A) / mean(B)`` (0.2: A's mean is 20 % below
@@ -203,6 +206,11 @@ PAIRINGS = (BY_SEED, UNPAIRED)
 #: or ``percentile``, the plain percentile bootstrap
 EXPANDED, PERCENTILE = "expanded", "percentile"
 INTERVALS = (EXPANDED, PERCENTILE)
+#: Fig. 6's test of whether rooms differ (``results.fig6.test``): ``friedman``, blocked by
+#: seed (the rooms' errors of one seed come from the same run; Wilcoxon's signed-rank
+#: test for two rooms), or ``kruskal``, Kruskal-Wallis on the rooms as independent groups
+FRIEDMAN, KRUSKAL = "friedman", "kruskal"
+FIG6_TESTS = (FRIEDMAN, KRUSKAL)
 
 
 def _whole(x: object) -> bool:
@@ -274,7 +282,9 @@ class ClaimParams:
     together (a paired bootstrap: the runs of one seed share their random streams,
     so their errors are correlated), or ``none``, each group on its own; ``interval``:
     how p-values and intervals come from the bootstrap distribution
-    (:data:`INTERVALS`): ``expanded`` (:func:`expanded_p`) or ``percentile``."""
+    (:data:`INTERVALS`): ``expanded`` (:func:`expanded_p`) or ``percentile``;
+    ``fig6_test``: Fig. 6's test (:data:`FIG6_TESTS`): ``friedman`` (blocked by seed) or
+    ``kruskal``."""
 
     horizon_s: float
     alpha: float = 0.05
@@ -292,8 +302,14 @@ class ClaimParams:
     first_seed: int = 0
     pairing: str = BY_SEED
     interval: str = EXPANDED
+    fig6_test: str = FRIEDMAN
 
     def __post_init__(self) -> None:
+        if self.fig6_test not in FIG6_TESTS:
+            raise ConfigError(
+                f"results.fig6.test: expected one of {', '.join(FIG6_TESTS)}, got "
+                f"{self.fig6_test!r}"
+            )
         if self.interval not in INTERVALS:
             raise ConfigError(
                 f"results.interval: expected one of {', '.join(INTERVALS)}, got {self.interval!r}"
@@ -398,6 +414,7 @@ class ClaimParams:
             first_seed=int(simulation.get("first_seed", cls.first_seed)),
             pairing=str(results.get("pairing", cls.pairing)),
             interval=str(results.get("interval", cls.interval)),
+            fig6_test=str(fig6.get("test", cls.fig6_test)),
         )
 
     def read_as(self, strategy: str) -> str:
@@ -1021,7 +1038,7 @@ def _fig6_test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Gen
         n_frames = int(params.fig6_frames)
         note = f"n = {n_frames} frames per room"
     note = f"runs {'/'.join(combo)}; {note}"
-    groups, dropped = [], []
+    columns, dropped = [], []
     for room in rooms:
         v = np.array(
             [
@@ -1029,14 +1046,23 @@ def _fig6_test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Gen
                 for t in tables
             ]
         )
-        v = v[np.isfinite(v)]
-        if v.size:
-            groups.append(v)
+        if np.isfinite(v).any():
+            columns.append(v)
         else:
             dropped.append(room)
     if dropped:
         note += f"; rooms without a run reaching n: {', '.join(dropped)}"
-    note += f"; {len(groups)} rooms"
+    note += f"; {len(columns)} rooms"
+    blocked = params.fig6_test == FRIEDMAN
+    if blocked:  # the seeds with a value for every room: one block each
+        values = np.column_stack(columns) if columns else np.empty((len(tables), 0))
+        values = values[np.isfinite(values).all(axis=1)]
+        groups = [values[:, j] for j in range(values.shape[1])]
+        test = "Friedman's test" if len(groups) > 2 else "Wilcoxon's signed-rank test"
+        note += f"; {test}, blocked by seed ({len(values)} seeds with every room)"
+    else:
+        groups = [c[np.isfinite(c)] for c in columns]
+        note += "; Kruskal-Wallis test"
     n = min((g.size for g in groups), default=0)
     nan = math.nan
     if n_frames < 1 or len(groups) < 2:
@@ -1047,11 +1073,21 @@ def _fig6_test(sweep: Sweep, graph: str, params: ClaimParams, rng: np.random.Gen
         return Outcome(0.0, nan, nan, nan, nan, n, INCONCLUSIVE, note + "; all errors equal")
     from scipy import stats
 
-    p = float(stats.kruskal(*groups).pvalue)
-    est = bootstrap(groups, _room_spread, params, rng)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        if not blocked:
+            p = float(stats.kruskal(*groups).pvalue)
+        elif len(groups) > 2:
+            p = float(stats.friedmanchisquare(*groups).pvalue)
+        else:
+            p = float(stats.wilcoxon(*groups).pvalue)
+    paired = blocked and params.pairing == BY_SEED
+    est = bootstrap(groups, _room_spread, params, rng, paired=paired)
     low, high = est.interval(params.alpha)
+    if math.isnan(p):  # no evidence either way (e.g. every block tied)
+        p = 1.0
     verdict = HOLDS if p < params.alpha else INCONCLUSIVE
-    note = f"{_level(params, DIFFER)}; {note}"
+    note = f"{_level(params, DIFFER, paired)}; {note}"
     return Outcome(est.effect, low, high, p, nan, n, verdict, note)
 
 
@@ -1123,9 +1159,10 @@ CLAIMS: list[Claim] = [
         "Rooms learn at clearly different rates: after the same number of frames taken in "
         "a room, the rooms' errors differ.",
         DIFFER,
-        "Kruskal-Wallis across room learners (not the corridor) of each seed's room error "
+        "a rank test across room learners (not the corridor) of each seed's room error "
         "(error_<room>) after n frames learnt in that room (frames_<room>), in the runs "
-        "named below; holds if p_value < alpha, never contradicted (the test cannot show "
+        "named below (results.fig6.test: Friedman's, blocked by seed, or Kruskal-Wallis); "
+        "holds if p_value < alpha, never contradicted (the test cannot show "
         "that rooms learn alike); effect = 1 - the smallest / the largest of the rooms' "
         "mean errors (how much lower the easiest room's error is than the hardest's), CI by "
         "bootstrap over seeds (a spread is never negative: its CI is no test)",

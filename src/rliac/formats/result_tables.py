@@ -79,7 +79,8 @@ for the claims and how each is graded).
 ``rule``
     how the effect is graded: ``better`` (> 0), ``much_better`` (> the margin),
     ``equivalent`` (inside (-margin, margin), two one-sided tests) or ``differ``
-    (Kruskal-Wallis).
+    (a rank test across rooms: Friedman's, blocked by seed, or Kruskal-Wallis,
+    ``results.fig6.test``).
 ``claim``
     the claim in words.
 ``statistic``
