@@ -305,24 +305,14 @@ class ClaimParams:
     fig6_test: str = FRIEDMAN
 
     def __post_init__(self) -> None:
-        if self.fig6_test not in FIG6_TESTS:
-            raise ConfigError(
-                f"results.fig6.test: expected one of {', '.join(FIG6_TESTS)}, got "
-                f"{self.fig6_test!r}"
-            )
-        if self.interval not in INTERVALS:
-            raise ConfigError(
-                f"results.interval: expected one of {', '.join(INTERVALS)}, got {self.interval!r}"
-            )
-        if self.pairing not in PAIRINGS:
-            raise ConfigError(
-                f"results.pairing: expected one of {', '.join(PAIRINGS)}, got {self.pairing!r}"
-            )
-        if self.multiple_testing not in CORRECTIONS:
-            raise ConfigError(
-                f"results.multiple_testing: expected one of {', '.join(CORRECTIONS)}, got "
-                f"{self.multiple_testing!r}"
-            )
+        for key, value, choices in (
+            ("results.fig6.test", self.fig6_test, FIG6_TESTS),
+            ("results.interval", self.interval, INTERVALS),
+            ("results.pairing", self.pairing, PAIRINGS),
+            ("results.multiple_testing", self.multiple_testing, CORRECTIONS),
+        ):
+            if value not in choices:
+                raise ConfigError(f"{key}: expected one of {', '.join(choices)}, got {value!r}")
         if not self.horizon_s > 0:
             raise ConfigError(f"claims: the horizon must be > 0 s, got {self.horizon_s}")
         if not 0 < self.alpha < 0.5:
