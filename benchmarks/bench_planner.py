@@ -132,7 +132,7 @@ def main() -> None:
                 q, u = baseline_q(
                     nb_l, tt_l, lp.tolist(), s, base_params, args.baseline_episodes, seed=i
                 )
-                greedy_action(np.array(q[s]))
+                greedy_action(np.array(q[s]), ties="first")
                 updates["baseline"].append(u)
             else:
                 planners[name].act(s, lp)

@@ -19,6 +19,7 @@ from rliac.explore.planner import (
     _paper_kernel,
     exact_q,
     greedy_action,
+    tied_actions,
     time_aware_q,
 )
 
@@ -106,7 +107,7 @@ def test_paper_agrees_with_exact_on_random_graphs():
                 excluded += 1
                 continue
             total += 1
-            agree += paper.act(int(s), lp) == greedy_action(q_exact[s])
+            agree += paper.act(int(s), lp) in tied_actions(q_exact[s])
     assert total >= 1000
     assert agree / total >= 0.99, f"paper/exact agreement {agree}/{total} ({excluded} excluded)"
 
@@ -132,7 +133,12 @@ def _every_assignment(nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsi
         while t < horizon and k < cap:
             state, z = splitmix64(np.uint64(state))
             if greedy and float(int(z) >> 11) * 2.0**-53 >= epsilon:
-                a = greedy_action(q[s])
+                tied = tied_actions(q[s])  # a tie: one more draw picks among the tied
+                if len(tied) > 1:
+                    state, z = splitmix64(np.uint64(state))
+                    a = int(tied[(int(z) >> 32) * len(tied) >> 32])
+                else:
+                    a = int(tied[0])
             else:
                 if greedy:
                     state, z = splitmix64(np.uint64(state))
@@ -276,21 +282,24 @@ def test_single_high_progress_region(mode):
 
 
 @pytest.mark.parametrize("mode", ["paper", "exact", "time_aware"])
-def test_all_rewards_zero_learns(mode):
-    # Every Q is 0: the tie-break prefers learn (then the lowest index).
+def test_all_rewards_zero_learns_with_the_first_rule(mode):
+    # Every Q is 0: the fixed tie-break prefers learn (then the lowest index).
     nb, tt = chain(4)
-    planner = Planner(nb, tt, PlannerParams(mode=mode), seed=0)
+    planner = Planner(nb, tt, PlannerParams(mode=mode, ties="first"), seed=0)
     q = planner.q_values(1, np.zeros(4))
     assert np.all(q == 0.0)
     assert all(planner.act(s, np.zeros(4)) == LEARN for s in range(4))
 
 
-def test_tie_break():
-    assert greedy_action(np.zeros(6)) == LEARN
-    assert greedy_action([1.0, 2.0, 2.0, 0.0, 2.0, 1.0]) == DOWN
-    assert greedy_action([1.0, 2.0, 2.0, 0.0, 2.0, 2.0 - 1e-12]) == LEARN  # within 1e-9
-    assert greedy_action([1.0, 2.0, 2.0, 0.0, 2.0, 2.0 - 1e-6]) == DOWN
-    assert greedy_action([-3.0, -1.0, -2.0, -1.0, -1.0, -5.0]) == DOWN
+def test_tie_break_first():
+    def first(q):
+        return greedy_action(q, ties="first")
+
+    assert first(np.zeros(6)) == LEARN
+    assert first([1.0, 2.0, 2.0, 0.0, 2.0, 1.0]) == DOWN
+    assert first([1.0, 2.0, 2.0, 0.0, 2.0, 2.0 - 1e-12]) == LEARN  # within 1e-9
+    assert first([1.0, 2.0, 2.0, 0.0, 2.0, 2.0 - 1e-6]) == DOWN
+    assert first([-3.0, -1.0, -2.0, -1.0, -1.0, -5.0]) == DOWN
     assert ACTIONS[LEARN] == "learn"
 
 
@@ -392,7 +401,7 @@ def test_different_seeds_differ_only_on_near_ties():
         for s in rng.choice(n, size=min(n, 4), replace=False):
             q1, q2 = p1.q_values(int(s), lp), p2.q_values(int(s), lp)
             np.testing.assert_allclose(q1, q2, rtol=1e-9, atol=1e-12)
-            if greedy_action(q1[s]) != greedy_action(q2[s]):
+            if greedy_action(q1[s], ties="first") != greedy_action(q2[s], ties="first"):
                 assert distinct_gap(q_exact[s]) < 1e-6
     nb, tt = random_graph(rng, 30)
     lp = random_reward(rng, 30)
@@ -411,7 +420,7 @@ def test_epsilon_greedy_behaviour():
     q_exact = exact_q(nb, lp, 0.1)
     for s in range(20):
         if distinct_gap(q_exact[s]) > 1e-6:
-            assert planner.act(s, lp) == greedy_action(q_exact[s])
+            assert planner.act(s, lp) in tied_actions(q_exact[s])
     assert planner.last_updates > 1000 * 100
 
 
@@ -539,3 +548,49 @@ def test_params_from_config():
         PlannerParams.from_config({"gamma_per_s": 1.0})
     with pytest.raises(ConfigError, match="'planner': expected a mapping"):
         PlannerParams.from_config([("mode", "paper")])
+
+
+def _chi_square_uniform(counts):
+    """p-value of counts against the uniform distribution (Pearson's chi-square)."""
+    from scipy.stats import chisquare
+
+    return chisquare(counts).pvalue
+
+
+def test_random_ties_spread_evenly_over_the_tied_actions():
+    # All six Q values equal: 6 000 decisions spread evenly (chi-square), no action wins
+    rng = np.random.default_rng(33)
+    counts = np.bincount([greedy_action(np.zeros(6), rng) for _ in range(6000)], minlength=6)
+    assert _chi_square_uniform(counts) > 1e-3, counts
+    assert counts.max() < 1.2 * 1000
+    # three tied (within 1e-9 of the row's magnitude), three below: only the tied ones
+    row = np.array([0.5, 0.5 - 1e-12, 0.2, 0.5, -1.0, 0.1])
+    picks = np.array([greedy_action(row, rng) for _ in range(6000)])
+    assert set(np.unique(picks)) == {0, 1, 3}
+    assert _chi_square_uniform(np.bincount(picks, minlength=4)[[0, 1, 3]]) > 1e-3
+    # one best: no draw, the same generator state
+    before = rng.bit_generator.state
+    assert greedy_action([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], rng) == DOWN
+    assert rng.bit_generator.state == before
+
+
+@pytest.mark.parametrize("mode", ["paper", "exact", "time_aware"])
+def test_planner_breaks_ties_at_random(mode):
+    # Every reward <= 0 and the robot's own learn worth less than a move: every move
+    # ties at 0 (disallowed moves are stays). The first rule always takes 'up'; random
+    # ties spread the 6 000 decisions evenly over the five moves.
+    nb, tt = chain(3)
+    reward = np.array([-0.2, -0.1, -0.3])
+    first = Planner(nb, tt, PlannerParams(mode=mode, ties="first"), seed=0)
+    assert all(first.act(1, reward) == UP for _ in range(50))
+    planner = Planner(nb, tt, PlannerParams(mode=mode), seed=5)
+    counts = np.bincount([planner.act(1, reward) for _ in range(6000)], minlength=6)
+    assert counts[LEARN] == 0
+    assert _chi_square_uniform(counts[:LEARN]) > 1e-3, counts
+
+
+def test_ties_key_checked():
+    with pytest.raises(ConfigError, match="planner.ties"):
+        PlannerParams(ties="last")
+    with pytest.raises(ValueError, match="needs a generator"):
+        greedy_action(np.zeros(6))

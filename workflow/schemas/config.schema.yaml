@@ -390,6 +390,14 @@ properties:
       behaviour: {type: string, enum: [uniform, epsilon_greedy], default: uniform}
       epsilon_behaviour: {type: number, minimum: 0, maximum: 1, default: 1.0}
       max_steps_per_episode: {type: [integer, "null"], minimum: 1, default: null}
+      ties:
+        type: string
+        enum: [random, first]
+        default: random
+        description: >-
+          How the greedy action breaks a tie: uniformly at random from the run's seeded
+          stream (random, as the authors' code does with its noise), or learn then the
+          lowest action index (first), which takes 'up' for ever once every move ties.
   building:
     type: object
     additionalProperties: false

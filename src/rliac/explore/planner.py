@@ -110,11 +110,22 @@ unrolled two steps at a time.  The exact modes take tens of microseconds.
 Greedy action and ties (Eq. 7)
 ------------------------------
 :func:`greedy_action` takes the largest ``Q[state, a]``.  Values within ``1e-9``
-times the largest ``|Q[state, a]|`` of the best count as tied.  Among tied actions ``learn`` is
-preferred, then the lowest index (``up`` before ``down`` ... before ``stay``).  A tie
-between ``learn`` and a move happens when the current region's reward is 0 and staying
-is as good as any move; learning then refreshes the region's progress instead of
-leaving the robot idle.  With all rewards 0 every Q is 0 and the planner learns.
+times the largest ``|Q[state, a]|`` of the best count as tied.  ``ties`` says how a tie
+is broken:
+
+``"random"`` (the default)
+    uniformly at random among the tied actions, from the planner's own seeded
+    generator (one draw per tied decision, none otherwise).  The authors' code adds
+    uniform noise of at most ``10 * FLT_EPSILON`` to the Q row before its argmax, which
+    breaks exact ties at random the same way.  The paper does not say.
+``"first"``
+    ``learn`` first, then the lowest index (``up`` before ``down`` ... before
+    ``stay``): a fixed rule.  When every region's reward is <= 0 (signed learning
+    progress, ``progress.sign: signed``), every move ties at 0 and this rule takes
+    ``up`` for ever (a disallowed ``up`` is a stay), so the robot never learns again.
+
+The same rule breaks the ties of the greedy behaviour policy inside the simulated
+episodes (``behaviour="epsilon_greedy"``), there with the episode's splitmix64 stream.
 The 10 % random-region choice of the paper's robot is the caller's business.
 """
 
@@ -142,12 +153,15 @@ __all__ = [
     "exact_q",
     "greedy_action",
     "paper_q",
+    "tied_actions",
     "time_aware_q",
 ]
 
 MODES = ("paper", "exact", "time_aware")
 _KEY_OF = {"learn_time_s": "simulation.learn_time_s"}  # fields that are not planner keys
 BEHAVIOURS = ("uniform", "epsilon_greedy")
+TIES = ("random", "first")
+"""Values of ``planner.ties``: how the greedy action breaks a tie (module docstring)."""
 
 TIE_RTOL = 1e-9  # Q values within TIE_RTOL * max|Q[state]| of the best are tied
 VI_RTOL = 1e-12  # value iteration stops when max|dV| <= VI_RTOL * max|V|
@@ -184,6 +198,10 @@ class PlannerParams:
         with ``c`` the smallest non-zero action cost (see the module docstring).
     gamma_per_s : float
         Discount per simulated second of the ``"time_aware"`` extension, in ``(0, 1)``.
+    ties : {"random", "first"}
+        How the greedy action breaks a tie (see the module docstring): uniformly at
+        random from the planner's generator (the default, as the authors' code does),
+        or ``learn`` then the lowest index.
     """
 
     mode: str = "paper"
@@ -195,6 +213,7 @@ class PlannerParams:
     epsilon_behaviour: float = 1.0
     max_steps_per_episode: int | None = None
     gamma_per_s: float = 0.9
+    ties: str = "random"
 
     def __post_init__(self) -> None:
         def num(key: str, integer: bool = False) -> float:
@@ -211,6 +230,10 @@ class PlannerParams:
         if self.mode not in MODES:
             raise ConfigError(
                 f"planner.mode: expected one of {', '.join(MODES)}, got {self.mode!r}"
+            )
+        if self.ties not in TIES:
+            raise ConfigError(
+                f"planner.ties: expected one of {', '.join(TIES)}, got {self.ties!r}"
             )
         if self.behaviour not in BEHAVIOURS:
             raise ConfigError(
@@ -269,8 +292,8 @@ class PlannerParams:
 # Greedy action (Eq. 7)
 
 
-def greedy_action(q_row: np.ndarray) -> int:
-    """Greedy action on one row of Q (Eq. 7), ties to ``learn`` then the lowest index.
+def tied_actions(q_row: np.ndarray) -> np.ndarray:
+    """The actions tied for the largest value of one row of Q (Eq. 7).
 
     Parameters
     ----------
@@ -279,35 +302,46 @@ def greedy_action(q_row: np.ndarray) -> int:
 
     Returns
     -------
-    int
-        Action index in ``0..5``; values within ``1e-9`` times the row's largest
-        magnitude of the best count as tied.
+    (k,) int64 array, k >= 1
+        The indices whose value is within ``1e-9`` times the row's largest magnitude of
+        the best, in increasing order.
     """
     q = np.asarray(q_row, dtype=np.float64)
     best = q.max()
-    tied = q >= best - TIE_RTOL * np.abs(q).max()
-    if tied[LEARN]:
-        return LEARN
-    return int(np.argmax(tied))
+    return np.flatnonzero(q >= best - TIE_RTOL * np.abs(q).max())
 
 
-@numba.njit(cache=True)
-def _greedy_nb(Q, s):
-    best = Q[s, 0]
-    mag = abs(Q[s, 0])
-    for a in range(1, 6):
-        v = Q[s, a]
-        if v > best:
-            best = v
-        if abs(v) > mag:
-            mag = abs(v)
-    thr = best - TIE_RTOL * mag
-    if Q[s, LEARN] >= thr:
-        return LEARN
-    for a in range(5):
-        if Q[s, a] >= thr:
-            return a
-    return LEARN  # not reached
+def greedy_action(
+    q_row: np.ndarray, rng: np.random.Generator | None = None, ties: str = "random"
+) -> int:
+    """Greedy action on one row of Q (Eq. 7), ties broken by the rule ``ties``.
+
+    Parameters
+    ----------
+    q_row : (6,) array_like
+        ``Q[state, :]``.
+    rng : numpy.random.Generator or None
+        The source of a random tie-break (``ties="random"``); it draws one integer when
+        two or more actions are tied, nothing otherwise.  Required for ``"random"``.
+    ties : {"random", "first"}
+        ``"random"``: uniformly among the tied actions (:func:`tied_actions`);
+        ``"first"``: ``learn`` if it is tied, else the lowest tied index.
+
+    Returns
+    -------
+    int
+        Action index in ``0..5``.
+    """
+    tied = tied_actions(q_row)
+    if len(tied) == 1:
+        return int(tied[0])
+    if ties == "first":
+        return LEARN if LEARN in tied else int(tied[0])
+    if ties != "random":
+        raise ValueError(f"ties must be one of {', '.join(TIES)}, got {ties!r}")
+    if rng is None:
+        raise ValueError("greedy_action: ties='random' needs a generator (rng)")
+    return int(tied[rng.integers(len(tied))])
 
 
 # ---------------------------------------------------------------------------------------
@@ -317,6 +351,40 @@ _S32 = np.uint64(32)
 _S11 = np.uint64(11)
 _SIX = np.uint64(6)
 _TWO_M53 = 1.0 / 9007199254740992.0
+
+
+@numba.njit(cache=True)
+def _greedy_nb(Q, s, state, random_ties):
+    """Greedy action on ``Q[s]`` and the splitmix64 state after it: ties uniformly
+    at random from ``state`` (one draw, only when tied) or ``learn`` then the lowest
+    index, as :func:`greedy_action`."""
+    best = Q[s, 0]
+    mag = abs(Q[s, 0])
+    for a in range(1, 6):
+        v = Q[s, a]
+        if v > best:
+            best = v
+        if abs(v) > mag:
+            mag = abs(v)
+    thr = best - TIE_RTOL * mag
+    n_tied = 0
+    for a in range(6):
+        if Q[s, a] >= thr:
+            n_tied += 1
+    if n_tied > 1 and random_ties:
+        state, z = _splitmix64(state)
+        k = np.int64(((z >> _S32) * np.uint64(n_tied)) >> _S32)
+        for a in range(6):
+            if Q[s, a] >= thr:
+                if k == 0:
+                    return a, state
+                k -= 1
+    if Q[s, LEARN] >= thr:
+        return LEARN, state
+    for a in range(5):
+        if Q[s, a] >= thr:
+            return a, state
+    return LEARN, state  # not reached
 
 
 @numba.njit(cache=True, inline="always")
@@ -436,7 +504,19 @@ def _uniform_action(z):
 
 @numba.njit(cache=True)
 def _paper_kernel(
-    nb6, cost6, r6, start, gamma, episodes, horizon, cap, epsilon, greedy, seed, settle=True
+    nb6,
+    cost6,
+    r6,
+    start,
+    gamma,
+    episodes,
+    horizon,
+    cap,
+    epsilon,
+    greedy,
+    seed,
+    settle=True,
+    random_ties=True,
 ):
     """Q matrix and number of simulated actions of ``episodes`` episodes from ``start``.
 
@@ -504,7 +584,8 @@ def _paper_kernel(
                     state, z = _splitmix64(state)
                     p = b + _uniform_action(z)
                 else:
-                    p = b + _greedy_nb(Q2, b // 6)
+                    a, state = _greedy_nb(Q2, b // 6, state, random_ties)
+                    p = b + a
                 if stale[p]:
                     n_stale = _assign(p, Q, V, r, nxt, stale, ptr, pred, gamma, reach, n_stale)
                     if n_stale == 0:
@@ -617,6 +698,7 @@ def paper_q(
         greedy,
         np.int64(seed),
         bool(settle),
+        params.ties == "random",
     )
     return q, int(updates)
 
@@ -883,7 +965,8 @@ class Planner:
         return _solve(self._nb6, self._disc6, r)
 
     def act(self, state: int, reward: Any) -> int:
-        """Greedy action on ``Q[state]`` (Eq. 7); see :func:`greedy_action` for ties.
+        """Greedy action on ``Q[state]`` (Eq. 7), ties broken by ``params.ties`` with the
+        planner's generator (:func:`greedy_action`).
 
         Returns
         -------
@@ -891,4 +974,4 @@ class Planner:
             Index into :data:`ACTIONS` (``LEARN`` = 5).
         """
         q = self.q_values(state, reward)
-        return greedy_action(q[int(state)])
+        return greedy_action(q[int(state)], self.rng, self.params.ties)
