@@ -143,7 +143,7 @@ def frame(values, labels):
 
 
 # --------------------------------------------------------- R-MAX and modes
-def test_rmax_until_min_samples_errors():
+def test_rmax_until_rmax_samples_frames():
     t = ProgressTracker([0], mode="forward", rmax_lp=77.0)
     learner = Constant(0.0)
     for _ in range(2):
@@ -154,7 +154,7 @@ def test_rmax_until_min_samples_errors():
     t.after_update(0, learner)
     assert t.lp(0) == pytest.approx(0.0)  # three equal errors of 1
     assert ProgressTracker([0]).rmax_lp == 1e3
-    assert ProgressTracker([0], min_samples=0).lp(0) == 0.0
+    assert ProgressTracker([0], rmax_samples=0).lp(0) == 0.0
 
 
 def test_forward_measures_before_the_update_and_only_the_learnt_region():
@@ -402,7 +402,7 @@ def test_a_frame_grabbed_again_is_not_stored_twice():
 
 
 def test_error_and_progress_motivations():
-    t = ProgressTracker([0], mode="forward", min_samples=3)
+    t = ProgressTracker([0], mode="forward", rmax_samples=3)
     assert t.motivation("error", 0) == 1.0
     assert t.motivation("progress", 0) == t.rmax_lp
     L = Threshold(cut=100)
@@ -463,15 +463,74 @@ def test_register_a_new_motivation():
         get_motivation("boredom")
 
 
+def _growing_errors(t, region, learner, n):
+    """Learn ``n`` frames in ``region`` whose error grows (fewer salient cells found)."""
+    X, y = frame([10, 20, 30, 40], [1, 1, 1, 1])
+    for k in range(n):
+        learner.cut = 5 + 10 * (k % 4)  # four, three, two, one of four found
+        t.before_update(region, X, y, learner, frame_id=k)
+        t.after_update(region, learner)
+
+
+@pytest.mark.parametrize("mode", ["forward", "backward"])
+def test_sign_of_a_negative_progress(mode):
+    L = Threshold(cut=100)
+    trackers = {
+        sign: ProgressTracker([0], mode=mode, sign=sign) for sign in ("absolute", "signed", "clamped")
+    }
+    for t in trackers.values():
+        _growing_errors(t, 0, L, 4)
+    lp = trackers["signed"].lp(0)
+    assert lp < 0  # the error grew
+    assert all(t.lp(0) == lp for t in trackers.values())  # LP itself is always signed
+    assert trackers["signed"].motivation("progress", 0) == lp
+    assert trackers["absolute"].motivation("progress", 0) == -lp
+    assert trackers["clamped"].motivation("progress", 0) == 0.0
+    assert ProgressTracker([0]).sign == "absolute"
+    # the R-MAX start is positive whatever the sign
+    assert all(ProgressTracker([0], sign=s).progress(0) == 1e3 for s in trackers)
+
+
+def test_rmax_counts_the_frames_learnt_in_the_region_in_backward_mode():
+    # Regions a and b share a learner. b holds one frame; a is learnt many times. b's
+    # error history grows with every update of the learner, but b stays in R-MAX until
+    # three frames are learnt in b itself, as "less than three samples collected in
+    # that region" says.
+    t = ProgressTracker({"a": "L", "b": "L"}, mode="backward", random_state=0)
+    L = Threshold(cut=25)
+    X, y = frame([10, 20, 30, 40], [1, 1, 0, 0])
+    t.before_update("b", X, y, L, frame_id=0)
+    t.after_update("b", L)
+    for k in range(6):
+        t.before_update("a", X, y, L, frame_id=k)
+        t.after_update("a", L)
+    assert len(t.errors("b")) == 7  # re-measured after every update of L
+    assert t.n_frames("b") == 1
+    assert t.in_rmax("b") and t.lp("b") == t.rmax_lp
+    assert not t.in_rmax("a") and t.lp("a") == pytest.approx(0.0)
+    for k in (1, 2):
+        assert t.in_rmax("b")
+        t.before_update("b", X, y, L, frame_id=k)
+        t.after_update("b", L)
+    assert not t.in_rmax("b") and t.lp("b") == pytest.approx(0.0)
+    # the authors' 2
+    t2 = ProgressTracker([0], mode="forward", rmax_samples=2)
+    for k in range(2):
+        assert t2.in_rmax(0)
+        t2.before_update(0, X, y, L)
+        t2.after_update(0, L)
+    assert not t2.in_rmax(0)
+
+
 # ------------------------------------------------------------------ config
 def test_from_config():
     t = ProgressTracker.from_config(
-        {"tau": 5, "history_size": 4, "min_samples": 2, "rmax_lp": 50, "variant": "paper"},
+        {"tau": 5, "history_size": 4, "rmax_samples": 2, "rmax_lp": 50, "variant": "paper"},
         [0, 0, 1],
         mode="forward",
         random_state=0,
     )
-    assert (t.tau, t.history_size, t.min_samples, t.rmax_lp, t.mode) == (5, 4, 2, 50.0, "forward")
+    assert (t.tau, t.history_size, t.rmax_samples, t.rmax_lp, t.mode) == (5, 4, 2, 50.0, "forward")
     assert t.regions == (0, 1, 2)
     assert ProgressTracker.from_config(None, [0]).mode == "backward"
     assert ProgressTracker.from_config({"mode": "forward"}, [0]).mode == "forward"
@@ -481,7 +540,8 @@ def test_from_config():
         ({"tau": 1}, "tau"),
         ({"tau": 2.5}, "tau"),
         ({"history_size": 0}, "history_size"),
-        ({"min_samples": -1}, "min_samples"),
+        ({"rmax_samples": -1}, "rmax_samples"),
+        ({"sign": "negative"}, "sign"),
         ({"rmax_lp": "big"}, "rmax_lp"),
         ({"variant": "mine"}, "variant"),
         ({"mode": "sideways"}, "mode"),

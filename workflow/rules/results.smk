@@ -23,6 +23,12 @@ rule claims:
         ),
         # the verdict counts, read by the report's captions (next to claims.tsv)
         verdicts=layout.table_path(config, "claims_verdicts.rst"),
+        learning_stops=report(
+            layout.table_path(config, "learning_stops.tsv"),
+            caption="../report/learning_stops.rst",
+            category="5. Quality control",
+            labels={"table": "learning stops"},
+        ),
     log:
         layout.log_path(config, "results/claims"),
     benchmark:

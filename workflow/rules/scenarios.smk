@@ -50,6 +50,7 @@ use rule claims as scenario_claims with:
         tsv=layout.table_path(config, "claims.tsv", "{scenario}"),
         html=layout.table_path(config, "claims.html", "{scenario}"),
         verdicts=layout.table_path(config, "claims_verdicts.rst", "{scenario}"),
+        learning_stops=layout.table_path(config, "learning_stops.tsv", "{scenario}"),
     log:
         layout.log_path(config, "scenarios/{scenario}/claims"),
     benchmark:

@@ -365,7 +365,22 @@ properties:
       variant: {type: string, enum: [paper, authors], default: paper}
       tau: {type: [integer, "null"], minimum: 2, default: null}
       history_size: {type: integer, minimum: 1, default: 10}
-      min_samples: {type: integer, minimum: 0, default: 3}
+      rmax_samples:
+        type: integer
+        minimum: 0
+        default: 3
+        description: >-
+          A region learnt fewer times than this has its progress forced to rmax_lp
+          (R-MAX: "less than three samples collected in that region"); the authors'
+          code ends it after 2.
+      sign:
+        type: string
+        enum: [absolute, signed, clamped]
+        default: absolute
+        description: >-
+          The progress reward of a negative learning progress: |LP| (absolute, the
+          authors' code), LP (signed, the paper's Eq. 5 read literally: once every LP
+          is <= 0 the robot never learns again) or max(LP, 0) (clamped).
       rmax_lp: {type: [number, "null"], default: null}
       uncertainty: {type: string, enum: [authors, paper], default: authors}
       undefined_f1: {type: string, enum: [zero, repeat], default: zero}

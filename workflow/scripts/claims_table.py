@@ -20,6 +20,7 @@ def main(snakemake, logger):
         snakemake.output.html,
         snakemake.output.verdicts,
         graph_paths=list(snakemake.input.graphs),
+        out_learning_stops=snakemake.output.learning_stops,
         logger=logger,
     )
 

@@ -181,6 +181,21 @@ def _log_seeds(runs: Mapping, params: ClaimParams, logger: logging.Logger) -> No
         )
 
 
+def write_learning_stops(
+    runs: Mapping, params: ClaimParams, horizon_s: float, out_tsv: PathLike
+) -> pd.DataFrame:
+    """``learning_stops.tsv`` over the runs of the experiment's seeds."""
+    from rliac.analysis.summary import learning_stops
+    from rliac.formats.tsv import write_tsv
+
+    if params.seeds is not None:
+        seeds = set(params.seed_range(params.seeds))
+        runs = {k: v for k, v in runs.items() if k.seed in seeds}
+    table = learning_stops(runs, horizon_s)
+    write_tsv(table, out_tsv, float_format="%.6g")
+    return table
+
+
 def claims_job(
     run_paths: Sequence[PathLike],
     simulation: Mapping[str, Any],
@@ -191,15 +206,23 @@ def claims_job(
     out_verdicts: PathLike | None = None,
     *,
     graph_paths: Sequence[PathLike] = (),
+    out_learning_stops: PathLike | None = None,
     logger: logging.Logger | None = None,
 ) -> None:
     """``claims.tsv``, its HTML view for the report (the verdict counts first) and, if
     ``out_verdicts`` is given, the verdict counts as a reStructuredText paragraph (read
-    by the report's captions): one row per claim of the paper and graph, graded."""
+    by the report's captions): one row per claim of the paper and graph, graded.
+
+    ``out_learning_stops``: also ``learning_stops.tsv``, whether the runs stop learning
+    for good (:func:`rliac.analysis.summary.learning_stops`), over the runs of the
+    experiment's seeds (``simulation.seeds`` from ``simulation.first_seed``)."""
     logger = logger or log
     runs = _load(run_paths, logger, results)
     params = claim_params(simulation, results, seed, graph_paths)
     _log_seeds(runs, params, logger)
+    if out_learning_stops is not None:
+        write_learning_stops(runs, params, float(simulation["time_budget_s"]), out_learning_stops)
+        logger.info("learning stops -> %s", out_learning_stops)
     t0 = time.perf_counter()
     table = evaluate_claims(runs, params)
     logger.info("graded %d claim rows in %.1f s", len(table), time.perf_counter() - t0)

@@ -23,7 +23,11 @@ from rliac.analysis.runs import (
     time_to_threshold,
 )
 from rliac.errors import ConfigError, DataError
-from rliac.formats.result_tables import SUMMARY_COLUMNS
+from rliac.formats.result_tables import LEARNING_STOPS_COLUMNS, SUMMARY_COLUMNS
+
+STOPPED_SHARE = 0.2
+"""A run *stopped learning* when it spent more than this share of the horizon after its
+last learn (:func:`learning_stops`)."""
 
 
 def mean_std(values: Sequence[float] | np.ndarray) -> tuple[float, float]:
@@ -49,7 +53,7 @@ def check_horizon(key: RunKey, table: pd.DataFrame, horizon_s: float) -> None:
 
 def run_statistics(table: pd.DataFrame, horizon_s: float, threshold: float) -> dict[str, float]:
     """The per-run statistics of the summary: ``auc`` (time-averaged error over
-    ``[0, horizon_s]``), ``final_error`` and ``frames`` (at ``horizon_s``),
+    ``[0, horizon_s]``), ``final_error``, ``frames`` and ``distinct_frames`` (at ``horizon_s``),
     ``time_to_threshold_s`` (NaN if the error is not at most ``threshold`` by
     ``horizon_s``) and ``corridor_share`` (of ``[0, horizon_s]``)."""
     t_s = table["time_s"].to_numpy(float)
@@ -59,6 +63,9 @@ def run_statistics(table: pd.DataFrame, horizon_s: float, threshold: float) -> d
         "auc": area_under_curve(t_s, table["error"].to_numpy(float), horizon_s),
         "final_error": float(step_values(t_s, table["error"].to_numpy(float), at_end)[0]),
         "frames": float(step_values(t_s, table["frames"].to_numpy(float), at_end)[0]),
+        "distinct_frames": float(
+            step_values(t_s, table["distinct_frames"].to_numpy(float), at_end)[0]
+        ),
         "time_to_threshold_s": tt_s if tt_s <= horizon_s else math.nan,
         "corridor_share": corridor_time_share(table, horizon_s),
     }
@@ -102,8 +109,69 @@ def summarize(
             "error_threshold": threshold,
             "threshold_reached": int(reached.size),
         }
-        for name in ("auc", "final_error", "corridor_share", "frames"):
+        for name in ("auc", "final_error", "corridor_share", "frames", "distinct_frames"):
             row[f"{name}_mean"], row[f"{name}_std"] = mean_std(col[name])
         row["time_to_threshold_mean"], row["time_to_threshold_std"] = mean_std(reached)
         rows.append(row)
     return pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
+
+
+def after_last_learn(table: pd.DataFrame, horizon_s: float) -> float:
+    """Share of ``[0, horizon_s]`` after the run's last learn, in [0, 1] (1 if it never
+    learnt): the time from the end of the last action that learnt a frame (``frames``
+    grew) to the horizon, over the horizon."""
+    t_s = table["time_s"].to_numpy(float)
+    frames = table["frames"].to_numpy(float)
+    grew = np.flatnonzero(np.diff(frames) > 0) + 1
+    grew = grew[t_s[grew] <= horizon_s]
+    if grew.size == 0:
+        return 1.0
+    return float(max(0.0, horizon_s - t_s[grew[-1]]) / horizon_s)
+
+
+def learning_stops(
+    runs: Mapping[RunKey, pd.DataFrame], horizon_s: float, stopped: float = STOPPED_SHARE
+) -> pd.DataFrame:
+    """Whether runs stop learning for good, per (graph, strategy, motivation).
+
+    Columns (:data:`~rliac.formats.result_tables.LEARNING_STOPS_COLUMNS`): ``seeds``;
+    ``stopped_runs``, the runs that spent more than ``stopped`` (a share of the horizon,
+    default 0.2) after their last learn, and their share ``stopped_share``;
+    ``after_last_learn_median`` and ``_max``, the share of the horizon after the last
+    learn (:func:`after_last_learn`) over the seeds; ``up_share_of_moves``, the share of
+    ``up`` among the moves (``up`` / ``down`` / ``left`` / ``right`` / ``stay``, with or
+    without a learn after them) up to the horizon, pooled over the seeds: a fixed
+    tie-break shows as a large share of ``up``.  Every run must reach ``horizon_s``.
+    """
+    if not horizon_s > 0:
+        raise ConfigError(f"learning stops: the horizon must be > 0 s, got {horizon_s}")
+    moves = ("up", "down", "left", "right", "stay")
+    groups: dict[tuple[str, str, str], list[RunKey]] = defaultdict(list)
+    for key in runs:
+        groups[key.combo].append(key)
+    rows = []
+    for combo in sorted(groups):
+        shares, n_up, n_moves = [], 0, 0
+        for key in sorted(groups[combo]):
+            table = runs[key]
+            check_horizon(key, table, horizon_s)
+            shares.append(after_last_learn(table, horizon_s))
+            before = table["time_s"].to_numpy(float) <= horizon_s
+            names = table["action"].astype(str).str.replace("+learn", "", regex=False)[before]
+            n_up += int((names == "up").sum())
+            n_moves += int(names.isin(moves).sum())
+        v = np.array(shares)
+        rows.append(
+            {
+                "graph": combo[0],
+                "strategy": combo[1],
+                "motivation": combo[2],
+                "seeds": len(v),
+                "stopped_runs": int((v > stopped).sum()),
+                "stopped_share": float((v > stopped).mean()),
+                "after_last_learn_median": float(np.median(v)),
+                "after_last_learn_max": float(v.max()),
+                "up_share_of_moves": n_up / n_moves if n_moves else math.nan,
+            }
+        )
+    return pd.DataFrame(rows, columns=LEARNING_STOPS_COLUMNS)

@@ -32,7 +32,9 @@ What a learn grabs (``learn_grabs``)
     a ``stay`` followed by its learn.
 
 Learning a frame (all rules)
-    The frame's cells labelled salient or not salient by the depth segmentation train
+    Every learn counts as a frame learnt (``frames``, what the paper's Fig. 8 counts),
+    a frame learnt again included; ``distinct_frames`` counts the distinct frames of the
+    dataset learnt so far.  The frame's cells labelled salient or not salient by the depth segmentation train
     the region's learner (a frame without any labelled cell trains nothing); the
     meta-learners see the whole frame (``before_update`` / ``after_update``, forward
     or backward: :mod:`rliac.explore.progress`); the learner's evaluation frames are
@@ -168,7 +170,7 @@ class View:
     travel_time_s: np.ndarray  # (S, 5) float
     next_hop: np.ndarray  # (S, S) int: first region on the shortest path s -> t
     motivation: np.ndarray  # (S,) float: intrinsic motivation of each region
-    progress: np.ndarray  # (S,) float: learning progress of each region
+    progress: np.ndarray  # (S,) float: learning progress of each region (progress.sign)
     rng: np.random.Generator  # the strategy's own random stream
     learn_grabs: str = "position"  # the world's rule: what a learn grabs (see the module)
 
@@ -462,6 +464,7 @@ class ExplorationEnv:
         self.position = self._draw_position() if self.params.learn_grabs != "fresh" else -1
         self.time_s = 0.0
         self.frames = 0
+        self.learnt: set[tuple[tuple[str, int], int]] = set()  # (eval_key, position) learnt
         self.frames_by = np.zeros(self.n_learners, np.int64)
         self.steps = 0
         return self.region
@@ -473,7 +476,7 @@ class ExplorationEnv:
 
     def view(self, rng: np.random.Generator) -> View:
         """What a strategy may see now (``rng``: the strategy's own stream)."""
-        progress = np.array([self.tracker.lp(r) for r in range(self.n_regions)])
+        progress = np.array([self.tracker.progress(r) for r in range(self.n_regions)])
         return View(
             region=self.region,
             neighbours=self.neighbours,
@@ -531,6 +534,7 @@ class ExplorationEnv:
         if len(yl):
             self.evaluator.update(L, learner)
         self.frames += 1
+        self.learnt.add((rf.eval_key, self.position))
         self.frames_by[L] += 1
 
     def record(self, step: int, action: str) -> dict[str, Any]:
@@ -540,6 +544,7 @@ class ExplorationEnv:
             "step": step,
             "time_s": self.time_s,
             "frames": self.frames,
+            "distinct_frames": len(self.learnt),
             "action": action,
             "region": self.region,
             "learner": int(self.learner_of[self.region]),

@@ -7,7 +7,8 @@ region (Eq. 5), read from the region's meta-learner in the
 :class:`rliac.explore.progress.ProgressTracker`:
 
 ``progress``
-    ``LP_i``, the learning progress (``|LP_i| x (1 + t_i)`` in the authors' variant);
+    the learning progress ``LP_i`` under the ``progress.sign`` rule (``|LP_i|`` by
+    default; times ``1 + t_i`` in the authors' variant);
 ``error``
     the latest error ``Err_i`` (1.0 before any);
 ``novelty``
@@ -136,15 +137,17 @@ def get_motivation(name: str) -> Motivation:
 
 @register_motivation("progress")
 class ProgressMotivation(Motivation):
-    """``LP_i`` (Eq. 3, R-MAX start included); ``|LP_i| x (1 + t_i)`` in the authors' variant."""
+    """``LP_i`` (Eq. 3, R-MAX start included) under the ``progress.sign`` rule
+    (:meth:`ProgressTracker.progress`: ``|LP_i|`` by default); times ``1 + t_i`` in the
+    authors' variant."""
 
     measures = frozenset({"error"})
 
     def value(self, tracker: ProgressTracker, region: Hashable) -> float:
-        lp = tracker.lp(region)
+        value = tracker.progress(region)
         if tracker.weighted_progress:
-            return abs(lp) * (1 + tracker.n_frames(region))
-        return lp
+            return value * (1 + tracker.n_frames(region))
+        return value
 
 
 @register_motivation("error")

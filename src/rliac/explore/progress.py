@@ -17,12 +17,24 @@ Region error (Eq. 1 and 4)
 Learning progress (Eq. 2 and 3)
     ``LP_i = -beta_i``, minus the slope of the least-squares line fitted to the last
     ``tau = 10`` errors of the region (:func:`learning_progress`; x = 0, 1, 2, ...).
-    While fewer than ``min_samples = 3`` errors are recorded in a region its progress
-    is forced to ``rmax_lp`` (very high, R-MAX-like, Section III-E).  This counts
-    *errors*: in forward mode one error is recorded per frame learnt in the region, so
-    it is the paper's "fewer than three samples collected"; in backward mode a region
-    also gains an error whenever another region of the same learner is learnt, once
-    it holds a frame.
+    While fewer than ``rmax_samples = 3`` frames have been learnt *in the region* its
+    progress is forced to ``rmax_lp`` (very high, R-MAX-like): "less than three samples
+    collected in that region" (Section III-D), counted the same way in forward and
+    backward mode (a learn is a sample, even of a frame learnt before; in backward mode
+    the updates of the region's room by its other regions add errors, not samples).
+    The authors' code ends it after 2 (their error history starts with a 1).
+
+Sign of the progress (``sign``)
+    ``LP_i`` is signed: it is negative when the region's error grows.  What the
+    strategies are rewarded with (:meth:`ProgressTracker.progress`, the ``progress``
+    motivation) is ``|LP_i|`` by default (``sign="absolute"``, the authors' code,
+    ``RegionsM.cpp``), ``LP_i`` itself with ``"signed"`` (the paper's Eq. 5 read
+    literally) or ``max(LP_i, 0)`` with ``"clamped"``.  The paper says nothing of a
+    negative progress ("the reward ... would eventually decrease to 0").  Read
+    literally, once every region's LP is <= 0 learning is worth less than any move
+    (reward 0), the planner never learns again, and since LP changes only when
+    something is learnt, it never does for the rest of the run: a behaviour neither
+    the paper's text nor its figures show.  The R-MAX value is positive in every form.
 
 Forward evaluation (``mode="forward"``, the standard IAC estimate)
     When a frame is learnt in ``R_i``, its error is measured with the learner *before*
@@ -77,7 +89,8 @@ Undefined F1
 The authors' code (``variant="authors"``) differs from the paper: errors are smoothed
 by a trailing moving average of 30 before the regression, the regression covers the
 last 15 smoothed errors, LP is multiplied by 100, LP is 100 while fewer than
-``min_samples`` errors exist, the ``progress`` motivation is ``|LP| x (1 + t_i)`` and
+``rmax_samples`` frames were learnt in the region, the ``progress`` motivation is the
+signed form of ``LP`` (``|LP|`` by default) ``x (1 + t_i)`` and
 the ``error`` motivation is the latest smoothed error.  Their initial error of 1 in
 every history and their per-frame accuracy metric are not reproduced (F1 is used
 in both variants).
@@ -89,7 +102,7 @@ parameter                 ``paper``     ``authors``
 smoothing window          1 (none)      30
 LP scale                  1             100
 ``rmax_lp``               1000          100
-progress motivation       LP            abs(LP) x (1 + t_i)
+progress motivation       sign(LP)      sign(LP) x (1 + t_i)
 ========================  ============  ==============
 
 ``tau`` and ``rmax_lp`` given explicitly override the variant's values.
@@ -120,6 +133,11 @@ from rliac.formats.cache import NOT_SALIENT, SALIENT, UNKNOWN
 
 MODES = ("forward", "backward")
 """Values of ``ProgressTracker(mode=...)``."""
+
+SIGNS = ("absolute", "signed", "clamped")
+"""Values of ``ProgressTracker(sign=...)``: the progress reward of a region is ``|LP|``
+(``"absolute"``, the default, the authors' code), ``LP`` (``"signed"``, Eq. 5 read
+literally) or ``max(LP, 0)`` (``"clamped"``); see the module documentation."""
 
 UNDEFINED_F1 = ("zero", "repeat")
 """Values of ``ProgressTracker(undefined_f1=...)``: what a region error is when F1 is
@@ -497,7 +515,7 @@ class RegionMonitor:
 
 def _check_tracker_param(name: str, value: Any) -> None:
     """Raise ValueError (message without the key) if ``value`` is invalid for ``name``."""
-    lows = {"tau": 2, "history_size": 1, "min_samples": 0}
+    lows = {"tau": 2, "history_size": 1, "rmax_samples": 0}
     if name in lows:
         if name == "tau" and value is None:
             return
@@ -520,6 +538,9 @@ def _check_tracker_param(name: str, value: Any) -> None:
     elif name == "uncertainty":
         if value not in UNCERTAINTY_FORMS:
             raise ValueError(f"expected one of {', '.join(UNCERTAINTY_FORMS)}, got {value!r}")
+    elif name == "sign":
+        if value not in SIGNS:
+            raise ValueError(f"expected one of {', '.join(SIGNS)}, got {value!r}")
     elif name == "undefined_f1":
         if value not in UNDEFINED_F1:
             raise ValueError(f"expected one of {', '.join(UNDEFINED_F1)}, got {value!r}")
@@ -539,8 +560,11 @@ class ProgressTracker:
         Errors in the regression (None: the variant's, 10 for the paper).
     history_size : int, default 10
         Frames stored per region (backward mode).
-    min_samples : int, default 3
-        Fewer recorded errors than this give ``rmax_lp`` (R-MAX-like start).
+    rmax_samples : int, default 3
+        Fewer frames learnt in a region than this give it ``rmax_lp`` (R-MAX-like
+        start, "less than three samples collected in that region").
+    sign : {"absolute", "signed", "clamped"}, default "absolute"
+        What the progress reward makes of a negative LP (:data:`SIGNS`).
     rmax_lp : float or None
         Progress of a region with too few errors (None: the variant's, 1000 for the
         paper).
@@ -580,8 +604,9 @@ class ProgressTracker:
         mode: str = "backward",
         tau: int | None = None,
         history_size: int = 10,
-        min_samples: int = 3,
+        rmax_samples: int = 3,
         rmax_lp: float | None = None,
+        sign: str = "absolute",
         variant: str = "paper",
         uncertainty: str = "authors",
         undefined_f1: str = "zero",
@@ -591,7 +616,8 @@ class ProgressTracker:
         given = {
             "tau": tau,
             "history_size": history_size,
-            "min_samples": min_samples,
+            "rmax_samples": rmax_samples,
+            "sign": sign,
             "rmax_lp": rmax_lp,
             "variant": variant,
             "mode": mode,
@@ -615,7 +641,8 @@ class ProgressTracker:
         self.undefined_f1 = undefined_f1
         self.tau = preset.tau if tau is None else int(tau)
         self.history_size = int(history_size)
-        self.min_samples = int(min_samples)
+        self.rmax_samples = int(rmax_samples)
+        self.sign = sign
         self.rmax_lp = preset.rmax_lp if rmax_lp is None else float(rmax_lp)
         self._smooth = preset.smooth
         self._lp_scale = preset.lp_scale
@@ -641,7 +668,8 @@ class ProgressTracker:
     CONFIG_KEYS: ClassVar[tuple[str, ...]] = (
         "tau",
         "history_size",
-        "min_samples",
+        "rmax_samples",
+        "sign",
         "rmax_lp",
         "variant",
         "mode",
@@ -664,7 +692,7 @@ class ProgressTracker:
         Parameters
         ----------
         d : mapping or None
-            Keys among ``tau``, ``history_size``, ``min_samples``, ``rmax_lp``,
+            Keys among ``tau``, ``history_size``, ``rmax_samples``, ``sign``, ``rmax_lp``,
             ``variant``, ``mode``, ``uncertainty`` and ``undefined_f1``; missing
             keys take the defaults (``null`` for ``tau`` / ``rmax_lp`` means the
             variant's value).
@@ -888,25 +916,41 @@ class ProgressTracker:
         """Latest measured uncertainty of the region, None before any."""
         return self._monitor(region).uncertainty
 
+    def in_rmax(self, region: Hashable) -> bool:
+        """Whether the region is still in its R-MAX start: fewer than ``rmax_samples``
+        frames learnt in it."""
+        return self._monitor(region).n_frames < self.rmax_samples
+
     def lp(self, region: Hashable) -> float:
-        """Learning progress ``LP_i`` (Eq. 3); ``rmax_lp`` while errors < ``min_samples``.
+        """Learning progress ``LP_i`` (Eq. 3), signed; ``rmax_lp`` in the R-MAX start.
 
         Returns
         -------
         float
-            ``lp_scale x learning_progress(curve, tau)`` where ``curve`` is the error
-            history, smoothed in the authors' variant.
+            ``rmax_lp`` while fewer than ``rmax_samples`` frames were learnt in the
+            region (:meth:`in_rmax`), else ``lp_scale x learning_progress(curve, tau)``
+            where ``curve`` is the error history, smoothed in the authors' variant.
         """
         mon = self._monitor(region)
+        if mon.n_frames < self.rmax_samples or not self._measures_error:
+            return self.rmax_lp  # (errors not measured: nothing reads it, the initial value)
         errs = mon.errors
-        if len(errs) < self.min_samples:
-            return self.rmax_lp
         if mon._lp_cache is not None and mon._lp_cache[0] == len(errs):
             return mon._lp_cache[1]  # errors are only ever appended
         tail = errs[-(self.tau + self._smooth - 1) :]
         curve = smooth_errors(tail, self._smooth)
         value = self._lp_scale * learning_progress(curve, self.tau)
         mon._lp_cache = (len(errs), value)
+        return value
+
+    def progress(self, region: Hashable) -> float:
+        """The progress reward of the region: :meth:`lp` under the ``sign`` rule
+        (``|LP|``, ``LP`` or ``max(LP, 0)``); ``rmax_lp`` in the R-MAX start."""
+        value = self.lp(region)
+        if self.sign == "absolute":
+            return abs(value)
+        if self.sign == "clamped":
+            return max(value, 0.0)
         return value
 
     def motivation(self, motivation: str | Motivation, region: Hashable) -> float:
@@ -936,6 +980,7 @@ __all__ = [
     "ProgressMotivation",
     "ProgressTracker",
     "RegionMonitor",
+    "SIGNS",
     "UNCERTAINTY_FORMS",
     "UNCERTAINTY_UNMEASURED",
     "UNDEFINED_F1",

@@ -30,7 +30,10 @@ time budget of the runs). ``_std`` columns are sample standard deviations
     share of ``[0, H]`` spent in corridor regions (learning there or travelling there),
     dimensionless in [0, 1].
 ``frames_mean``, ``frames_std``
-    frames learnt by time ``H`` (count).
+    frames learnt by time ``H`` (count): every learn, a frame learnt again included
+    (the run tables' ``frames``, Fig. 8's axis).
+``distinct_frames_mean``, ``distinct_frames_std``
+    distinct frames of the dataset learnt by time ``H`` (count; at most ``frames``).
 
 ``claims.tsv``: one row per claim of the paper and graph (see :mod:`rliac.analysis.claims`
 for the claims and how each is graded).
@@ -120,7 +123,22 @@ SUMMARY_COLUMNS = [
     "corridor_share_std",
     "frames_mean",
     "frames_std",
+    "distinct_frames_mean",
+    "distinct_frames_std",
 ]
+
+LEARNING_STOPS_COLUMNS = [
+    "graph",
+    "strategy",
+    "motivation",
+    "seeds",
+    "stopped_runs",
+    "stopped_share",
+    "after_last_learn_median",
+    "after_last_learn_max",
+    "up_share_of_moves",
+]
+"""Columns of ``learning_stops.tsv`` (:func:`rliac.analysis.summary.learning_stops`)."""
 
 CLAIMS_COLUMNS = [
     "id",

@@ -8,7 +8,11 @@ with a header line and the columns
 ``time_s``
     simulated time at the end of the action, seconds.
 ``frames``
-    frames learnt so far.
+    frames learnt so far: every ``learn`` counts, a frame learnt again (``learn``
+    twice in place) included.  Fig. 8's axis.
+``distinct_frames``
+    distinct frames of the dataset learnt so far (a frame learnt again counts once);
+    at most ``frames``.
 ``action``
     ``start``, ``learn``, or the move ``up`` / ``down`` / ``left`` / ``right`` / ``stay``
     (``<move>+learn`` when the move was followed by a learn, ``simulation.learn_grabs:
@@ -37,7 +41,7 @@ with a header line and the columns
 
 Floats are written with 6 significant digits, so equal runs give byte-identical files.
 
-:func:`read_run_table` checks every cell: ``step``, ``frames``, ``region``,
+:func:`read_run_table` checks every cell: ``step``, ``frames``, ``distinct_frames``, ``region``,
 ``learner`` and ``frames_<room>`` are whole numbers >= 0, ``corridor`` is 0 or 1,
 ``time_s`` a finite number >= 0, every column whose name starts with ``error`` a
 number in [0, 1] (``nan`` is an error, not a missing value), ``action`` one of the
@@ -53,7 +57,17 @@ import pandas as pd
 from rliac.formats.actions import LOGGED_ACTIONS
 from rliac.formats.tsv import Cells, read_tsv, write_tsv
 
-BASE_COLUMNS = ["step", "time_s", "frames", "action", "region", "learner", "corridor", "error"]
+BASE_COLUMNS = [
+    "step",
+    "time_s",
+    "frames",
+    "distinct_frames",
+    "action",
+    "region",
+    "learner",
+    "corridor",
+    "error",
+]
 FLOAT_FORMAT = "%.6g"
 
 _COUNT = Cells("int", lo=0)
@@ -67,7 +81,9 @@ def run_table_cells(column: str) -> Cells | None:
         return Cells("float", lo=0.0)
     if column == "corridor":
         return Cells("int", lo=0, hi=1)
-    if column in ("step", "frames", "region", "learner") or column.startswith("frames_"):
+    if column in ("step", "frames", "distinct_frames", "region", "learner") or column.startswith(
+        "frames_"
+    ):
         return _COUNT
     if column == "action":
         return Cells("text", choices=LOGGED_ACTIONS)
