@@ -340,6 +340,34 @@ properties:
       learn_grabs: {type: string, enum: [position, fresh, authors], default: position}
       learn_time_s: {type: number, exclusiveMinimum: 0, default: 1.0}
       max_actions: {type: integer, minimum: 1, default: 200000}
+      travel_times:
+        type: string
+        enum: [kinds, distance]
+        default: kinds
+        description: >-
+          What a move costs in the runs: a time per kind of move (kinds: move_time_s, by
+          default the authors' region_map.dat, the paper's Fig. 4 building), or the
+          navigation graph's centroid distance over the speed (distance; rliac.explore.travel).
+      move_time_s:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >-
+          Seconds per kind of move with travel_times kinds: room (inside a room), door
+          (room to room, room to corridor), corridor (along it), stay (and moves that are
+          not allowed); the authors' medians 8, 16, 14 (theirs 12-16) and 4.
+        properties:
+          room: {type: number, exclusiveMinimum: 0, default: 8.0}
+          door: {type: number, exclusiveMinimum: 0, default: 16.0}
+          corridor: {type: number, exclusiveMinimum: 0, default: 14.0}
+          stay: {type: number, exclusiveMinimum: 0, default: 4.0}
+      travel_scale:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: >-
+          Every move's time (stay included, learn not) is multiplied by it: the
+          travel-cost sweep (config/ablation.yaml's travel_x*).
   learner:
     type: object
     additionalProperties: false

@@ -12,7 +12,8 @@ and the regions' intrinsic motivation.
 
 Actions (:data:`rliac.formats.actions.ACTIONS`): the moves ``up``, ``down``, ``left``,
 ``right``, ``stay`` (0-4; a move the graph does not allow is ``stay``) take the move's
-travel time and bring the robot to the neighbouring region; ``learn`` (5) takes
+travel time (``simulation.travel_times``, ``move_time_s`` and ``travel_scale``:
+:mod:`rliac.explore.travel`) and bring the robot to the neighbouring region; ``learn`` (5) takes
 ``learn_time_s`` and trains the region's learner on a frame.
 
 What a learn grabs (``learn_grabs``)
@@ -62,13 +63,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Collection, Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
 
 from rliac.errors import ConfigError, DataError
 from rliac.explore import progress as progress_mod
+from rliac.explore import travel as travel_mod
 from rliac.explore.learner import OnlineRandomForest
 from rliac.formats.actions import ACTIONS, LEARN, STAY
 from rliac.formats.cache import SALIENT, UNKNOWN
@@ -108,6 +110,14 @@ class SimulationParams:
         What a ``learn`` grabs, see the module documentation.
     max_actions : int
         Cap on the actions of one run.
+    travel_times : {"kinds", "distance"}
+        What the moves cost: a time per kind of move (``move_time_s``, the authors'
+        building) or the graph's geometric times (:mod:`rliac.explore.travel`).
+    move_time_s : mapping
+        Seconds per kind of move (``room``, ``door``, ``corridor``, ``stay``) with
+        ``"kinds"``.
+    travel_scale : float
+        Every move's time is multiplied by it (the travel-cost sweep).
     """
 
     time_budget_s: float = 3000.0
@@ -117,6 +127,11 @@ class SimulationParams:
     learn_time_s: float = 1.0
     learn_grabs: str = "position"
     max_actions: int = 200000
+    travel_times: str = "kinds"
+    move_time_s: Mapping[str, float] = field(
+        default_factory=lambda: dict(travel_mod.AUTHORS_MOVE_TIME_S)
+    )
+    travel_scale: float = 1.0
 
     def __post_init__(self) -> None:
         def number(key: str, low: float, high: float, *, open_low: bool = False) -> None:
@@ -131,6 +146,13 @@ class SimulationParams:
         number("epsilon", 0.0, 1.0)
         number("iac_epsilon", 0.0, 1.0)
         number("learn_time_s", 0.0, math.inf, open_low=True)
+        number("travel_scale", 0.0, math.inf, open_low=True)
+        if self.travel_times not in travel_mod.TRAVEL_TIMES:
+            raise ConfigError(
+                f"simulation.travel_times: expected one of {', '.join(travel_mod.TRAVEL_TIMES)}, "
+                f"got {self.travel_times!r}"
+            )
+        object.__setattr__(self, "move_time_s", travel_mod.check_move_times(self.move_time_s))
         if self.epsilon_move not in EPSILON_MOVES:
             raise ConfigError(
                 f"simulation.epsilon_move: expected one of {', '.join(EPSILON_MOVES)}, "
@@ -411,6 +433,11 @@ class ExplorationEnv:
             raise DataError(
                 f"{len(regions)} regions of frames for a graph of {graph.n_regions()} regions"
             )
+        # the moves cost what the run's travel says (rliac.explore.travel)
+        tt = travel_mod.travel_time_array(
+            graph, params.travel_times, params.move_time_s, params.travel_scale
+        )
+        graph = travel_mod.with_travel_times(graph, tt)
         self.graph = graph
         self.regions = regions
         self.evaluation = evaluation
