@@ -95,6 +95,41 @@ scenarios:
         the claims' p-values and intervals from the plain percentile bootstrap, not
         widened for the number of seeds (the expanded percentile bootstrap)
       results: {interval: percentile}
+    ties_first:
+      description: >-
+        the planner breaks ties by taking learn, then the first action (up): with every
+        move tied at 0 the robot takes 'up' for ever
+      planner: {ties: first}
+    progress_signed:
+      description: >-
+        the progress reward signed, as Eq. 5 reads literally: once every LP is <= 0 the
+        robot never learns again
+      progress: {sign: signed}
+    progress_clamped:
+      description: the progress reward max(LP, 0)
+      progress: {sign: clamped}
+    rmax_2:
+      description: R-MAX ends after 2 frames learnt in a region (the authors' code)
+      progress: {rmax_samples: 2}
+    travel_distance:
+      description: >-
+        the moves cost the navigation graph's centroid distance over 0.25 m/s (an
+        in-room move a median 3.4 s, cheaper than a stay), not the authors' times per
+        kind of move
+      simulation: {travel_times: distance}
+    # The travel-cost sweep (beyond the paper): every move's time scaled, 1 being the
+    # default; tables/travel_sweep.tsv and figures/travel_sweep.png compare RL-IAC with
+    # RND, IAC and RND+learn at each scale, and the claim travel-rliac-gain-grows tests
+    # the paper's explanation, that RL-IAC's advantage over RND grows with travel cost.
+    travel_x0_5:
+      description: every travel time x 0.5 (the travel-cost sweep)
+      simulation: {travel_scale: 0.5}
+    travel_x2:
+      description: every travel time x 2 (the travel-cost sweep)
+      simulation: {travel_scale: 2.0}
+    travel_x4:
+      description: every travel time x 4 (the travel-cost sweep)
+      simulation: {travel_scale: 4.0}
     # Defined, not run by default: a check of how closely the planner's 1000 simulated
     # episodes approach the exact values, not a choice on which the paper, the authors'
     # code and other readings differ (it changed no verdict on 2026-12-24, README); its
@@ -119,3 +154,11 @@ scenarios:
     - each_claim_alone
     - unpaired
     - percentile_interval
+    - ties_first
+    - progress_signed
+    - progress_clamped
+    - rmax_2
+    - travel_distance
+    - travel_x0_5
+    - travel_x2
+    - travel_x4

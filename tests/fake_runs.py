@@ -45,6 +45,7 @@ def fake_run(
                 "step": step,
                 "time_s": round(t, 1),
                 "frames": sum(frames.values()),
+                "distinct_frames": sum(frames.values()),
                 "action": action,
                 "region": region,
                 "learner": learners.index(learner),

@@ -208,7 +208,10 @@ OVERRIDES = [
     ("simulation", "epsilon_move", "trip"),
     ("simulation", "iac_epsilon", 0.6),
     ("progress", "uncertainty", "paper"),
+    ("progress", "sign", "signed"),
+    ("progress", "rmax_samples", 1),
     ("planner", "gamma", 0.9),
+    ("planner", "ties", "first"),
     ("planner", "episodes", 2),
     ("learner", "max_features", 3),
 ]

@@ -118,6 +118,11 @@ IAC_RUNS = Runs(
 UNCERTAINTY_RUNS = Runs(
     "the runs driven by the motivation uncertainty", lambda cls, m: m == "uncertainty"
 )
+PROGRESS_RUNS = Runs(
+    "the runs whose strategy reads the learning progress: through the motivation "
+    "progress, or directly (Strategy.reads)",
+    lambda cls, m: ("motivation" in cls.reads and m == "progress") or "progress" in cls.reads,
+)
 
 AFFECTS: tuple[tuple[str, Runs], ...] = (
     ("simulation_seed", EVERY_RUN),
@@ -128,6 +133,8 @@ AFFECTS: tuple[tuple[str, Runs], ...] = (
     ("simulation.epsilon_move", RLIAC_RUNS),
     ("simulation.iac_epsilon", IAC_RUNS),
     ("progress.uncertainty", UNCERTAINTY_RUNS),
+    ("progress.sign", PROGRESS_RUNS),
+    ("progress.rmax_samples", PROGRESS_RUNS),
     ("planner.*", RLIAC_RUNS),
     ("results.*", NO_RUN),
 )
@@ -135,7 +142,9 @@ AFFECTS: tuple[tuple[str, Runs], ...] = (
 (:mod:`fnmatch`, on the dotted key) that matches decides; a key no pattern matches
 changes every run (conservative). Each entry is what the code reads: only RL-IAC's
 ``plan`` reads ``epsilon`` and ``epsilon_move``, only IAC's ``iac_epsilon``, only RL-IAC
-builds a planner, only the uncertainty motivation reads the uncertainty's form, the
+builds a planner, only the uncertainty motivation reads the uncertainty's form, only
+the progress (the motivation, or a strategy reading it) reads its sign and its R-MAX
+length, the
 results stage reads ``results`` after the runs, ``seeds`` and ``first_seed`` say which
 runs there are, not what one run does, ``grid`` makes the samples every run learns and is
 evaluated on, and ``simulation_seed`` gives every run another seed.

@@ -338,9 +338,42 @@ def ablation_inputs():
     ]
 
 
+def travel_sweep_scenarios():
+    """The scenarios of scenarios.run that set only simulation.travel_scale: the
+    travel-cost sweep (rliac.analysis.travel_sweep), beside the base experiment."""
+    return [s for s in SCENARIOS_RUN if list(s.keys) == ["simulation.travel_scale"]]
+
+
+def travel_sweep_runs():
+    """Every run table the travel-cost sweep reads -> its travel scale: RL-IAC (both),
+    RND, IAC and RND+learn driven by progress, on every graph, on the sweep scenarios'
+    seeds; the base experiment's at its own scale."""
+    from rliac.analysis.travel_sweep import OTHERS, RLIAC_ARMS
+
+    sweep = travel_sweep_scenarios()
+    if not sweep:
+        return {}
+    strategies = [s for s in RLIAC_ARMS + OTHERS if s in SIM["strategies"]]
+    out = {}
+    sim = sweep[0].config["simulation"]
+    seeds = range(sim["first_seed"], sim["first_seed"] + sim["seeds"])
+    for g in SIM["graphs"]:
+        for strategy in strategies:
+            for k in seeds:
+                path = rliac.scenarios.run_table(RESULTS, g, strategy, "progress", k)
+                out[path] = SIM["travel_scale"]
+    for s in sweep:
+        for path, rerun in rliac.scenarios.scenario_runs(s, RESULTS):
+            parts = path.split("/")
+            if rerun and parts[-3] in strategies and parts[-2] == "progress":
+                out[path] = s.config["simulation"]["travel_scale"]
+    return out
+
+
 def scenario_targets():
     """What the scenarios of scenarios.run make (nothing when none runs): their claims
-    tables (and so their runs), and the ablation table and figure."""
+    tables (and so their runs), the ablation table and figure, and the travel-cost
+    sweep's tables and figure when its scenarios run."""
     if not SCENARIOS_RUN:
         return []
     out = ablation_inputs()[1:]
@@ -349,4 +382,10 @@ def scenario_targets():
         str(layout.figure_path(config, "ablation.png")),
         str(layout.figure_path(config, "ablation.pdf")),
     ]
+    if travel_sweep_scenarios():
+        out += [
+            str(layout.table_path(config, "travel_sweep.tsv")),
+            str(layout.table_path(config, "travel_sweep_claims.tsv")),
+            str(layout.figure_path(config, "travel_sweep.png")),
+        ]
     return out

@@ -104,3 +104,48 @@ rule ablation:
         descriptions={s.name: s.description for s in SCENARIOS_RUN},
     script:
         "../scripts/ablation_table.py"
+
+
+rule travel_sweep:
+    """The travel-cost sweep (beyond the paper): RL-IAC against RND, IAC and RND+learn
+    at every travel scale of the scenarios that set only simulation.travel_scale, and
+    the claim that RL-IAC's advantage over RND grows with travel cost."""
+    input:
+        runs=lambda w: list(travel_sweep_runs()),
+    output:
+        tsv=report(
+            layout.table_path(config, "travel_sweep.tsv"),
+            caption="../report/travel_sweep.rst",
+            category="6. Which choices decide which claims",
+            labels={"result": "travel-cost sweep (TSV)"},
+        ),
+        claims=report(
+            layout.table_path(config, "travel_sweep_claims.tsv"),
+            caption="../report/travel_sweep.rst",
+            category="6. Which choices decide which claims",
+            labels={"result": "travel-cost sweep (claim)"},
+        ),
+        png=report(
+            layout.figure_path(config, "travel_sweep.png"),
+            caption="../report/travel_sweep.rst",
+            category="6. Which choices decide which claims",
+            labels={"result": "travel-cost sweep (figure)"},
+        ),
+        pdf=layout.figure_path(config, "travel_sweep.pdf"),
+    log:
+        layout.log_path(config, "results/travel_sweep"),
+    benchmark:
+        layout.benchmark_path(config, "results/travel_sweep")
+    conda:
+        "../envs/rliac.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    params:
+        run_scales=lambda w: travel_sweep_runs(),
+        simulation=lambda w: dict(travel_sweep_scenarios()[0].config["simulation"]),
+        results=config["results"],
+        seed=config["seed"],
+    script:
+        "../scripts/travel_sweep.py"

@@ -331,3 +331,50 @@ def figure_job(
     else:
         raise ValueError(f"unknown figure {figure!r} (fig6, fig7, fig8 or fig9)")
     logger.info("%s: %s in %.1f s", figure, ", ".join(map(str, outputs)), time.perf_counter() - t0)
+
+
+def travel_sweep_job(
+    run_scales: Mapping[str, float],
+    simulation: Mapping[str, Any],
+    results: Mapping[str, Any],
+    seed: int,
+    out_tsv: PathLike,
+    out_claims: PathLike,
+    outputs: Sequence[PathLike],
+    *,
+    logger: logging.Logger | None = None,
+) -> None:
+    """``travel_sweep.tsv``, ``travel_sweep_claims.tsv`` and the figure of the
+    travel-cost sweep (:mod:`rliac.analysis.travel_sweep`). ``run_scales``: every run
+    table read, with the travel scale it ran at; ``simulation`` the sweep scenarios'
+    section (its ``seeds`` and ``first_seed`` are the seeds compared)."""
+    from rliac.analysis.travel_sweep import plot_travel_sweep, travel_sweep
+    from rliac.formats.tsv import write_tsv
+
+    logger = logger or log
+    by_scale: dict[float, list[str]] = {}
+    for path, scale in run_scales.items():
+        by_scale.setdefault(float(scale), []).append(str(path))
+    if len(by_scale) < 2:
+        raise ConfigError(
+            "travel sweep: the runs of at least two travel scales are needed (scenarios "
+            "setting only simulation.travel_scale, beside the default)"
+        )
+    runs = {scale: _load(paths, logger, results) for scale, paths in sorted(by_scale.items())}
+    params = claim_params(simulation, results, seed)
+    first = int(simulation.get("first_seed", 0))
+    seeds = range(first, first + int(simulation["seeds"]))
+    table, claims = travel_sweep(runs, params, float(simulation["time_budget_s"]), seeds)
+    write_tsv(table, out_tsv, float_format="%.6g")
+    write_claims(out_claims, claims)
+    plot_travel_sweep(table, claims, outputs)
+    for _, row in claims.iterrows():
+        logger.info(
+            "%s (%s): %s, %+.3f [%+.3f, %+.3f]",
+            row["id"],
+            row["graph"],
+            row["verdict"],
+            row["effect"],
+            row["ci_low"],
+            row["ci_high"],
+        )
