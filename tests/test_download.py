@@ -811,9 +811,9 @@ def test_safe_extract_replaces_only_its_own_earlier_extraction(tmp_path: Path) -
     empty.mkdir()
     assert safe_extract(archive, empty) == empty
     assert listing(empty) == [MARKER, "rgbd-scenes"]
-    (empty / "rgbd-scenes" / "stale.txt").write_text("old")
+    (empty / "rgbd-scenes" / "mine.txt").write_text("added since")
     assert safe_extract(archive, empty) == empty
-    assert listing(empty / "rgbd-scenes") == ["desk"]
+    assert listing(empty / "rgbd-scenes") == ["desk", "mine.txt"]
     assert listing(empty.parent) == ["ds", "empty"]
 
 
@@ -896,3 +896,126 @@ def test_fetch_configuration_errors(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match="distinct"):
         fetch_dataset(same, tmp_path / "ds", tmp_path / "cache")
     assert listing(tmp_path) == []
+
+
+# --------------------------------------------------------------------------- an earlier extraction
+
+
+def _file_url(path: Path, data: bytes) -> str:
+    path.write_bytes(data)
+    return path.as_uri()
+
+
+def test_download_again_keeps_the_users_files_and_replaces_its_own(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    files = dataset_files()
+    first = make_tar(files)
+    dest = tmp_path / "ext"
+    fetch_dataset([Archive(_file_url(tmp_path / "v1.tar.gz", first), None)], dest, tmp_path / "c1")
+    (dest / "NOTES.txt").write_text("my notes")
+    (dest / "rgbd-scenes" / "desk" / "my_annotations.json").write_text("{}")
+    # The second version drops one frame's depth image and changes another frame.
+    changed = "rgbd-scenes/desk/desk_1/desk_1_1.png"
+    dropped = "rgbd-scenes/desk/desk_1.mat"
+    second_files = {k: v for k, v in files.items() if k != dropped}
+    second_files[changed] = _png(np.zeros((24, 32, 3), np.uint8))
+    second = make_tar(second_files)
+    with caplog.at_level(logging.WARNING, logger=LOGGER):
+        fetch_dataset(
+            [Archive(_file_url(tmp_path / "v2.tar.gz", second), None)], dest, tmp_path / "c2"
+        )
+    assert (dest / "NOTES.txt").read_text() == "my notes"
+    assert (dest / "rgbd-scenes" / "desk" / "my_annotations.json").read_text() == "{}"
+    assert_same_files(dest, second_files)
+    assert not (dest / dropped).exists()
+    kept = [r.getMessage() for r in caplog.records if "did not write" in r.getMessage()]
+    assert len(kept) == 1 and str(dest) in kept[0]
+    assert "NOTES.txt" in kept[0] and "rgbd-scenes/desk/my_annotations.json" in kept[0]
+    record = json.loads((dest / MARKER).read_text())
+    assert sorted(record["files"]) == sorted(second_files)
+    assert "previous_files" not in record
+    assert sorted(os.listdir(tmp_path)) == ["c1", "c2", "ext", "v1.tar.gz", "v2.tar.gz"]
+
+
+@pytest.mark.parametrize("case", ["added", "changed"])
+def test_download_again_never_overwrites_a_file_it_did_not_write(case: str, tmp_path: Path) -> None:
+    files = dataset_files()
+    first = make_tar(files)
+    archive = tmp_path / "v1.tar.gz"
+    dest = tmp_path / "ext"
+    fetch_dataset([Archive(_file_url(archive, first), None)], dest, tmp_path / "cache")
+    name = "rgbd-scenes/desk/desk_1.mat"
+    if case == "added":  # the user's file where the next version has one
+        name = "rgbd-scenes/desk/desk_1/desk_1_3.png"
+        frame = "rgbd-scenes/desk/desk_1/desk_1_"
+        second = files | {name: files[f"{frame}1.png"], f"{frame}3_depth.png": b"d"}
+    else:  # one of its own files edited by the user since
+        second = files
+    (dest / name).write_text("the user's work")
+    before = {p: p.read_bytes() for p in dest.rglob("*") if p.is_file()}
+    url = _file_url(tmp_path / "v2.tar.gz", make_tar(second))
+    with pytest.raises(DownloadError, match="did not write") as info:
+        fetch_dataset([Archive(url, None)], dest, tmp_path / "cache2")
+    assert name in str(info.value) and str(dest) in str(info.value)
+    assert {p: p.read_bytes() for p in dest.rglob("*") if p.is_file()} == before
+    assert sorted(os.listdir(tmp_path)) == ["cache", "cache2", "ext", "v1.tar.gz", "v2.tar.gz"]
+
+
+def test_an_extraction_without_its_list_of_files_is_refused(tmp_path: Path) -> None:
+    archive = tmp_path / "a.tar"
+    archive.write_bytes(make_tar(dataset_files(), mode="w"))
+    dest = tmp_path / "ext"
+    safe_extract(archive, dest)
+    record = json.loads((dest / MARKER).read_text())
+    del record["files"]  # as an earlier version wrote it
+    (dest / MARKER).write_text(json.dumps(record))
+    (dest / "NOTES.txt").write_text("mine")
+    with pytest.raises(DownloadError, match="does not list the files") as info:
+        safe_extract(archive, dest)
+    assert str(dest) in str(info.value)
+    assert (dest / "NOTES.txt").read_text() == "mine"
+    assert_same_files(dest, dataset_files())
+
+
+def test_an_update_cut_short_is_completed_by_the_next_one(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    files = dataset_files()
+    archive = tmp_path / "a.tar"
+    archive.write_bytes(make_tar(files, mode="w"))
+    dest = tmp_path / "ext"
+    safe_extract(archive, dest)
+    (dest / "NOTES.txt").write_text("mine")
+    calls = []
+    real_replace = os.replace
+
+    def fails_on_the_third(src, dst):
+        calls.append(dst)
+        if len(calls) == 3:
+            raise OSError(5, "Input/output error", str(dst))
+        return real_replace(src, dst)
+
+    monkeypatch.setattr(download_module.os, "replace", fails_on_the_third)
+    with pytest.raises(OSError, match="Input/output"):
+        safe_extract(archive, dest)
+    monkeypatch.setattr(download_module.os, "replace", real_replace)
+    safe_extract(archive, dest)
+    assert_same_files(dest, files)
+    assert (dest / "NOTES.txt").read_text() == "mine"
+    assert "previous_files" not in json.loads((dest / MARKER).read_text())
+
+
+@pytest.mark.parametrize("where", ["inside", "the same folder"])
+def test_cache_inside_the_extraction_folder_is_refused_before_downloading(
+    where: str, server: Server, tmp_path: Path
+) -> None:
+    data = make_tar(dataset_files())
+    url = server.publish("rgbd-scenes.tar.gz", data)
+    dest = tmp_path / "ext"
+    cache = dest / "cache" if where == "inside" else dest
+    with pytest.raises(ConfigError, match="inside the extraction folder") as info:
+        fetch_dataset([Archive(url, sha(data))], dest, cache)
+    assert str(cache) in str(info.value) and str(dest) in str(info.value)
+    assert server.requests == []
+    assert listing(tmp_path) == ["www"]

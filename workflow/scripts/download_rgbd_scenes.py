@@ -33,6 +33,8 @@ def main(snakemake, logger):
         logger=logger,
     )
     receipt = json.loads((dest / MARKER).read_text(encoding="utf-8"))
+    for key in ("files", "folders"):  # the extraction's list of what it wrote stays there
+        receipt.pop(key, None)
     receipt["download_dir"] = str(dest)
     receipt["dataset_root"] = str(root)
     write_text(snakemake.output[0], json.dumps(receipt, indent=1, sort_keys=True) + "\n")

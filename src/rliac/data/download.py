@@ -16,8 +16,11 @@ must lie inside the extraction folder; a tar archive must end with its end-of-ar
 marker (an archive cut short between two members is refused).  The ``'data'`` filter
 is applied on top (Python 3.11.4 and newer; on older 3.11 releases, which lack
 extraction filters, members get the same changes of mode and owner here).  A download
-never deletes what it did not make: the extraction folder must be absent, empty or an
-earlier extraction (it holds :data:`MARKER`).
+never deletes or overwrites what it did not write: the extraction folder must be absent,
+empty or an earlier extraction (it holds :data:`MARKER`, the record of the files it
+wrote), which is then updated file by file from that record, the files added since kept;
+the download cache must not lie inside it.  A compressed archive is read to its end, so
+that its checksum (gzip's CRC-32 and length) is verified before anything is written.
 
 Without network access, download the archives by other means and put them in the
 cache directory (they are picked up there), or extract them and set the
@@ -37,6 +40,7 @@ import math
 import os
 import posixpath
 import re
+import shutil
 import socket
 import stat
 import tarfile
@@ -49,8 +53,8 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from rliac.atomic import atomic_dir, atomic_path
-from rliac.errors import ConfigError, DataError, DownloadError
+from rliac.atomic import atomic_path, staging_dir, write_text
+from rliac.errors import ConfigError, DataError, DownloadError, os_error_message
 from rliac.formats.frames import index_dataset
 from rliac.progressbar import Progress
 
@@ -68,8 +72,9 @@ __all__ = [
 
 #: Configuration key that points at an already extracted copy of the dataset.
 ROOT_CONFIG_KEY = "dataset.root"
-#: File that marks a folder as an extraction made here (JSON: the archives, their sha256
-#: and the dataset root inside the folder); only such a folder is ever replaced.
+#: File that marks a folder as an extraction made here (JSON: the archives, their sha256,
+#: the dataset root inside the folder and every file written, with its size and mtime);
+#: only such a folder is ever updated, and only the files listed are replaced.
 MARKER = ".rliac-download.json"
 
 _LOG = logging.getLogger(__name__)
@@ -159,6 +164,10 @@ def _fmt_size(n_bytes: int) -> str:
 
 class _TransferError(DownloadError):
     """The server could not be reached or did not deliver the whole file."""
+
+
+class _SaveError(DownloadError):
+    """The file system refused the downloaded file (full, read-only, ...)."""
 
 
 def _offline_hint(pairs: Sequence[tuple[str, Path]]) -> str:
@@ -319,22 +328,29 @@ def _download(
                 actual,
                 expected,
             )
-    with atomic_path(dest) as tmp:
-        actual, size = _stream(url, tmp, dest.name, timeout_s, log)
-        if expected is not None and actual != expected:
-            raise DownloadError(
-                f"Checksum mismatch for {url}: expected sha256 {expected}, got {actual} "
-                f"({size} bytes received); the download was discarded. If the archive was "
-                "changed on purpose, put its new sha256 in the configuration."
-            )
-        if expected is None and archive:
-            problem = _incomplete(tmp)
-            if problem is not None:
-                raise _TransferError(
-                    f"Could not download {url}: the {size} bytes received are not a "
-                    f"complete archive, so the transfer probably ended early; the download "
-                    f"was discarded. ({problem.replace(str(tmp), dest.name)})"
+    tmp = dest
+    try:
+        with atomic_path(dest) as tmp:
+            actual, size = _stream(url, tmp, dest.name, timeout_s, log)
+            if expected is not None and actual != expected:
+                raise DownloadError(
+                    f"Checksum mismatch for {url}: expected sha256 {expected}, got {actual} "
+                    f"({size} bytes received); the download was discarded. If the archive "
+                    "was changed on purpose, put its new sha256 in the configuration."
                 )
+            if expected is None and archive:
+                problem = _incomplete(tmp)
+                if problem is not None:
+                    raise _TransferError(
+                        f"Could not download {url}: the {size} bytes received are not a "
+                        "complete archive, so the transfer probably ended early; the "
+                        f"download was discarded. ({problem.replace(str(tmp), dest.name)})"
+                    )
+    except OSError as exc:  # the transfer's own errors are DownloadErrors: this is the disk
+        raise _SaveError(
+            f"Could not save the download of {url}: "
+            f"{os_error_message(exc, (str(tmp), str(dest)))}; nothing was kept."
+        ) from exc
     if expected is None:
         log.warning(
             "downloaded %s to %s without verification: no sha256 is configured for it. "
@@ -509,6 +525,21 @@ def _is_zip(archive: Path) -> bool:
         return f.read(2) == b"PK"
 
 
+def _is_file_system(exc: BaseException) -> bool:
+    """Whether ``exc`` is an error of the file system (full, read-only, ...) rather than
+    of the archive's content (:mod:`gzip`'s and :mod:`tarfile`'s errors carry no errno)."""
+    return isinstance(exc, OSError) and exc.errno is not None
+
+
+def _file_system(archive: Path, exc: OSError, staging: Path, dest: Path) -> DownloadError:
+    """The error for an extraction that the file system stopped (the archive is fine)."""
+    cause = os_error_message(exc, (str(staging), str(dest)))
+    return DownloadError(
+        f"Could not extract {archive} into {dest}: {cause}. Nothing was extracted; the "
+        "archive itself was not found at fault."
+    )
+
+
 def _corrupt(archive: Path, exc: BaseException) -> DownloadError:
     """The error for an archive that cannot be read."""
     text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
@@ -534,6 +565,8 @@ def _open_tar(archive: Path, raw) -> tarfile.TarFile:
     try:
         return tarfile.open(fileobj=raw, mode="r:*")
     except _READ_ERRORS as exc:
+        if _is_file_system(exc):
+            raise DownloadError(f"Could not read {archive}: {os_error_message(exc)}.") from exc
         raise DownloadError(
             f"Could not extract {archive}: it is not a readable tar or zip archive "
             "(corrupt, truncated or of an unsupported kind); delete it and download it "
@@ -562,7 +595,11 @@ def _read_tar_members(
         end = tf.offset
         tf.fileobj.seek(end)
         block = tf.fileobj.read(tarfile.BLOCKSIZE)
+        while tf.fileobj.read(_CHUNK):  # to the end: the decompressor checks the trailer
+            pass
     except _READ_ERRORS as exc:
+        if _is_file_system(exc):
+            raise DownloadError(f"Could not read {archive}: {os_error_message(exc)}.") from exc
         raise _corrupt(archive, exc) from exc
     if len(block) != tarfile.BLOCKSIZE or block.count(0) != tarfile.BLOCKSIZE:
         after = f"after its member {members[-1].name!r}" if members else "at its start"
@@ -575,11 +612,37 @@ def _read_tar_members(
     return members
 
 
-def _extract_tar(archive: Path, target: Path, log: logging.Logger) -> None:
-    """Extract the tar ``archive`` (any compression) into the existing folder ``target``.
+class _Layout:
+    """The files and folders of the members seen so far, to refuse a member that lies
+    under a file member or that is a folder where another member is a file (or the
+    reverse): extracting it would fail half-way."""
 
-    Every member is read and checked (:func:`_tar_member_problem`) and the archive's
-    end is checked before anything is written.
+    def __init__(self) -> None:
+        self.files: set[str] = set()
+        self.folders: set[str] = set()
+
+    def problem(self, name: str, is_dir: bool) -> str | None:
+        norm = posixpath.normpath(name.replace("\\", "/"))
+        parts = norm.split("/")
+        for i in range(1, len(parts)):
+            parent = "/".join(parts[:i])
+            if parent in self.files:
+                return f"lies under {parent!r}, which the archive holds as a file"
+            self.folders.add(parent)
+        if is_dir and norm in self.files:
+            return "is a folder where the archive also holds a file of that name"
+        if not is_dir and norm in self.folders:
+            return "is a file where the archive also holds a folder of that name"
+        (self.folders if is_dir else self.files).add(norm)
+        return None
+
+
+def _extract_tar(archive: Path, target: Path, dest: Path, log: logging.Logger) -> None:
+    """Extract the tar ``archive`` (any compression) into the existing folder ``target``
+    (a staging folder that becomes ``dest``, the name used in messages).
+
+    Every member is read and checked (:func:`_tar_member_problem`, :class:`_Layout`) and
+    the archive's end and checksum are checked before anything is written.
     """
     root = os.path.realpath(target)
     with open(archive, "rb") as raw:
@@ -595,8 +658,11 @@ def _extract_tar(archive: Path, target: Path, log: logging.Logger) -> None:
                 members = _read_tar_members(tf, archive, raw, progress)
                 if progress.done < progress.total:
                     progress.update(progress.total - progress.done)
+            layout = _Layout()
             for member in members:
-                problem = _tar_member_problem(member, root)
+                problem = _tar_member_problem(member, root) or layout.problem(
+                    member.name, member.isdir()
+                )
                 if problem is not None:
                     raise _refused(archive, member.name, problem)
             with Progress(
@@ -624,6 +690,8 @@ def _extract_tar(archive: Path, target: Path, log: logging.Logger) -> None:
                         "Nothing was extracted."
                     ) from exc
                 except _READ_ERRORS as exc:
+                    if _is_file_system(exc):
+                        raise _file_system(archive, exc, target, dest) from exc
                     raise _corrupt(archive, exc) from exc
 
 
@@ -640,18 +708,23 @@ def _zip_member_problem(info: zipfile.ZipInfo, target: str) -> str | None:
     return _outside(info.filename, target)
 
 
-def _extract_zip(archive: Path, target: Path, log: logging.Logger) -> None:
-    """Extract the zip ``archive`` into the existing folder ``target``.
+def _extract_zip(archive: Path, target: Path, dest: Path, log: logging.Logger) -> None:
+    """Extract the zip ``archive`` into the existing folder ``target`` (a staging folder
+    that becomes ``dest``, the name used in messages).
 
     Every member is checked before anything is written; symbolic links (which
     :mod:`zipfile` would write as plain files) are refused like those of tar archives.
+    Each member's CRC-32 is checked as it is written.
     """
     root = os.path.realpath(target)
     try:
         with zipfile.ZipFile(archive) as zf:
             members = zf.infolist()
+            layout = _Layout()
             for info in members:
-                problem = _zip_member_problem(info, root)
+                problem = _zip_member_problem(info, root) or layout.problem(
+                    info.filename, info.is_dir()
+                )
                 if problem is not None:
                     raise _refused(archive, info.filename, problem)
             with Progress(
@@ -672,6 +745,8 @@ def _extract_zip(archive: Path, target: Path, log: logging.Logger) -> None:
         NotImplementedError,
         RuntimeError,
     ) as exc:
+        if _is_file_system(exc):
+            raise _file_system(archive, exc, target, dest) from exc
         raise _corrupt(archive, exc) from exc
 
 
@@ -696,25 +771,27 @@ def _incomplete(archive: Path) -> str | None:
     return None
 
 
-def _extract_into(archive: Path, target: Path, log: logging.Logger) -> None:
-    """Extract ``archive`` (tar of any compression, or zip) into the existing ``target``."""
+def _extract_into(archive: Path, target: Path, dest: Path, log: logging.Logger) -> None:
+    """Extract ``archive`` (tar of any compression, or zip) into the existing ``target``,
+    a staging folder that becomes ``dest`` (the name used in messages)."""
     if not archive.is_file():
         raise DownloadError(f"Archive {archive} does not exist or is not a file.")
     log.info("extracting %s (%s)", archive, _fmt_size(archive.stat().st_size))
     if _is_zip(archive):
-        _extract_zip(archive, target, log)
+        _extract_zip(archive, target, dest, log)
     else:
-        _extract_tar(archive, target, log)
+        _extract_tar(archive, target, dest, log)
 
 
-def _check_target(dest_dir: Path) -> None:
-    """Refuse to replace ``dest_dir`` unless it is absent, empty or an earlier extraction.
+def _check_target(dest_dir: Path) -> dict | None:
+    """Refuse ``dest_dir`` unless it is absent, empty or an earlier extraction made here.
 
-    An earlier extraction is a folder holding :data:`MARKER`; anything else is left
-    alone, so that a mistyped folder never loses what it held.
+    Returns the earlier extraction's record (:data:`MARKER`, with the files it wrote), or
+    ``None`` for an absent or empty folder.  Anything else is left alone, so that a
+    mistyped folder never loses what it held.
     """
     if not os.path.lexists(dest_dir):
-        return
+        return None
     if dest_dir.is_symlink() or not dest_dir.is_dir():
         kind = "a symbolic link" if dest_dir.is_symlink() else "not a folder"
         raise DownloadError(
@@ -724,9 +801,11 @@ def _check_target(dest_dir: Path) -> None:
     try:
         entries = sorted(os.listdir(dest_dir))
     except OSError as exc:
-        raise DownloadError(f"Cannot read the folder {dest_dir}: {exc}") from None
-    if not entries or MARKER in entries and (dest_dir / MARKER).is_file():
-        return
+        raise DownloadError(f"Cannot read the folder {dest_dir}: {exc.strerror}.") from None
+    if not entries:
+        return None
+    if MARKER in entries and (dest_dir / MARKER).is_file():
+        return _read_marker(dest_dir)
     shown = ", ".join(entries[:5]) + (f" and {len(entries) - 5} more" if len(entries) > 5 else "")
     raise DownloadError(
         f"Refusing to extract into {dest_dir}: the folder is not empty (it holds {shown}) "
@@ -737,30 +816,195 @@ def _check_target(dest_dir: Path) -> None:
     )
 
 
-def _write_marker(folder: Path, archives: Sequence[dict[str, str | None]], root: str) -> None:
-    """Record in ``folder`` that it is an extraction of ``archives`` (see :data:`MARKER`)."""
-    record = {"extracted_by": __name__, "archives": list(archives), "dataset_root": root}
-    (folder / MARKER).write_text(json.dumps(record, indent=1, sort_keys=True) + "\n")
+def _read_marker(dest_dir: Path) -> dict:
+    """The record :data:`MARKER` of the earlier extraction in ``dest_dir``.
+
+    It must list the files that extraction wrote (``files``: relative path -> ``[size,
+    mtime_ns]``): without that list (a record of an earlier version) the download cannot
+    tell its files from the user's, so the folder is refused.
+    """
+    path = dest_dir / MARKER
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise DownloadError(
+            f"Refusing to extract into {dest_dir}: its record {path} cannot be read ({exc}); "
+            "nothing was changed."
+        ) from None
+    files = record.get("files") if isinstance(record, dict) else None
+    if not isinstance(files, dict):
+        raise DownloadError(
+            f"Refusing to extract into {dest_dir}: its record {path} does not list the files "
+            "the earlier extraction wrote (an extraction by an earlier version), so they "
+            "cannot be told from files added since; nothing was changed. Move the folder "
+            f"away or delete it yourself, or set `{ROOT_CONFIG_KEY}` to it instead of "
+            "downloading."
+        )
+    return record
+
+
+def _record(
+    folder: Path, archives: Sequence[dict[str, str | None]], root: str
+) -> dict[str, object]:
+    """The record (:data:`MARKER`) of the extraction in ``folder``: the archives, the
+    dataset root, every file written (relative path -> ``[size, mtime_ns]``) and folder."""
+    files: dict[str, list[int]] = {}
+    folders: list[str] = []
+    for here, dirs, names in os.walk(folder):
+        rel = Path(here).relative_to(folder)
+        folders += [(rel / d).as_posix() for d in dirs]
+        for name in names:
+            st = os.lstat(os.path.join(here, name))
+            files[(rel / name).as_posix()] = [st.st_size, st.st_mtime_ns]
+    files.pop(MARKER, None)
+    return {
+        "extracted_by": __name__,
+        "archives": list(archives),
+        "dataset_root": root,
+        "files": dict(sorted(files.items())),
+        "folders": sorted(folders),
+    }
+
+
+def _write_record(folder: Path, record: dict[str, object]) -> None:
+    """Write ``record`` as the :data:`MARKER` of ``folder`` (atomically)."""
+    write_text(folder / MARKER, json.dumps(record, indent=1, sort_keys=True) + "\n")
+
+
+def _tree(folder: Path) -> tuple[set[str], set[str]]:
+    """Relative paths of everything in ``folder`` that is not a folder (files, links)
+    and of its folders (links are not followed)."""
+    files: set[str] = set()
+    folders: set[str] = set()
+    for here, dirs, names in os.walk(folder):
+        rel = Path(here).relative_to(folder)
+        for d in list(dirs):
+            if os.path.islink(os.path.join(here, d)):
+                dirs.remove(d)
+                files.add((rel / d).as_posix())
+            else:
+                folders.add((rel / d).as_posix())
+        files.update((rel / name).as_posix() for name in names)
+    return files, folders
+
+
+def _ours(dest_dir: Path, record: dict, present: set[str]) -> set[str]:
+    """The files of ``present`` that the extraction of ``record`` wrote and that are
+    unchanged since (a regular file of the recorded size and modification time; a file
+    listed in ``previous_files``, the record of an update cut short, counts as well)."""
+    ours = set()
+    for listing in (record.get("files", {}), record.get("previous_files", {})):
+        for rel, stamp in listing.items():
+            if rel not in present or rel in ours:
+                continue
+            try:
+                st = os.lstat(dest_dir / rel)
+            except OSError:
+                continue
+            if stat.S_ISREG(st.st_mode) and [st.st_size, st.st_mtime_ns] == list(stamp):
+                ours.add(rel)
+    return ours
+
+
+def _shown_list(paths: Sequence[str], limit: int = 10) -> str:
+    """``paths`` joined by commas, the first ``limit`` of them."""
+    more = f" and {len(paths) - limit} more" if len(paths) > limit else ""
+    return ", ".join(paths[:limit]) + more
+
+
+def _install(staging: Path, dest_dir: Path, old: dict | None, record: dict, log) -> None:
+    """Move the extraction in ``staging`` (its record ``record``) to ``dest_dir``.
+
+    An absent or empty ``dest_dir`` (``old`` is ``None``) is replaced by ``staging`` at
+    once.  An earlier extraction (``old`` its record) is updated file by file: its own
+    unchanged files are removed or replaced, every other file (the user's, or one of its
+    own changed since) is kept and named in a warning; a new file that would overwrite
+    one of those is refused, naming it, before anything is changed.
+    """
+    if old is None:
+        _write_record(staging, record)
+        os.replace(staging, dest_dir)
+        return
+    present, present_dirs = _tree(dest_dir)
+    present.discard(MARKER)
+    ours = _ours(dest_dir, old, present)
+    kept = sorted(present - ours)
+    new_files, new_dirs = record["files"], set(record["folders"])
+    old_dirs = set(old.get("folders", []))
+    blocked = sorted(
+        {f for f in new_files if f in kept}
+        | {d for d in new_dirs if d in kept}
+        | {
+            f
+            for f in new_files
+            if f in present_dirs and (f not in old_dirs or any(k.startswith(f + "/") for k in kept))
+        }
+    )
+    if blocked:
+        raise DownloadError(
+            f"Refusing to update the earlier extraction in {dest_dir}: the archives hold "
+            f"{_shown_list(blocked)}, where the folder has a file the download did not "
+            "write (or one changed since); nothing was changed. Move it away and download "
+            "again."
+        )
+    # A record of both extractions first, so that an update cut short leaves every file
+    # that may be the download's own recorded as such.
+    pending = dict(record, previous_files=old.get("files", {}))
+    _write_record(dest_dir, pending)
+    for rel in sorted(ours - set(new_files)):
+        os.unlink(dest_dir / rel)
+    for rel in sorted(old_dirs - new_dirs, key=lambda d: d.count("/"), reverse=True):
+        with contextlib.suppress(OSError):  # not empty: it holds files kept
+            os.rmdir(dest_dir / rel)
+    for rel in sorted(new_dirs, key=lambda d: d.count("/")):
+        (dest_dir / rel).mkdir(exist_ok=True)
+    for rel in new_files:
+        if rel in present_dirs:  # one of its own folders, emptied above
+            shutil.rmtree(dest_dir / rel)
+        os.replace(staging / rel, dest_dir / rel)
+    _write_record(dest_dir, record)
+    if kept:
+        log.warning(
+            "kept %d file%s in %s that the download did not write (or changed since it did): %s",
+            len(kept),
+            "s" if len(kept) > 1 else "",
+            dest_dir,
+            _shown_list(kept),
+        )
+
+
+def _refuse_cache_inside(cache_dir: Path, dest_dir: Path) -> None:
+    """Refuse a download cache inside the extraction folder (its update would not know
+    the archives as its own), before anything is downloaded."""
+    cache, dest = os.path.realpath(cache_dir), os.path.realpath(dest_dir)
+    if _within(cache, dest):
+        raise ConfigError(
+            f"the download cache {cache_dir} is inside the extraction folder {dest_dir}; "
+            "give a cache folder outside it (nothing was downloaded)"
+        )
 
 
 def safe_extract(archive: Path, dest_dir: Path, *, logger: logging.Logger | None = None) -> Path:
     """Extract ``archive`` (tar with any compression, or zip) to ``dest_dir``; return it.
 
-    The content is extracted into a temporary folder next to ``dest_dir`` and renamed
+    The content is extracted into a temporary folder next to ``dest_dir`` and moved
     into place at the end, so a hostile, corrupt or truncated archive leaves nothing
     behind.  Members with absolute paths, ``..`` components or drive letters, symbolic
     and hard links, device files and members whose resolved destination lies outside
     are refused with a :class:`~rliac.errors.DownloadError` naming the archive and the
     member, before anything is written.  ``dest_dir`` must be absent, empty, or an
-    earlier extraction (it holds :data:`MARKER`, written at the end); it is then
-    replaced.  Anything else is refused, naming it.
+    earlier extraction (it holds :data:`MARKER`, the record of the files it wrote,
+    written at the end); an earlier extraction is updated file by file from that
+    record, files it did not write being kept (:func:`_install`).  Anything else is
+    refused, naming it.
     """
     log = logger or _LOG
     archive, dest_dir = Path(archive), Path(dest_dir)
-    _check_target(dest_dir)
-    with atomic_dir(dest_dir) as staging:
-        _extract_into(archive, staging, log)
-        _write_marker(staging, [{"name": archive.name, "url": None, "sha256": None}], ".")
+    old = _check_target(dest_dir)
+    with staging_dir(dest_dir) as staging:
+        _extract_into(archive, staging, dest_dir, log)
+        record = _record(staging, [{"name": archive.name, "url": None, "sha256": None}], ".")
+        _install(staging, dest_dir, old, record, log)
     log.info("extracted %s into %s", archive, dest_dir)
     return dest_dir
 
@@ -940,6 +1184,7 @@ def fetch_dataset(
             )
         by_name[name] = archive.url
         targets.append((archive, cache_dir / name))
+    _refuse_cache_inside(cache_dir, dest_dir)
     _check_target(dest_dir)
 
     failures: list[tuple[Archive, DownloadError]] = []
@@ -949,15 +1194,17 @@ def fetch_dataset(
             _, digests[archive.url] = _download(
                 archive.url, path, archive.sha256, timeout_s, log, archive=True
             )
+        except _SaveError:
+            raise  # the disk, not the server: no offline hint
         except DownloadError as exc:
             failures.append((archive, exc))
     if failures:
         raise DownloadError(_fetch_failure_message(targets, failures))
 
-    _check_target(dest_dir)
-    with atomic_dir(dest_dir) as staging:
+    old = _check_target(dest_dir)
+    with staging_dir(dest_dir) as staging:
         for _, path in targets:
-            _extract_into(path, staging, log)
+            _extract_into(path, staging, dest_dir, log)
         try:
             root = locate_dataset_root(staging)
         except DataError as exc:
@@ -969,10 +1216,11 @@ def fetch_dataset(
             ) from exc
         _check_dataset(root, expected, staging, dest_dir)
         relative = root.relative_to(staging)
-        record = [
+        archives_done = [
             {"name": path.name, "url": a.url, "sha256": digests[a.url]} for a, path in targets
         ]
-        _write_marker(staging, record, relative.as_posix())
+        record = _record(staging, archives_done, relative.as_posix())
+        _install(staging, dest_dir, old, record, log)
     root = dest_dir / relative
     log.info("dataset ready in %s", root)
     return root
