@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import functools
 import hashlib
 import http.server
@@ -16,6 +17,7 @@ import threading
 import zipfile
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from gzip import open as gzip_open
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -1019,3 +1021,130 @@ def test_cache_inside_the_extraction_folder_is_refused_before_downloading(
     assert str(cache) in str(info.value) and str(dest) in str(info.value)
     assert server.requests == []
     assert listing(tmp_path) == ["www"]
+
+
+# --------------------------------------------------------------------------- checksums, disks
+
+
+def _stored_tar_gz(files: dict[str, bytes]) -> bytes:
+    """A .tar.gz whose deflate stream stores its data as is (compresslevel 0), so that a
+    byte of a member's data can be found and flipped without breaking the stream."""
+    buf = io.BytesIO()
+    with tarfile.open(fileobj=buf, mode="w:gz", compresslevel=0) as tf:
+        for name, data in files.items():
+            info = tarfile.TarInfo(name)
+            info.size = len(data)
+            tf.addfile(info, io.BytesIO(data))
+    return buf.getvalue()
+
+
+@pytest.mark.parametrize("damage", ["flipped data byte", "zeroed CRC", "wrong length"])
+def test_a_gzip_archive_whose_checksum_fails_is_refused(damage: str, tmp_path: Path) -> None:
+    files = dataset_files()
+    data = bytearray(_stored_tar_gz(files))
+    if damage == "flipped data byte":
+        payload = files["rgbd-scenes/desk/desk_1/desk_1_2_depth.png"]
+        at = bytes(data).index(payload) + len(payload) // 2
+        data[at] ^= 0x01
+        words = "CRC check failed"
+    elif damage == "zeroed CRC":
+        data[-8:-4] = b"\0\0\0\0"
+        words = "CRC check failed"
+    else:
+        data[-4:] = (int.from_bytes(data[-4:], "little") + 512).to_bytes(4, "little")
+        words = "Incorrect length"
+    archive = tmp_path / "rgbd-scenes.tar.gz"
+    archive.write_bytes(bytes(data))
+    with gzip_open(archive) as f, pytest.raises(OSError, match=words):
+        f.read()  # what gzip -t says
+    out = tmp_path / "out"
+    with pytest.raises(DownloadError, match=words) as info:
+        safe_extract(archive, out / "ds")
+    assert str(archive) in str(info.value) and "corrupt" in str(info.value)
+    assert listing(out) == []
+
+
+def test_a_cached_gzip_archive_with_a_bad_checksum_is_not_used(tmp_path: Path) -> None:
+    files = dataset_files()
+    data = bytearray(make_tar(files))
+    good = bytes(data)
+    data[-8:-4] = b"\0\0\0\0"
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    (cache / "rgbd-scenes.tar.gz").write_bytes(bytes(data))
+    url = _file_url(tmp_path / "rgbd-scenes.tar.gz", good)
+    fetch_dataset([Archive(url, None)], tmp_path / "ds", cache)
+    assert (cache / "rgbd-scenes.tar.gz").read_bytes() == good
+    assert_same_files(tmp_path / "ds", files)
+
+
+def test_a_full_disk_while_extracting_is_not_called_a_corrupt_archive(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    archive = tmp_path / "a.tar.gz"
+    archive.write_bytes(make_tar(dataset_files()))
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(tarfile, "copyfileobj", full)
+    out = tmp_path / "out"
+    with pytest.raises(DownloadError) as info:
+        safe_extract(archive, out / "ds")
+    message = str(info.value)
+    assert "No space left on device" in message and str(out / "ds") in message
+    assert "corrupt" not in message and "download it again" not in message
+    assert ".tmp" not in message
+    assert listing(out) == []
+
+
+def test_a_full_disk_while_downloading_is_named(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    url = _file_url(tmp_path / "a.tar.gz", make_tar(dataset_files()))
+    real_open = open
+
+    class Full:
+        def __init__(self, f):
+            self.f = f
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.f.close()
+
+        def write(self, data):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    def opened(path, mode="r", *args, **kwargs):
+        f = real_open(path, mode, *args, **kwargs)
+        return Full(f) if "w" in mode else f
+
+    monkeypatch.setattr(download_module, "open", opened, raising=False)
+    cache = tmp_path / "cache"
+    with pytest.raises(DownloadError) as info:
+        fetch_dataset([Archive(url, None)], tmp_path / "ds", cache)
+    message = str(info.value)
+    assert "No space left on device" in message and str(cache / "a.tar.gz") in message
+    assert "offline" not in message and ".tmp" not in message
+    assert listing(cache) == []
+    assert not (tmp_path / "ds").exists()
+
+
+@pytest.mark.parametrize("kind", ["tar", "zip"])
+def test_a_member_under_a_file_member_is_refused_before_extraction(
+    kind: str, tmp_path: Path
+) -> None:
+    files = dataset_files() | {"rgbd-scenes/desk": b"a file", "rgbd-scenes/desk/a.txt": b"x"}
+    del files["rgbd-scenes/desk/desk_1.mat"]
+    # the file first: every member after it under desk/ lies under a file
+    ordered = {"rgbd-scenes/desk": b"a file"} | files
+    archive = tmp_path / f"a.{kind}"
+    archive.write_bytes(make_tar(ordered, mode="w") if kind == "tar" else make_zip(ordered))
+    with pytest.raises(DownloadError, match="Refusing to extract") as info:
+        safe_extract(archive, tmp_path / "out" / "ds")
+    message = str(info.value)
+    assert "which the archive holds as a file" in message and "'rgbd-scenes/desk'" in message
+    assert ".tmp" not in message
+    assert listing(tmp_path / "out") == []

@@ -347,9 +347,11 @@ def _download(
                         f"download was discarded. ({problem.replace(str(tmp), dest.name)})"
                     )
     except OSError as exc:  # the transfer's own errors are DownloadErrors: this is the disk
+        cause = os_error_message(exc, (str(tmp), str(dest)))
+        if exc.filename is None:
+            cause = f"{dest}: {cause}"
         raise _SaveError(
-            f"Could not save the download of {url}: "
-            f"{os_error_message(exc, (str(tmp), str(dest)))}; nothing was kept."
+            f"Could not save the download of {url}: {cause}; nothing was kept."
         ) from exc
     if expected is None:
         log.warning(
