@@ -113,3 +113,23 @@ def test_atomic_dir_removes_old_leftovers_of_other_hosts_only(tmp_path):
     os.utime(old, (past, past))
     assert remove_leftovers(tmp_path / "d") == [old]
     assert _hidden(tmp_path) == [recent.name]
+
+
+def test_an_error_of_the_file_system_names_the_output_not_the_temporary_file(tmp_path):
+    import errno
+
+    target = tmp_path / "out.tsv"
+    with pytest.raises(OSError) as info, atomic_path(target) as tmp:
+        raise OSError(errno.ENOSPC, "No space left on device")  # as write() raises it
+    assert info.value.filename == str(target)
+    with pytest.raises(OSError) as info, atomic_path(target) as tmp:
+        raise FileNotFoundError(errno.ENOENT, "No such file", str(tmp))
+    assert info.value.filename == str(target)
+    folder = tmp_path / "folder"
+    with pytest.raises(OSError) as info, atomic_dir(folder) as tmp:
+        raise OSError(errno.ENOSPC, "No space left on device", str(tmp / "a.png"))
+    assert info.value.filename == str(folder / "a.png")
+    with pytest.raises(OSError) as info, atomic_path(target):
+        raise FileNotFoundError(errno.ENOENT, "No such file", "/an/input")  # not the write's
+    assert info.value.filename == "/an/input"
+    assert list(tmp_path.iterdir()) == []

@@ -4,6 +4,7 @@ a message naming the cause, and that nothing is left half-written."""
 
 from __future__ import annotations
 
+import errno
 import io
 import os
 import tarfile
@@ -242,3 +243,91 @@ def test_repeated_header_line_is_named(sweep, tmp_path, capsys):
 def test_good_run_tables_pass(what, sweep, tmp_path):
     assert main(_results(tmp_path, what)) == 0
     assert (tmp_path / "out" / f"{what}.tsv").is_file()
+
+
+# --------------------------------------------------------------------------- the file system
+
+
+@pytest.fixture
+def read_only(tmp_path, monkeypatch) -> Path:
+    """A folder in which nothing can be created: made read-only, or, for root (whom
+    permissions do not stop), one whose temporary files fail as on a read-only mount."""
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    if os.geteuid() != 0:
+        folder.chmod(0o555)
+        yield folder
+        folder.chmod(0o755)
+        return
+    import tempfile
+
+    def refused(real):
+        def make(*args, dir=None, **kwargs):  # noqa: A002
+            if dir is not None and Path(dir).resolve().is_relative_to(folder):
+                raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(Path(dir) / ".x.tmp"))
+            return real(*args, dir=dir, **kwargs)
+
+        return make
+
+    monkeypatch.setattr(tempfile, "mkstemp", refused(tempfile.mkstemp))
+    monkeypatch.setattr(tempfile, "mkdtemp", refused(tempfile.mkdtemp))
+    yield folder
+
+
+def _one_line_naming(err: str, path: Path, *causes: str) -> None:
+    lines = [line for line in err.splitlines() if line.startswith("rliac: error:")]
+    assert len(lines) == 1, err
+    assert str(path) in lines[0] and any(c in lines[0] for c in causes), err
+    assert ".tmp" not in lines[0] and "Traceback" not in err
+
+
+_READ_ONLY = ("Read-only file system", "Permission denied")
+
+
+@pytest.mark.parametrize("where", ["read-only", "not a folder", "name too long"])
+def test_results_summary_names_an_output_it_cannot_write(where, sweep, read_only, tmp_path, capsys):
+    if where == "read-only":
+        out, causes = read_only / "out", _READ_ONLY
+    elif where == "not a folder":
+        (tmp_path / "file").write_text("")
+        out, causes = tmp_path / "file" / "out", ("Not a directory", "File exists")
+    else:
+        out, causes = tmp_path / ("x" * 300), ("File name too long",)
+    args = _results(tmp_path, "summary")
+    args[-1] = str(out)
+    assert main(args) == 2
+    _one_line_naming(capsys.readouterr().err, out, *causes)
+    assert not (read_only / "out" / "summary.tsv").exists()
+
+
+@pytest.mark.parametrize("where", ["read-only", "not a folder", "name too long"])
+def test_rliac_download_names_an_output_it_cannot_write(where, read_only, tmp_path, capsys):
+    archive = tmp_path / "rgbd-scenes.tar"
+    archive.write_bytes(make_tar(dataset_files(), mode="w"))
+    cache = tmp_path / "cache"
+    if where == "read-only":
+        out, causes = read_only / "ext", _READ_ONLY
+    elif where == "not a folder":
+        (tmp_path / "file").write_text("")
+        out, causes = tmp_path / "file" / "ext", (f"{tmp_path / 'file'} is not a folder",)
+    else:
+        out, causes = tmp_path / ("x" * 250), ("File name too long",)
+    assert main(_download(archive, out, cache)) == 2
+    _one_line_naming(capsys.readouterr().err, out, *causes)
+    assert os.listdir(read_only) == []
+    assert not cache.exists()  # refused before downloading
+
+
+@pytest.mark.parametrize("where", ["read-only", "name too long"])
+def test_rliac_prepare_names_an_output_it_cannot_write(where, read_only, tmp_path, capsys):
+    from .test_cli import _real_config, _tiny_dataset
+
+    _tiny_dataset(tmp_path / "ds", size=(480, 640), corridor=True)
+    config = _real_config(tmp_path, ["desk_1"])
+    if where == "read-only":
+        out, causes = read_only / "dataset.json", _READ_ONLY
+    else:
+        out, causes = tmp_path / ("x" * 300 + ".json"), ("File name too long",)
+    assert main(["prepare", "--config", str(config), "--out", str(out)]) == 2
+    _one_line_naming(capsys.readouterr().err, out, *causes)
+    assert os.listdir(read_only) == []

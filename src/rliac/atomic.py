@@ -15,6 +15,7 @@ process is gone (this host: the process no longer exists; another host: older th
 from __future__ import annotations
 
 import contextlib
+import errno
 import logging
 import os
 import re
@@ -35,6 +36,33 @@ FOREIGN_STALE_S = 24 * 3600.0
 _LEFTOVER_RE = re.compile(
     r"(?:(?P<host>[A-Za-z0-9-]*)-(?P<pid>[0-9]+)\.)?[A-Za-z0-9_]{8}\.(?:tmp|old)"
 )
+
+
+#: Errors of the file system that, without a file name, are the write's (a full disk, a
+#: quota, a file too large, a read-only file system, an I/O error).
+_WRITE_ERRNOS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS, errno.EIO})
+
+
+def _name_destination(exc: BaseException, tmp: Path, path: Path) -> None:
+    """Make an :class:`OSError` of a write to ``tmp`` name ``path``, the output the user
+    knows: a file name under ``tmp`` is shown under ``path``, and a write error without
+    a file name (a full disk in ``write()``) gets ``path``."""
+    if not isinstance(exc, OSError):
+        return
+    if isinstance(exc.filename, str) and exc.filename.startswith(str(tmp)):
+        exc.filename = str(path) + exc.filename[len(str(tmp)) :]
+    elif exc.filename is None and exc.errno in _WRITE_ERRNOS:
+        exc.filename = str(path)
+
+
+def _mkdtemp(prefix: str, path: Path) -> Path:
+    """A new temporary folder ``<prefix>XXXXXXXX.tmp`` next to ``path``; an error names
+    ``path`` (the output the user knows), not the temporary name."""
+    try:
+        return Path(tempfile.mkdtemp(prefix=prefix, suffix=".tmp", dir=path.parent))
+    except OSError as exc:
+        exc.filename = str(path)
+        raise
 
 
 def _umask() -> int:
@@ -113,9 +141,13 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(
-        prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=path.parent
-    )
+    try:
+        fd, name = tempfile.mkstemp(
+            prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=path.parent
+        )
+    except OSError as exc:  # it names the temporary file: name the output instead
+        exc.filename = str(path)
+        raise
     os.close(fd)
     tmp = Path(name)
     try:
@@ -123,9 +155,10 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         # mkstemp makes the file private (0600); give it the usual permissions
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
+        _name_destination(exc, tmp, path)
         raise
 
 
@@ -142,7 +175,7 @@ def atomic_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_leftovers(path)
     prefix = f".{path.name}.{_host()}-{os.getpid()}."
-    tmp = Path(tempfile.mkdtemp(prefix=prefix, suffix=".tmp", dir=path.parent))
+    tmp = _mkdtemp(prefix, path)
     try:
         yield tmp
         os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp makes the folder private (0700)
@@ -153,8 +186,9 @@ def atomic_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
             shutil.rmtree(old, ignore_errors=True)
         else:
             os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         shutil.rmtree(tmp, ignore_errors=True)
+        _name_destination(exc, tmp, path)
         raise
 
 
@@ -170,7 +204,7 @@ def staging_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_leftovers(path)
     prefix = f".{path.name}.{_host()}-{os.getpid()}."
-    tmp = Path(tempfile.mkdtemp(prefix=prefix, suffix=".tmp", dir=path.parent))
+    tmp = _mkdtemp(prefix, path)
     try:
         yield tmp
     finally:

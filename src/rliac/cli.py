@@ -20,7 +20,8 @@
     rliac regression check results/ci/tables/summary.tsv
 
 Errors caused by the input (a missing file, a corrupt image, a bad configuration key)
-print one line naming the file or key and exit with status 2.
+and errors of the file system (read-only, full, a name too long) print one line naming
+the file or key and exit with status 2.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from rliac import __version__
-from rliac.errors import ConfigError, DataError, RliacError
+from rliac.errors import ConfigError, DataError, RliacError, os_error_message
 
 log = logging.getLogger("rliac.cli")
 
@@ -957,6 +958,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except RliacError as exc:
         print(f"rliac: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # the file system: read-only, full, a name too long, ...
+        print(f"rliac: error: {os_error_message(exc)}", file=sys.stderr)
         return 2
 
 

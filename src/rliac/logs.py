@@ -15,7 +15,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from rliac.errors import RliacError
+from rliac.errors import RliacError, os_error_message
 
 FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
 
@@ -51,8 +51,9 @@ def run_script(snakemake: Any, main: Callable[[Any, logging.Logger], None]) -> N
 def run_logged(log_path: str | Path | None, main: Callable[[logging.Logger], None]) -> None:
     """Run ``main(logger)`` with logging to ``log_path`` (or standard error).
 
-    On a :class:`RliacError`, the message is logged (and echoed to standard error, so it
-    is shown in Snakemake's own output) and the process exits with status 1.
+    On a :class:`RliacError` or an :class:`OSError` (the file system's), the message is
+    logged (and echoed to standard error, so it is shown in Snakemake's own output) and
+    the process exits with status 1.
     """
     logger = configure(log_path)
     try:
@@ -60,6 +61,10 @@ def run_logged(log_path: str | Path | None, main: Callable[[logging.Logger], Non
     except RliacError as exc:
         logger.error("%s", exc)
         print(f"rliac error: {exc}", file=sys.stderr)
+        raise SystemExit(1) from None
+    except OSError as exc:  # the file system: read-only, full, a name too long, ...
+        logger.error("%s", os_error_message(exc))
+        print(f"rliac error: {os_error_message(exc)}", file=sys.stderr)
         raise SystemExit(1) from None
     except Exception:
         logger.exception("unexpected error")

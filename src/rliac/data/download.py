@@ -975,6 +975,19 @@ def _install(staging: Path, dest_dir: Path, old: dict | None, record: dict, log)
         )
 
 
+def _check_writable(dest_dir: Path) -> None:
+    """Make and remove a staging folder next to ``dest_dir``, so that a folder that
+    cannot be written (read-only, a file on the way, a name too long) is named before
+    anything is downloaded or extracted."""
+    try:
+        with staging_dir(dest_dir):
+            pass
+    except (FileExistsError, NotADirectoryError) as exc:
+        raise DownloadError(
+            f"Cannot extract into {dest_dir}: {exc.filename} is not a folder."
+        ) from None
+
+
 def _refuse_cache_inside(cache_dir: Path, dest_dir: Path) -> None:
     """Refuse a download cache inside the extraction folder (its update would not know
     the archives as its own), before anything is downloaded."""
@@ -1003,6 +1016,7 @@ def safe_extract(archive: Path, dest_dir: Path, *, logger: logging.Logger | None
     log = logger or _LOG
     archive, dest_dir = Path(archive), Path(dest_dir)
     old = _check_target(dest_dir)
+    _check_writable(dest_dir)
     with staging_dir(dest_dir) as staging:
         _extract_into(archive, staging, dest_dir, log)
         record = _record(staging, [{"name": archive.name, "url": None, "sha256": None}], ".")
@@ -1188,6 +1202,7 @@ def fetch_dataset(
         targets.append((archive, cache_dir / name))
     _refuse_cache_inside(cache_dir, dest_dir)
     _check_target(dest_dir)
+    _check_writable(dest_dir)
 
     failures: list[tuple[Archive, DownloadError]] = []
     digests: dict[str, str] = {}
