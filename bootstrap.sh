@@ -107,6 +107,8 @@ case "$cmd" in
       set -- --configfile config/ablation.yaml "$@"
       say "the default experiment and its ablation (config/ablation.yaml)"
     fi
+    # Snakemake's own message for a broken, empty or list YAML names no file: read them first
+    rliac config experiment -- "$@" >/dev/null
     snakemake --cores 2 "$@"
     # then the experiment's HTML report (not after a dry run, a lint or a report of its own)
     for a in "$@"; do

@@ -145,6 +145,10 @@ def _real_cfg(tmp_path: Path, **dataset) -> dict:
         ("no corridor", "dataset.corridor_sequences", "corridor"),
         ("no synthetic corridor", "synthetic.corridor_sequences", "needs a corridor"),
         ("missing root", "dataset.root", "not a folder"),
+        ("rooms float", "synthetic.rooms", "3.0 is not of type 'integer'"),
+        ("corridors float", "synthetic.corridor_sequences", "1.0 is not of type 'integer'"),
+        ("grid float", "simulation.grid", "12.0 is not of type 'integer'"),
+        ("experiment too long", "experiment", "300 characters, more than the 100"),
     ],
 )
 def test_bad_config_stops_snakemake_before_any_job(case, key, words, tmp_path):
@@ -160,6 +164,10 @@ def test_bad_config_stops_snakemake_before_any_job(case, key, words, tmp_path):
         "no corridor": yaml.safe_dump(_real_cfg(tmp_path, corridor_sequences=None)),
         "no synthetic corridor": "experiment: bad\nsynthetic:\n  corridor_sequences: 0\n",
         "missing root": yaml.safe_dump(_real_cfg(tmp_path, root=str(tmp_path / "nowhere"))),
+        "rooms float": "experiment: bad\nsynthetic:\n  rooms: 3.0\n",
+        "corridors float": "experiment: bad\nsynthetic:\n  corridor_sequences: 1.0\n",
+        "grid float": "experiment: bad\nsimulation:\n  grid: 12.0\n",
+        "experiment too long": f"experiment: {'e' * 300}\n",
     }
     path = tmp_path / "bad.yaml"
     path.write_text(cfgs[case])
@@ -331,3 +339,35 @@ def test_rliac_prepare_names_an_output_it_cannot_write(where, read_only, tmp_pat
     assert main(["prepare", "--config", str(config), "--out", str(out)]) == 2
     _one_line_naming(capsys.readouterr().err, out, *causes)
     assert os.listdir(read_only) == []
+
+
+# --------------------------------------------------------------------------- configuration files
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("experiment: [a\n", "Config file is not valid JSON or YAML"),
+        ("", "expected a mapping of keys at the top level"),
+        ("- a\n- b\n", "expected a mapping of keys at the top level"),
+    ],
+    ids=["broken", "empty", "list"],
+)
+def test_bootstrap_run_names_a_broken_configuration_file(text, words, repo, tmp_path):
+    import subprocess
+    import sys
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    env = dict(os.environ, RLIAC_VENV=str(Path(sys.executable).parent.parent))
+    proc = subprocess.run(
+        ["bash", str(repo / "bootstrap.sh"), "run", "-n", "--configfile", str(bad)],
+        cwd=repo,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
+    assert proc.returncode != 0
+    assert f"rliac: error: {bad}: {words}" in proc.stderr, proc.stderr
+    assert "Traceback" not in proc.stderr and "Building DAG" not in proc.stdout + proc.stderr

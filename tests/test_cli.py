@@ -55,6 +55,28 @@ def test_config_check_names_the_key(tmp_path, capsys):
     assert "'synthetic.rooms'" in err and "bad.yaml" in err
 
 
+@pytest.mark.parametrize(
+    ("text", "key", "words"),
+    [
+        ("synthetic:\n  rooms: 3.0\n", "synthetic.rooms", "3.0 is not of type 'integer'"),
+        (
+            "synthetic:\n  corridor_sequences: 1.0\n",
+            "synthetic.corridor_sequences",
+            "1.0 is not of type 'integer'",
+        ),
+        ("simulation:\n  grid: 12.0\n", "simulation.grid", "12.0 is not of type 'integer'"),
+        (f"experiment: {'e' * 300}\n", "experiment", "300 characters, more than the 100"),
+    ],
+)
+def test_config_check_refuses_a_float_count_and_a_long_name(text, key, words, tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("experiment: x\n" + text if not text.startswith("experiment") else text)
+    assert main(["config", "check", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert f"{bad}: invalid value for '{key}': {words}" in err, err
+    assert "Traceback" not in err and len(err.splitlines()) == 1
+
+
 def test_dataset_index_and_check(tmp_path, capsys):
     _tiny_dataset(tmp_path / "ds")
     assert main(["dataset", "index", str(tmp_path / "ds"), "--json"]) == 0

@@ -118,6 +118,11 @@ def describe_validation_error(
     if error.validator == "additionalProperties":
         allowed = ", ".join(sorted(error.schema.get("properties", {})))
         return f"{source}: unknown key '{key}' (allowed here: {allowed})"
+    if error.validator == "maxLength" and isinstance(error.instance, str):
+        return (
+            f"{source}: invalid value for '{key}': {len(error.instance)} characters, more "
+            f"than the {error.validator_value} allowed (it names folders and files)"
+        )
     return f"{source}: invalid value for '{key}': {error.message}"
 
 
@@ -141,11 +146,27 @@ def validate_config(
     return config
 
 
+def _is_integer(checker: Any, instance: Any) -> bool:
+    """JSON Schema's ``integer``, without the numbers of a float type (``3.0``): a count
+    the code uses as one (``range(rooms)``) must be an integer in the file."""
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
+@functools.cache
+def _validator_class():
+    """Draft 2020-12 with the schema's defaults filled in and ``integer`` strict."""
+    from jsonschema import Draft202012Validator, validators
+
+    strict = validators.extend(
+        Draft202012Validator,
+        type_checker=Draft202012Validator.TYPE_CHECKER.redefine("integer", _is_integer),
+    )
+    return _with_defaults(strict)
+
+
 def _validate(instance: Any, schema: dict[str, Any], source: str, key_prefix: str) -> None:
     """Fill ``schema``'s defaults into ``instance`` and raise the first error, if any."""
-    from jsonschema import Draft202012Validator
-
-    validator = _with_defaults(Draft202012Validator)(schema)
+    validator = _validator_class()(schema)
     errors = sorted(validator.iter_errors(instance), key=lambda e: list(e.absolute_path))
     if errors:
         raise ConfigError(describe_validation_error(errors[0], source, key_prefix))

@@ -9,6 +9,7 @@ properties:
   experiment:
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"
+    maxLength: 100
     description: Name of the experiment; every output goes under results/<experiment>/.
   seed:
     type: integer
