@@ -371,3 +371,40 @@ def test_bootstrap_run_names_a_broken_configuration_file(text, words, repo, tmp_
     assert proc.returncode != 0
     assert f"rliac: error: {bad}: {words}" in proc.stderr, proc.stderr
     assert "Traceback" not in proc.stderr and "Building DAG" not in proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("what", ["summary", "claims"])
+@pytest.mark.parametrize("case", ["frames decrease", "time decreases", "repeated row", "cut"])
+def test_a_run_table_that_cannot_be_right_is_refused(what, case, sweep, tmp_path, capsys):
+    bad = sweep[1]
+    lines = bad.read_text().split("\n")  # the text ends with a newline: lines[-1] == ""
+    header = lines[0].split("\t")
+    if case == "frames decrease":
+        col = _edit_cell(bad, 15, "frames", "0")
+        words = f"{bad}:15:{col}: column 'frames': 0 is less than"
+    elif case == "time decreases":
+        col = _edit_cell(bad, 9, "time_s", "0.5")
+        words = f"{bad}:9:{col}: column 'time_s': 0.5 is less than"
+    elif case == "repeated row":
+        lines.insert(12, lines[11])
+        bad.write_text("\n".join(lines))
+        words = f"{bad}:13:{header.index('step') + 1}: column 'step':"
+    else:  # cut inside the last number, no newline
+        bad.write_text("\n".join(lines[:-1])[:-1])
+        words = f"{bad}: the last line does not end with a newline"
+    out = tmp_path / "out"
+    assert main(_results(tmp_path, what)) == 2
+    err = capsys.readouterr().err
+    assert words in err, err
+    assert "Traceback" not in err
+    assert not out.exists() or os.listdir(out) == []
+
+
+def test_a_run_table_with_a_column_it_does_not_know_is_read(sweep, tmp_path):
+    from rliac.formats.runs import read_run_table, write_run_table
+
+    table = read_run_table(sweep[0])
+    table["distinct_frames"] = table["frames"]
+    write_run_table(sweep[0], table)
+    assert list(read_run_table(sweep[0])["distinct_frames"]) == list(table["frames"])
+    assert main(_results(tmp_path, "summary")) == 0

@@ -41,15 +41,21 @@ Floats are written with 6 significant digits, so equal runs give byte-identical 
 ``learner`` and ``frames_<room>`` are whole numbers >= 0, ``corridor`` is 0 or 1,
 ``time_s`` a finite number >= 0, every column whose name starts with ``error`` a
 number in [0, 1] (``nan`` is an error, not a missing value), ``action`` one of the
-actions above; the first bad cell is reported as ``<file>:<line>:<column>``.
+actions above; the first bad cell is reported as ``<file>:<line>:<column>``.  It then
+checks the table as a whole: the file ends with a newline (a last line cut short is
+refused), no ``step`` is repeated, and the columns of :data:`NON_DECREASING` never
+decrease.  Columns it does not know are read and left unchecked.
 """
 
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
+from rliac.errors import DataError
 from rliac.formats.actions import LOGGED_ACTIONS
 from rliac.formats.tsv import Cells, read_tsv, write_tsv
 
@@ -57,6 +63,9 @@ BASE_COLUMNS = ["step", "time_s", "frames", "action", "region", "learner", "corr
 FLOAT_FORMAT = "%.6g"
 
 _COUNT = Cells("int", lo=0)
+
+#: Columns that never decrease from one row to the next (simulated time, frames learnt).
+NON_DECREASING = ("time_s", "frames")
 
 
 def run_table_cells(column: str) -> Cells | None:
@@ -88,4 +97,49 @@ def write_run_table(path: PathLike, table: pd.DataFrame) -> None:
 def read_run_table(path: PathLike) -> pd.DataFrame:
     """Read a run table; :class:`DataError` naming the file if it is missing or malformed,
     and the line and column of a bad cell (:func:`run_table_cells`)."""
-    return read_tsv(path, BASE_COLUMNS, "run table", cells=run_table_cells)
+    _check_complete(Path(path))
+    table = read_tsv(path, BASE_COLUMNS, "run table", cells=run_table_cells)
+    _check_rows(table, Path(path))
+    return table
+
+
+def _check_complete(path: Path) -> None:
+    """Refuse a file whose last line has no newline: a table cut short while written
+    (a cut inside the last number leaves a valid but wrong cell)."""
+    if not path.is_file():
+        return  # read_tsv names it
+    with open(path, "rb") as f:
+        f.seek(0, os.SEEK_END)
+        if f.tell() == 0:
+            return
+        f.seek(-1, os.SEEK_END)
+        if f.read(1) != b"\n":
+            raise DataError(
+                f"{path}: the last line does not end with a newline: the run table was cut "
+                "short (run the simulation again)"
+            )
+
+
+def _check_rows(table: pd.DataFrame, path: Path) -> None:
+    """Refuse a repeated ``step`` and a decrease of a :data:`NON_DECREASING` column,
+    naming the line (1 is the header) and the column."""
+    columns = list(table.columns)
+    repeated = np.flatnonzero(table["step"].duplicated().to_numpy())
+    if repeated.size:
+        i = int(repeated[0])
+        value = table["step"].iloc[i]
+        first = int(np.flatnonzero(table["step"].to_numpy() == value)[0])
+        raise DataError(
+            f"{path}:{i + 2}:{columns.index('step') + 1}: column 'step': {value} is "
+            f"repeated (first on line {first + 2})"
+        )
+    for column in NON_DECREASING:
+        values = table[column].to_numpy(dtype=float)
+        down = np.flatnonzero(np.diff(values) < 0)
+        if down.size:
+            i = int(down[0]) + 1
+            raise DataError(
+                f"{path}:{i + 2}:{columns.index(column) + 1}: column '{column}': "
+                f"{values[i]:g} is less than {values[i - 1]:g} on the line before; "
+                f"{column} never decreases"
+            )
