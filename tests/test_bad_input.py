@@ -4,6 +4,7 @@ a message naming the cause, and that nothing is left half-written."""
 
 from __future__ import annotations
 
+import errno
 import io
 import os
 import tarfile
@@ -144,6 +145,10 @@ def _real_cfg(tmp_path: Path, **dataset) -> dict:
         ("no corridor", "dataset.corridor_sequences", "corridor"),
         ("no synthetic corridor", "synthetic.corridor_sequences", "needs a corridor"),
         ("missing root", "dataset.root", "not a folder"),
+        ("rooms float", "synthetic.rooms", "3.0 is not of type 'integer'"),
+        ("corridors float", "synthetic.corridor_sequences", "1.0 is not of type 'integer'"),
+        ("grid float", "simulation.grid", "12.0 is not of type 'integer'"),
+        ("experiment too long", "experiment", "300 characters, more than the 100"),
     ],
 )
 def test_bad_config_stops_snakemake_before_any_job(case, key, words, tmp_path):
@@ -159,6 +164,10 @@ def test_bad_config_stops_snakemake_before_any_job(case, key, words, tmp_path):
         "no corridor": yaml.safe_dump(_real_cfg(tmp_path, corridor_sequences=None)),
         "no synthetic corridor": "experiment: bad\nsynthetic:\n  corridor_sequences: 0\n",
         "missing root": yaml.safe_dump(_real_cfg(tmp_path, root=str(tmp_path / "nowhere"))),
+        "rooms float": "experiment: bad\nsynthetic:\n  rooms: 3.0\n",
+        "corridors float": "experiment: bad\nsynthetic:\n  corridor_sequences: 1.0\n",
+        "grid float": "experiment: bad\nsimulation:\n  grid: 12.0\n",
+        "experiment too long": f"experiment: {'e' * 300}\n",
     }
     path = tmp_path / "bad.yaml"
     path.write_text(cfgs[case])
@@ -242,3 +251,160 @@ def test_repeated_header_line_is_named(sweep, tmp_path, capsys):
 def test_good_run_tables_pass(what, sweep, tmp_path):
     assert main(_results(tmp_path, what)) == 0
     assert (tmp_path / "out" / f"{what}.tsv").is_file()
+
+
+# --------------------------------------------------------------------------- the file system
+
+
+@pytest.fixture
+def read_only(tmp_path, monkeypatch) -> Path:
+    """A folder in which nothing can be created: made read-only, or, for root (whom
+    permissions do not stop), one whose temporary files fail as on a read-only mount."""
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    if os.geteuid() != 0:
+        folder.chmod(0o555)
+        yield folder
+        folder.chmod(0o755)
+        return
+    import tempfile
+
+    def refused(real):
+        def make(*args, dir=None, **kwargs):  # noqa: A002
+            if dir is not None and Path(dir).resolve().is_relative_to(folder):
+                raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(Path(dir) / ".x.tmp"))
+            return real(*args, dir=dir, **kwargs)
+
+        return make
+
+    monkeypatch.setattr(tempfile, "mkstemp", refused(tempfile.mkstemp))
+    monkeypatch.setattr(tempfile, "mkdtemp", refused(tempfile.mkdtemp))
+    yield folder
+
+
+def _one_line_naming(err: str, path: Path, *causes: str) -> None:
+    lines = [line for line in err.splitlines() if line.startswith("rliac: error:")]
+    assert len(lines) == 1, err
+    assert str(path) in lines[0] and any(c in lines[0] for c in causes), err
+    assert ".tmp" not in lines[0] and "Traceback" not in err
+
+
+_READ_ONLY = ("Read-only file system", "Permission denied")
+
+
+@pytest.mark.parametrize("where", ["read-only", "not a folder", "name too long"])
+def test_results_summary_names_an_output_it_cannot_write(where, sweep, read_only, tmp_path, capsys):
+    if where == "read-only":
+        out, causes = read_only / "out", _READ_ONLY
+    elif where == "not a folder":
+        (tmp_path / "file").write_text("")
+        out, causes = tmp_path / "file" / "out", ("Not a directory", "File exists")
+    else:
+        out, causes = tmp_path / ("x" * 300), ("File name too long",)
+    args = _results(tmp_path, "summary")
+    args[-1] = str(out)
+    assert main(args) == 2
+    _one_line_naming(capsys.readouterr().err, out, *causes)
+    assert not (read_only / "out" / "summary.tsv").exists()
+
+
+@pytest.mark.parametrize("where", ["read-only", "not a folder", "name too long"])
+def test_rliac_download_names_an_output_it_cannot_write(where, read_only, tmp_path, capsys):
+    archive = tmp_path / "rgbd-scenes.tar"
+    archive.write_bytes(make_tar(dataset_files(), mode="w"))
+    cache = tmp_path / "cache"
+    if where == "read-only":
+        out, causes = read_only / "ext", _READ_ONLY
+    elif where == "not a folder":
+        (tmp_path / "file").write_text("")
+        out, causes = tmp_path / "file" / "ext", (f"{tmp_path / 'file'} is not a folder",)
+    else:
+        out, causes = tmp_path / ("x" * 250), ("File name too long",)
+    assert main(_download(archive, out, cache)) == 2
+    _one_line_naming(capsys.readouterr().err, out, *causes)
+    assert os.listdir(read_only) == []
+    assert not cache.exists()  # refused before downloading
+
+
+@pytest.mark.parametrize("where", ["read-only", "name too long"])
+def test_rliac_prepare_names_an_output_it_cannot_write(where, read_only, tmp_path, capsys):
+    from .test_cli import _real_config, _tiny_dataset
+
+    _tiny_dataset(tmp_path / "ds", size=(480, 640), corridor=True)
+    config = _real_config(tmp_path, ["desk_1"])
+    if where == "read-only":
+        out, causes = read_only / "dataset.json", _READ_ONLY
+    else:
+        out, causes = tmp_path / ("x" * 300 + ".json"), ("File name too long",)
+    assert main(["prepare", "--config", str(config), "--out", str(out)]) == 2
+    _one_line_naming(capsys.readouterr().err, out, *causes)
+    assert os.listdir(read_only) == []
+
+
+# --------------------------------------------------------------------------- configuration files
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("experiment: [a\n", "Config file is not valid JSON or YAML"),
+        ("", "expected a mapping of keys at the top level"),
+        ("- a\n- b\n", "expected a mapping of keys at the top level"),
+    ],
+    ids=["broken", "empty", "list"],
+)
+def test_bootstrap_run_names_a_broken_configuration_file(text, words, repo, tmp_path):
+    import subprocess
+    import sys
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    env = dict(os.environ, RLIAC_VENV=str(Path(sys.executable).parent.parent))
+    proc = subprocess.run(
+        ["bash", str(repo / "bootstrap.sh"), "run", "-n", "--configfile", str(bad)],
+        cwd=repo,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
+    assert proc.returncode != 0
+    assert f"rliac: error: {bad}: {words}" in proc.stderr, proc.stderr
+    assert "Traceback" not in proc.stderr and "Building DAG" not in proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("what", ["summary", "claims"])
+@pytest.mark.parametrize("case", ["frames decrease", "time decreases", "repeated row", "cut"])
+def test_a_run_table_that_cannot_be_right_is_refused(what, case, sweep, tmp_path, capsys):
+    bad = sweep[1]
+    lines = bad.read_text().split("\n")  # the text ends with a newline: lines[-1] == ""
+    header = lines[0].split("\t")
+    if case == "frames decrease":
+        col = _edit_cell(bad, 15, "frames", "0")
+        words = f"{bad}:15:{col}: column 'frames': 0 is less than"
+    elif case == "time decreases":
+        col = _edit_cell(bad, 9, "time_s", "0.5")
+        words = f"{bad}:9:{col}: column 'time_s': 0.5 is less than"
+    elif case == "repeated row":
+        lines.insert(12, lines[11])
+        bad.write_text("\n".join(lines))
+        words = f"{bad}:13:{header.index('step') + 1}: column 'step':"
+    else:  # cut inside the last number, no newline
+        bad.write_text("\n".join(lines[:-1])[:-1])
+        words = f"{bad}: the last line does not end with a newline"
+    out = tmp_path / "out"
+    assert main(_results(tmp_path, what)) == 2
+    err = capsys.readouterr().err
+    assert words in err, err
+    assert "Traceback" not in err
+    assert not out.exists() or os.listdir(out) == []
+
+
+def test_a_run_table_with_a_column_it_does_not_know_is_read(sweep, tmp_path):
+    from rliac.formats.runs import read_run_table, write_run_table
+
+    table = read_run_table(sweep[0])
+    table["distinct_frames"] = table["frames"]
+    write_run_table(sweep[0], table)
+    assert list(read_run_table(sweep[0])["distinct_frames"]) == list(table["frames"])
+    assert main(_results(tmp_path, "summary")) == 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import functools
 import hashlib
 import http.server
@@ -16,6 +17,7 @@ import threading
 import zipfile
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from gzip import open as gzip_open
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -811,9 +813,9 @@ def test_safe_extract_replaces_only_its_own_earlier_extraction(tmp_path: Path) -
     empty.mkdir()
     assert safe_extract(archive, empty) == empty
     assert listing(empty) == [MARKER, "rgbd-scenes"]
-    (empty / "rgbd-scenes" / "stale.txt").write_text("old")
+    (empty / "rgbd-scenes" / "mine.txt").write_text("added since")
     assert safe_extract(archive, empty) == empty
-    assert listing(empty / "rgbd-scenes") == ["desk"]
+    assert listing(empty / "rgbd-scenes") == ["desk", "mine.txt"]
     assert listing(empty.parent) == ["ds", "empty"]
 
 
@@ -896,3 +898,253 @@ def test_fetch_configuration_errors(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match="distinct"):
         fetch_dataset(same, tmp_path / "ds", tmp_path / "cache")
     assert listing(tmp_path) == []
+
+
+# --------------------------------------------------------------------------- an earlier extraction
+
+
+def _file_url(path: Path, data: bytes) -> str:
+    path.write_bytes(data)
+    return path.as_uri()
+
+
+def test_download_again_keeps_the_users_files_and_replaces_its_own(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    files = dataset_files()
+    first = make_tar(files)
+    dest = tmp_path / "ext"
+    fetch_dataset([Archive(_file_url(tmp_path / "v1.tar.gz", first), None)], dest, tmp_path / "c1")
+    (dest / "NOTES.txt").write_text("my notes")
+    (dest / "rgbd-scenes" / "desk" / "my_annotations.json").write_text("{}")
+    # The second version drops one frame's depth image and changes another frame.
+    changed = "rgbd-scenes/desk/desk_1/desk_1_1.png"
+    dropped = "rgbd-scenes/desk/desk_1.mat"
+    second_files = {k: v for k, v in files.items() if k != dropped}
+    second_files[changed] = _png(np.zeros((24, 32, 3), np.uint8))
+    second = make_tar(second_files)
+    with caplog.at_level(logging.WARNING, logger=LOGGER):
+        fetch_dataset(
+            [Archive(_file_url(tmp_path / "v2.tar.gz", second), None)], dest, tmp_path / "c2"
+        )
+    assert (dest / "NOTES.txt").read_text() == "my notes"
+    assert (dest / "rgbd-scenes" / "desk" / "my_annotations.json").read_text() == "{}"
+    assert_same_files(dest, second_files)
+    assert not (dest / dropped).exists()
+    kept = [r.getMessage() for r in caplog.records if "did not write" in r.getMessage()]
+    assert len(kept) == 1 and str(dest) in kept[0]
+    assert "NOTES.txt" in kept[0] and "rgbd-scenes/desk/my_annotations.json" in kept[0]
+    record = json.loads((dest / MARKER).read_text())
+    assert sorted(record["files"]) == sorted(second_files)
+    assert "previous_files" not in record
+    assert sorted(os.listdir(tmp_path)) == ["c1", "c2", "ext", "v1.tar.gz", "v2.tar.gz"]
+
+
+@pytest.mark.parametrize("case", ["added", "changed"])
+def test_download_again_never_overwrites_a_file_it_did_not_write(case: str, tmp_path: Path) -> None:
+    files = dataset_files()
+    first = make_tar(files)
+    archive = tmp_path / "v1.tar.gz"
+    dest = tmp_path / "ext"
+    fetch_dataset([Archive(_file_url(archive, first), None)], dest, tmp_path / "cache")
+    name = "rgbd-scenes/desk/desk_1.mat"
+    if case == "added":  # the user's file where the next version has one
+        name = "rgbd-scenes/desk/desk_1/desk_1_3.png"
+        frame = "rgbd-scenes/desk/desk_1/desk_1_"
+        second = files | {name: files[f"{frame}1.png"], f"{frame}3_depth.png": b"d"}
+    else:  # one of its own files edited by the user since
+        second = files
+    (dest / name).write_text("the user's work")
+    before = {p: p.read_bytes() for p in dest.rglob("*") if p.is_file()}
+    url = _file_url(tmp_path / "v2.tar.gz", make_tar(second))
+    with pytest.raises(DownloadError, match="did not write") as info:
+        fetch_dataset([Archive(url, None)], dest, tmp_path / "cache2")
+    assert name in str(info.value) and str(dest) in str(info.value)
+    assert {p: p.read_bytes() for p in dest.rglob("*") if p.is_file()} == before
+    assert sorted(os.listdir(tmp_path)) == ["cache", "cache2", "ext", "v1.tar.gz", "v2.tar.gz"]
+
+
+def test_an_extraction_without_its_list_of_files_is_refused(tmp_path: Path) -> None:
+    archive = tmp_path / "a.tar"
+    archive.write_bytes(make_tar(dataset_files(), mode="w"))
+    dest = tmp_path / "ext"
+    safe_extract(archive, dest)
+    record = json.loads((dest / MARKER).read_text())
+    del record["files"]  # as an earlier version wrote it
+    (dest / MARKER).write_text(json.dumps(record))
+    (dest / "NOTES.txt").write_text("mine")
+    with pytest.raises(DownloadError, match="does not list the files") as info:
+        safe_extract(archive, dest)
+    assert str(dest) in str(info.value)
+    assert (dest / "NOTES.txt").read_text() == "mine"
+    assert_same_files(dest, dataset_files())
+
+
+def test_an_update_cut_short_is_completed_by_the_next_one(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    files = dataset_files()
+    archive = tmp_path / "a.tar"
+    archive.write_bytes(make_tar(files, mode="w"))
+    dest = tmp_path / "ext"
+    safe_extract(archive, dest)
+    (dest / "NOTES.txt").write_text("mine")
+    calls = []
+    real_replace = os.replace
+
+    def fails_on_the_third(src, dst):
+        calls.append(dst)
+        if len(calls) == 3:
+            raise OSError(5, "Input/output error", str(dst))
+        return real_replace(src, dst)
+
+    monkeypatch.setattr(download_module.os, "replace", fails_on_the_third)
+    with pytest.raises(OSError, match="Input/output"):
+        safe_extract(archive, dest)
+    monkeypatch.setattr(download_module.os, "replace", real_replace)
+    safe_extract(archive, dest)
+    assert_same_files(dest, files)
+    assert (dest / "NOTES.txt").read_text() == "mine"
+    assert "previous_files" not in json.loads((dest / MARKER).read_text())
+
+
+@pytest.mark.parametrize("where", ["inside", "the same folder"])
+def test_cache_inside_the_extraction_folder_is_refused_before_downloading(
+    where: str, server: Server, tmp_path: Path
+) -> None:
+    data = make_tar(dataset_files())
+    url = server.publish("rgbd-scenes.tar.gz", data)
+    dest = tmp_path / "ext"
+    cache = dest / "cache" if where == "inside" else dest
+    with pytest.raises(ConfigError, match="inside the extraction folder") as info:
+        fetch_dataset([Archive(url, sha(data))], dest, cache)
+    assert str(cache) in str(info.value) and str(dest) in str(info.value)
+    assert server.requests == []
+    assert listing(tmp_path) == ["www"]
+
+
+# --------------------------------------------------------------------------- checksums, disks
+
+
+def _stored_tar_gz(files: dict[str, bytes]) -> bytes:
+    """A .tar.gz whose deflate stream stores its data as is (compresslevel 0), so that a
+    byte of a member's data can be found and flipped without breaking the stream."""
+    buf = io.BytesIO()
+    with tarfile.open(fileobj=buf, mode="w:gz", compresslevel=0) as tf:
+        for name, data in files.items():
+            info = tarfile.TarInfo(name)
+            info.size = len(data)
+            tf.addfile(info, io.BytesIO(data))
+    return buf.getvalue()
+
+
+@pytest.mark.parametrize("damage", ["flipped data byte", "zeroed CRC", "wrong length"])
+def test_a_gzip_archive_whose_checksum_fails_is_refused(damage: str, tmp_path: Path) -> None:
+    files = dataset_files()
+    data = bytearray(_stored_tar_gz(files))
+    if damage == "flipped data byte":
+        payload = files["rgbd-scenes/desk/desk_1/desk_1_2_depth.png"]
+        at = bytes(data).index(payload) + len(payload) // 2
+        data[at] ^= 0x01
+        words = "CRC check failed"
+    elif damage == "zeroed CRC":
+        data[-8:-4] = b"\0\0\0\0"
+        words = "CRC check failed"
+    else:
+        data[-4:] = (int.from_bytes(data[-4:], "little") + 512).to_bytes(4, "little")
+        words = "Incorrect length"
+    archive = tmp_path / "rgbd-scenes.tar.gz"
+    archive.write_bytes(bytes(data))
+    with gzip_open(archive) as f, pytest.raises(OSError, match=words):
+        f.read()  # what gzip -t says
+    out = tmp_path / "out"
+    with pytest.raises(DownloadError, match=words) as info:
+        safe_extract(archive, out / "ds")
+    assert str(archive) in str(info.value) and "corrupt" in str(info.value)
+    assert listing(out) == []
+
+
+def test_a_cached_gzip_archive_with_a_bad_checksum_is_not_used(tmp_path: Path) -> None:
+    files = dataset_files()
+    data = bytearray(make_tar(files))
+    good = bytes(data)
+    data[-8:-4] = b"\0\0\0\0"
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    (cache / "rgbd-scenes.tar.gz").write_bytes(bytes(data))
+    url = _file_url(tmp_path / "rgbd-scenes.tar.gz", good)
+    fetch_dataset([Archive(url, None)], tmp_path / "ds", cache)
+    assert (cache / "rgbd-scenes.tar.gz").read_bytes() == good
+    assert_same_files(tmp_path / "ds", files)
+
+
+def test_a_full_disk_while_extracting_is_not_called_a_corrupt_archive(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    archive = tmp_path / "a.tar.gz"
+    archive.write_bytes(make_tar(dataset_files()))
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(tarfile, "copyfileobj", full)
+    out = tmp_path / "out"
+    with pytest.raises(DownloadError) as info:
+        safe_extract(archive, out / "ds")
+    message = str(info.value)
+    assert "No space left on device" in message and str(out / "ds") in message
+    assert "corrupt" not in message and "download it again" not in message
+    assert ".tmp" not in message
+    assert listing(out) == []
+
+
+def test_a_full_disk_while_downloading_is_named(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    url = _file_url(tmp_path / "a.tar.gz", make_tar(dataset_files()))
+    real_open = open
+
+    class Full:
+        def __init__(self, f):
+            self.f = f
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.f.close()
+
+        def write(self, data):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    def opened(path, mode="r", *args, **kwargs):
+        f = real_open(path, mode, *args, **kwargs)
+        return Full(f) if "w" in mode else f
+
+    monkeypatch.setattr(download_module, "open", opened, raising=False)
+    cache = tmp_path / "cache"
+    with pytest.raises(DownloadError) as info:
+        fetch_dataset([Archive(url, None)], tmp_path / "ds", cache)
+    message = str(info.value)
+    assert "No space left on device" in message and str(cache / "a.tar.gz") in message
+    assert "offline" not in message and ".tmp" not in message
+    assert listing(cache) == []
+    assert not (tmp_path / "ds").exists()
+
+
+@pytest.mark.parametrize("kind", ["tar", "zip"])
+def test_a_member_under_a_file_member_is_refused_before_extraction(
+    kind: str, tmp_path: Path
+) -> None:
+    files = dataset_files() | {"rgbd-scenes/desk": b"a file", "rgbd-scenes/desk/a.txt": b"x"}
+    del files["rgbd-scenes/desk/desk_1.mat"]
+    # the file first: every member after it under desk/ lies under a file
+    ordered = {"rgbd-scenes/desk": b"a file"} | files
+    archive = tmp_path / f"a.{kind}"
+    archive.write_bytes(make_tar(ordered, mode="w") if kind == "tar" else make_zip(ordered))
+    with pytest.raises(DownloadError, match="Refusing to extract") as info:
+        safe_extract(archive, tmp_path / "out" / "ds")
+    message = str(info.value)
+    assert "which the archive holds as a file" in message and "'rgbd-scenes/desk'" in message
+    assert ".tmp" not in message
+    assert listing(tmp_path / "out") == []
