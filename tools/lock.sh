@@ -20,6 +20,9 @@ if [ -z "$uv" ]; then
   uv="$tmp/venv/bin/uv"
 fi
 
+# The current pins are the resolver's preferences (uv keeps the versions of an existing
+# output file that still fit): adding a package moves no other pin.
+cp environment.lock environment.lock.new
 "$uv" --quiet pip compile pyproject.toml --extra dev --generate-hashes \
   --python-version 3.11 --python-platform x86_64-manylinux_2_35 \
   --no-header --output-file environment.lock.new

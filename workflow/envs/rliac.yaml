@@ -8,9 +8,11 @@ dependencies:
   - pip
   - pip:
       - annotated-types==0.8.0
+      - apsw==3.55.0.0
       - argparse-dataclass==2.0.0
       - asttokens==3.0.2
       - attrs==26.1.0
+      - backports-zstd==1.9.0
       - black==26.12.0
       - blinker==1.9.0
       - certifi==2026.10.19.post1
@@ -27,6 +29,7 @@ dependencies:
       - docutils==0.22.4
       - dpath==2.2.0
       - executing==2.3.0
+      - farama-notifications==0.0.6
       - fastjsonschema==2.22.3
       - flask==3.1.3
       - fonttools==4.69.1
@@ -34,6 +37,7 @@ dependencies:
       - gitdb==4.0.12
       - gitpython==3.2.1
       - greenlet==3.5.6
+      - gymnasium==1.4.0
       - humanfriendly==10.1
       - idna==3.22
       - imageio==2.38.2
@@ -100,7 +104,9 @@ dependencies:
       - referencing==0.37.0
       - requests==2.34.2
       - retrying==1.4.2
+      - rosbags==0.11.9
       - rpds-py==2026.9.1
+      - ruamel-yaml==0.19.1
       - ruff==0.17.7
       - scikit-learn==1.9.1
       - scipy==1.17.1
