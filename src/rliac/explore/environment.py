@@ -171,6 +171,7 @@ class View:
     progress: np.ndarray  # (S,) float: learning progress of each region
     rng: np.random.Generator  # the strategy's own random stream
     learn_grabs: str = "position"  # the world's rule: what a learn grabs (see the module)
+    time_s: float = math.nan  # the simulated time so far (the robot's clock)
 
 
 @dataclass
@@ -483,6 +484,7 @@ class ExplorationEnv:
             progress=progress,
             rng=rng,
             learn_grabs=self.params.learn_grabs,
+            time_s=self.time_s,
         )
 
     def step(self, action: int) -> Step:

@@ -35,12 +35,54 @@ from rliac.explore.environment import (
     seed_streams,
 )
 from rliac.explore.plugins import load_plugins
-from rliac.explore.strategies import STRATEGIES
+from rliac.explore.strategies import STRATEGIES, Strategy
 from rliac.formats.graph import NavigationGraph
 
 log = logging.getLogger(__name__)
 
-__all__ = ["RegionFrames", "SimulationParams", "frame_errors", "prepare", "simulate"]
+__all__ = [
+    "RegionFrames",
+    "SimulationParams",
+    "frame_errors",
+    "prepare",
+    "simulate",
+    "strategy_class",
+    "strategy_policy",
+]
+
+
+def strategy_class(strategy: str, motivation: str) -> type[Strategy]:
+    """The class of the strategy named ``strategy`` (plugins loaded), once ``strategy``
+    and ``motivation`` are known names; a :class:`ConfigError` otherwise."""
+    load_plugins()
+    if strategy not in STRATEGIES:
+        raise ConfigError(f"unknown strategy '{strategy}' (known: {', '.join(sorted(STRATEGIES))})")
+    if motivation not in progress_mod.MOTIVATIONS:
+        raise ConfigError(
+            f"unknown motivation '{motivation}' "
+            f"(known: {', '.join(sorted(progress_mod.MOTIVATIONS))})"
+        )
+    return STRATEGIES[strategy]
+
+
+def strategy_policy(
+    cls: type[Strategy],
+    env: ExplorationEnv,
+    seed: int,
+    params: SimulationParams,
+    planner_config: dict[str, Any] | None = None,
+) -> tuple[Strategy, np.random.Generator]:
+    """The strategy of a run of ``seed`` in ``env`` and the random stream it sees in its
+    views: both from the fourth stream of the seed (:func:`seed_streams`)."""
+    strat_ss = seed_streams(seed)[3]
+    policy = cls(
+        env.neighbours,
+        env.travel_time_s,
+        params=params,
+        planner=planner_config,
+        seed=int(strat_ss.generate_state(1)[0]),
+    )
+    return policy, np.random.default_rng(strat_ss)
 
 
 def simulate(
@@ -67,15 +109,7 @@ def simulate(
     (:meth:`ExplorationEnv.decided_choices`; written to the run log).
     """
     logger = logger or log
-    load_plugins()
-    if strategy not in STRATEGIES:
-        raise ConfigError(f"unknown strategy '{strategy}' (known: {', '.join(sorted(STRATEGIES))})")
-    if motivation not in progress_mod.MOTIVATIONS:
-        raise ConfigError(
-            f"unknown motivation '{motivation}' "
-            f"(known: {', '.join(sorted(progress_mod.MOTIVATIONS))})"
-        )
-    cls = STRATEGIES[strategy]
+    cls = strategy_class(strategy, motivation)
     env = ExplorationEnv(
         graph,
         regions,
@@ -88,15 +122,7 @@ def simulate(
         reads=cls.reads,
     )
     env.reset(seed)
-    strat_ss = seed_streams(seed)[3]
-    strat_rng = np.random.default_rng(strat_ss)
-    policy = cls(
-        env.neighbours,
-        env.travel_time_s,
-        params=params,
-        planner=planner_config,
-        seed=int(strat_ss.generate_state(1)[0]),
-    )
+    policy, strat_rng = strategy_policy(cls, env, seed, params, planner_config)
     rows = [env.record(0, "start")]
     records: list[dict[str, Any]] = []
     plan: list[int] = []
