@@ -212,3 +212,14 @@ def test_the_observation_of_a_view_is_the_environments(tiny_world):
     view_obs = observation_of(env.world.view(np.random.default_rng(0)))
     assert all(np.array_equal(obs[k], view_obs[k]) for k in obs)
     assert env.observation_space.contains(view_obs)
+
+
+def test_the_docs_example_runs_on_a_results_folder(tmp_path, tiny_job_inputs, repo):
+    import runpy
+
+    results = _results_folder(tiny_job_inputs, tmp_path / "results" / "tiny")
+    example = runpy.run_path(str(repo / "docs" / "gym_loop.py"))
+    out = example["main"](str(results), "short", 0)
+    assert out["time_s"] >= SIMULATION["time_budget_s"] and out["actions"]["learn"] > 0
+    with pytest.raises(FileNotFoundError, match="no navigation graph 'long'.*found: short"):
+        ExplorationGymEnv(results=results, graph="long")
