@@ -246,3 +246,27 @@ def test_time_to_read_a_bag_of_180_pairs(tmp_path):
     elapsed = time.perf_counter() - t
     print(f"\n180 frame pairs read and written in {elapsed:.1f} s")
     assert s.frames == {"room1_1": 180}
+
+
+def test_the_command_writes_a_dataset_the_manifest_stage_accepts(tmp_path, capsys):
+    import json
+
+    import rliac.config
+    from rliac.data.prepare import build_manifest
+    from rliac.data.rosbag import main
+
+    bag = write_bag(tmp_path / "rec", _sample(6))
+    out = tmp_path / "dataset"
+    args = [str(bag), str(out), "--colour", TOPICS.colour, "--depth", TOPICS.depth]
+    args += ["--camera-info", TOPICS.camera_info, "--odometry", TOPICS.odometry]
+    args += ["--range", "room1_1:room:0:0.5", "--range", "background_1:corridor:0.5:9"]
+    assert main(args) == 0
+    cfg = rliac.config.validate_config({"experiment": "bag", **json.loads(capsys.readouterr().out)})
+    manifest = build_manifest(
+        "rgbd-scenes", out, None, rliac.config.intrinsics(cfg), rliac.config.sequences(cfg),
+        check_all_frames=True, groundtruth_source="segmentation",
+    )  # fmt: skip
+    assert [(e.sequence, e.role, e.frames) for e in manifest.sequences] == [
+        ("room1_1", "room", 3),
+        ("background_1", "corridor", 3),
+    ]

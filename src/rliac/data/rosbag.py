@@ -501,3 +501,49 @@ __all__ = [
     "intrinsics_of",
     "pair_frames",
 ]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m rliac.data.rosbag BAG [BAG ...] OUT --colour T --depth T
+    [--camera-info T] [--odometry T] --range SEQUENCE:ROLE:START_S:END_S ...``: the
+    bags into the RGB-D Scenes v1 layout under OUT; prints the configuration to run
+    the workflow on it."""
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python -m rliac.data.rosbag", description=main.__doc__)
+    ap.add_argument("bags", nargs="+", type=Path)
+    ap.add_argument("out", type=Path)
+    ap.add_argument("--colour", required=True)
+    ap.add_argument("--depth", required=True)
+    ap.add_argument("--camera-info")
+    ap.add_argument("--odometry")
+    ap.add_argument(
+        "--range",
+        action="append",
+        required=True,
+        dest="ranges",
+        help="SEQUENCE:ROLE:START_S:END_S, seconds since the first colour frame",
+    )
+    ap.add_argument("--tolerance-s", type=float, default=0.02)
+    ap.add_argument("--rate-hz", type=float)
+    a = ap.parse_args(argv)  # fmt: skip
+    ranges = []
+    for text in a.ranges:
+        parts = text.split(":")
+        if len(parts) != 4:
+            ap.error(f"--range {text!r}: expected SEQUENCE:ROLE:START_S:END_S")
+        ranges.append(TimeRange(parts[0], parts[1], float(parts[2]), float(parts[3])))
+    topics = BagTopics(a.colour, a.depth, a.camera_info, a.odometry)
+    s = bag_to_dataset(a.bags, a.out, topics, ranges, tolerance_s=a.tolerance_s, rate_hz=a.rate_hz)
+    rooms = [r.sequence for r in ranges if r.role == "room"]
+    corridors = [r.sequence for r in ranges if r.role == "corridor"]
+    cam = {k: getattr(s.intrinsics, k) for k in ("fx", "fy", "cx", "cy")}
+    print(json.dumps(
+        {"dataset": {"source": "rgbd-scenes", "root": str(a.out), "room_sequences": rooms,
+                     "corridor_sequences": corridors},
+         "groundtruth": {"source": "segmentation"}, "camera": cam}, indent=1))  # fmt: skip
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
