@@ -261,7 +261,9 @@ def test_the_command_writes_a_dataset_the_manifest_stage_accepts(tmp_path, capsy
     args += ["--camera-info", TOPICS.camera_info, "--odometry", TOPICS.odometry]
     args += ["--range", "room1_1:room:0:0.5", "--range", "background_1:corridor:0.5:9"]
     assert main(args) == 0
-    cfg = rliac.config.validate_config({"experiment": "bag", **json.loads(capsys.readouterr().out)})
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["experiment"] == "dataset"
+    cfg = rliac.config.validate_config(printed)
     manifest = build_manifest(
         "rgbd-scenes", out, None, rliac.config.intrinsics(cfg), rliac.config.sequences(cfg),
         check_all_frames=True, groundtruth_source="segmentation",

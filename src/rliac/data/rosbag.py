@@ -538,10 +538,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     rooms = [r.sequence for r in ranges if r.role == "room"]
     corridors = [r.sequence for r in ranges if r.role == "corridor"]
     cam = {k: getattr(s.intrinsics, k) for k in ("fx", "fy", "cx", "cy")}
-    print(json.dumps(
-        {"dataset": {"source": "rgbd-scenes", "root": str(a.out), "room_sequences": rooms,
-                     "corridor_sequences": corridors},
-         "groundtruth": {"source": "segmentation"}, "camera": cam}, indent=1))  # fmt: skip
+    dataset = {"source": "rgbd-scenes", "root": str(a.out)}
+    dataset |= {"room_sequences": rooms, "corridor_sequences": corridors}
+    cfg = {"experiment": a.out.name, "dataset": dataset, "groundtruth": {"source": "segmentation"}}
+    print(json.dumps({**cfg, "camera": cam}, indent=1))
     return 0
 
 
