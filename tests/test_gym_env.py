@@ -77,7 +77,7 @@ def test_a_plain_loop_rewards_learning_and_ends_at_the_time_budget(tiny_world):
             assert reward == 0.0  # a move learns nothing
         else:
             rewards.append(reward)
-            assert reward == env.unwrapped.world.tracker.lp(int(obs["region"]))
+            assert reward == env.unwrapped.world.tracker.progress(int(obs["region"]))
         assert info["row"]["step"] == steps and info["row"]["action"] == info["action"]
     assert terminated and not truncated
     assert (

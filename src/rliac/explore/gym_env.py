@@ -38,7 +38,7 @@ Observation: a ``Dict`` of what a strategy may see (:class:`rliac.explore.enviro
 Reward (``reward=``)
     ``"progress"`` (default, the paper's reward of Eq. 5 with the ``progress``
     motivation): after a step that learnt a frame, the learning progress ``LP_i``
-    (:meth:`rliac.explore.progress.ProgressTracker.lp`) of the region learnt in; 0 for
+    (:meth:`rliac.explore.progress.ProgressTracker.progress`: under ``progress.sign``, ``|LP|`` by default) of the region learnt in; 0 for
     a step that learnt nothing (a move).  It needs the region errors measured
     (``"progress"`` in ``reads``, the default).
     ``"error_decrease"``: the decrease of the overall error (``error`` of the run table)
@@ -264,7 +264,7 @@ class ExplorationGymEnv(gymnasium.Env):
         step = self.world.step(int(action))
         obs, info = self._observe(step.action, step.cost_s, step.learnt)
         if self.reward_kind == "progress":
-            reward = float(self.world.tracker.lp(step.region)) if step.learnt else 0.0
+            reward = float(self.world.tracker.progress(step.region)) if step.learnt else 0.0
         else:
             reward = float(before - info["error"])
         terminated = bool(self.world.time_s >= self.params.time_budget_s)

@@ -79,7 +79,7 @@ FLOAT_FORMAT = "%.6g"
 _COUNT = Cells("int", lo=0)
 
 #: Columns that never decrease from one row to the next (simulated time, frames learnt).
-NON_DECREASING = ("time_s", "frames")
+NON_DECREASING = ("time_s", "frames", "distinct_frames")
 
 
 def run_table_cells(column: str) -> Cells | None:
