@@ -86,6 +86,7 @@ def hand_table(time_s, error, frames, corridor) -> pd.DataFrame:
             "step": np.arange(n),
             "time_s": np.asarray(time_s, float),
             "frames": np.asarray(frames, int),
+            "distinct_frames": np.asarray(frames, int),
             "action": ["start"] + ["learn"] * (n - 1),
             "region": np.zeros(n, int),
             "learner": np.zeros(n, int),

@@ -202,6 +202,7 @@ def _table():
             "step": [0],
             "time_s": [0.0],
             "frames": [0],
+            "distinct_frames": [0],
             "action": ["start"],
             "region": [0],
             "learner": [0],
