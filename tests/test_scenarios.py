@@ -144,6 +144,14 @@ def test_the_shipped_ablation_is_valid_and_switches_one_choice_each():
         "each_claim_alone",
         "unpaired",
         "percentile_interval",
+        "ties_first",
+        "progress_signed",
+        "progress_clamped",
+        "rmax_2",
+        "travel_distance",
+        "travel_x0_5",  # the travel-cost sweep
+        "travel_x2",
+        "travel_x4",
     ]
     # defined, run on demand (a check of the planner's approximation, not a choice)
     assert set(cfg["scenarios"]["define"]) - set(names) == {"planner_exact"}
@@ -1003,17 +1011,20 @@ def test_the_shipped_ablation_plans_only_the_runs_its_keys_affect(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = job_counts(proc.stdout)
-    # per seed: 5 scenarios rerun the 16 groups the claims read (all 18 but the
-    # time-aware planner's), 2 the 10 of RL-IAC, 2 two, 6 none (other_seeds among them:
-    # seeds 10-19 of the default's own sweep); planner_exact is not run
-    assert jobs["simulate_scenario"] == expected == (5 * 16 + 2 * 10 + 2 * 2) * 10
+    # per seed: 9 scenarios rerun the 16 groups the claims read (all 18 but the
+    # time-aware planner's: 5 choices and the 4 of travel), 3 the 10 of RL-IAC, 2 two,
+    # 3 the 6 that read progress (IAC, RL-IAC forward and backward driven by progress),
+    # 6 none (other_seeds among them: seeds 10-19 of the default's own sweep);
+    # planner_exact is not run
+    assert jobs["simulate_scenario"] == expected == (9 * 16 + 3 * 10 + 2 * 2 + 3 * 6) * 10
     assert "scenarios/planner_exact/" not in proc.stdout
     # the sweep, and the further seeds of the default's row on seeds of its own
     extra = claim_runs(cfg)
     row_seeds = cfg["results"]["claim_seeds"]["fig7-backward-beats-forward"]["short"]
     assert len(extra) == 2 * (row_seeds - sim["seeds"]) > 0
     assert jobs["simulate"] == len(sim["graphs"]) * 9 * sim["seeds"] + len(extra)
-    assert jobs["scenario_claims"] == len(chosen) + 1 == 16 and jobs["ablation"] == 1
+    assert jobs["scenario_claims"] == len(chosen) + 1 == 24 and jobs["ablation"] == 1
+    assert jobs["travel_sweep"] == 1
     assert "results/default/scenarios/default/tables/claims.tsv" in proc.stdout
     assert not (tmp_path / "results").exists()
 
