@@ -70,7 +70,9 @@ def main(argv: list[str] | None = None) -> int:
         )
         geometry = median_times_by_kind(graph, travel_time_array(graph, "distance"))
         print(f"\n{path.stem} corridor ({graph.n_regions()} regions), median seconds per move")
-        print(f"{'kind':<10}{'authors':>9}{'runs':>9}{'ratio':>8}{'':>4}{'geometry':>10}{'ratio':>8}")
+        print(
+            f"{'kind':<10}{'authors':>9}{'runs':>9}{'ratio':>8}{'':>4}{'geometry':>10}{'ratio':>8}"
+        )
         for kind in KINDS:
             r, a, g = ref[kind], runs[kind], geometry[kind]
             within = abs(a / r - 1) <= TOLERANCE
@@ -79,7 +81,9 @@ def main(argv: list[str] | None = None) -> int:
                 f"{kind:<10}{r:>9.1f}{a:>9.1f}{a / r:>8.2f}{'ok' if within else '--':>4}"
                 f"{g:>10.1f}{g / r:>8.2f}"
             )
-    print(f"\nevery kind of the runs within {TOLERANCE:.0%} of the authors': {'yes' if ok else 'no'}")
+    print(
+        f"\nevery kind of the runs within {TOLERANCE:.0%} of the authors': {'yes' if ok else 'no'}"
+    )
     return 0 if ok else 1
 
 

@@ -38,7 +38,10 @@ cache:
 simulation:
   seeds: 2
   grid: 12
-  time_budget_s: 300
+  # 900 s: with the authors' travel times (8-16 s a move) and R-MAX over 3 frames of a
+  # region, 300 s left RND and IAC, and RL-IAC forward and backward, the same runs on the
+  # long corridor (no region left R-MAX), which the regression check cannot tell apart
+  time_budget_s: 900
 
 planner:
   episodes: 200

@@ -6,6 +6,7 @@ a key in one place only fails here. And the one error format of
 
 from __future__ import annotations
 
+import collections.abc
 import dataclasses
 import inspect
 import math
@@ -29,6 +30,8 @@ def _json_types(hint) -> set[str]:
         return set().union(*(_json_types(a) for a in typing.get_args(hint)))
     if origin in (tuple, list) or hint in (tuple, list):
         return {"array"}
+    if origin in (dict, collections.abc.Mapping) or hint is dict:
+        return {"object"}
     if hint in JSON_TYPES:
         return {JSON_TYPES[hint]}
     return {"other"}

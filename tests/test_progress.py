@@ -476,7 +476,8 @@ def _growing_errors(t, region, learner, n):
 def test_sign_of_a_negative_progress(mode):
     L = Threshold(cut=100)
     trackers = {
-        sign: ProgressTracker([0], mode=mode, sign=sign) for sign in ("absolute", "signed", "clamped")
+        sign: ProgressTracker([0], mode=mode, sign=sign)
+        for sign in ("absolute", "signed", "clamped")
     }
     for t in trackers.values():
         _growing_errors(t, 0, L, 4)
@@ -515,7 +516,7 @@ def test_rmax_counts_the_frames_learnt_in_the_region_in_backward_mode():
     assert not t.in_rmax("b") and t.lp("b") == pytest.approx(0.0)
     # the authors' 2
     t2 = ProgressTracker([0], mode="forward", rmax_samples=2)
-    for k in range(2):
+    for _ in range(2):
         assert t2.in_rmax(0)
         t2.before_update(0, X, y, L)
         t2.after_update(0, L)

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 from rliac.errors import ConfigError
-from rliac.explore.environment import ExplorationEnv, SimulationParams
 from rliac.explore.travel import (
     AUTHORS_MOVE_TIME_S,
     median_times_by_kind,
@@ -45,14 +44,23 @@ def test_kinds_take_the_authors_times_and_the_scale_multiplies_every_move():
     with pytest.raises(ConfigError, match="simulation.move_time_s.room"):
         travel_time_array(g, "kinds", {"room": -1.0})
     medians = median_times_by_kind(g, tt)
-    assert medians == {"room": 8.0, "door": 16.0, "corridor": pytest.approx(np.nan, nan_ok=True), "stay": 4.0}
+    assert medians == {
+        "room": 8.0,
+        "door": 16.0,
+        "corridor": pytest.approx(np.nan, nan_ok=True),
+        "stay": 4.0,
+    }
 
 
 def test_the_world_and_its_shortest_paths_use_the_run_travel_times():
     g = _graph()
     retimed = with_travel_times(g, travel_time_array(g, travel_scale=3.0))
     assert retimed.regions[0].travel_time_s == {
-        "up": None, "down": None, "left": None, "right": 24.0, "stay": 12.0
+        "up": None,
+        "down": None,
+        "left": None,
+        "right": 24.0,
+        "stay": 12.0,
     }
     dist, _ = retimed.shortest_paths()
     assert dist[0, 4] == pytest.approx(3.0 * (8.0 + 16.0 + 16.0 + 8.0))

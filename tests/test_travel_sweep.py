@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-import pytest
 
 from rliac.analysis.claims import ClaimParams
 from rliac.analysis.runs import RunKey
@@ -48,7 +47,9 @@ def test_a_gain_that_grows_with_travel_holds_and_one_that_does_not_is_not(tmp_pa
     rows = table[(table["graph"] == "short") & (table["rliac"] == "rliac_backward")]
     by_scale = rows[rows["other"] == "rnd"].set_index("travel_scale")["effect"]
     assert by_scale[4.0] > by_scale[1.0] > by_scale[0.5]
-    assert (table["ci_low"] <= table["effect"]).all() and (table["effect"] <= table["ci_high"]).all()
+    assert (table["ci_low"] <= table["effect"]).all() and (
+        table["effect"] <= table["ci_high"]
+    ).all()
     assert set(table["n"]) == {8}
     # the same gain at every scale: the claim cannot hold
     flat = _sweep({0.5: 2.0, 4.0: 2.0})

@@ -24,7 +24,8 @@ from .conftest import REPO, copy_run, run_snakemake
 
 SRC = REPO / "src"
 PARAMS = {
-    "simulation": {"time_budget_s": 40.0},
+    # the graph's own travel times (a test below changes them in the file)
+    "simulation": {"time_budget_s": 40.0, "travel_times": "distance"},
     "learner": {"n_estimators": 4, "trees_per_update": 2},
     "progress": {},
     "planner": {"episodes": 20, "horizon_s": 50.0},
@@ -153,7 +154,11 @@ def _start_long_job(paths: dict, tmp_path: Path) -> tuple[subprocess.Popen, int,
     """A client running a job far longer than the test, and the pid of its child."""
     out = tmp_path / "runs" / "long"
     out.parent.mkdir()
-    kwargs = _job(paths, out, simulation={"time_budget_s": 1e7, "max_actions": 10**7})
+    kwargs = _job(
+        paths,
+        out,
+        simulation={"time_budget_s": 1e7, "max_actions": 10**7, "travel_times": "distance"},
+    )
     log = tmp_path / "long.log"
     code = (
         f"import sys; sys.path.insert(0, {str(SRC)!r})\n"

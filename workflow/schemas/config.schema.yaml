@@ -352,7 +352,7 @@ properties:
       move_time_s:
         type: object
         additionalProperties: false
-        default: {}
+        default: {room: 8.0, door: 16.0, corridor: 14.0, stay: 4.0}
         description: >-
           Seconds per kind of move with travel_times kinds: room (inside a room), door
           (room to room, room to corridor), corridor (along it), stay (and moves that are

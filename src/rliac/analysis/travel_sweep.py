@@ -45,7 +45,9 @@ from rliac.formats.result_tables import CLAIMS_COLUMNS
 RLIAC_ARMS = ("rliac_backward", "rliac_forward")
 OTHERS = ("rnd", "iac", "rnd_learn")
 CLAIM_ID = "travel-rliac-gain-grows"
-CLAIM_TEXT = "RL-IAC's advantage over RND grows with travel cost (the paper's explanation of Fig. 7)"
+CLAIM_TEXT = (
+    "RL-IAC's advantage over RND grows with travel cost (the paper's explanation of Fig. 7)"
+)
 
 SWEEP_COLUMNS = [
     "graph",
@@ -62,13 +64,21 @@ SWEEP_COLUMNS = [
 
 
 def _aucs(
-    runs: Mapping[RunKey, pd.DataFrame], graph: str, strategy: str, seeds: Sequence[int], horizon_s: float
+    runs: Mapping[RunKey, pd.DataFrame],
+    graph: str,
+    strategy: str,
+    seeds: Sequence[int],
+    horizon_s: float,
 ) -> dict[int, float]:
     """The time-averaged error of each run of ``graph`` / ``strategy`` / progress whose
     seed is in ``seeds``."""
     out = {}
     for key, table in runs.items():
-        if (key.graph, key.strategy, key.motivation) == (graph, strategy, "progress") and key.seed in seeds:
+        if (key.graph, key.strategy, key.motivation) == (
+            graph,
+            strategy,
+            "progress",
+        ) and key.seed in seeds:
             out[key.seed] = area_under_curve(
                 table["time_s"].to_numpy(float), table["error"].to_numpy(float), horizon_s
             )
@@ -172,7 +182,9 @@ def _claim_rows(auc, scales, graphs, params: ClaimParams) -> pd.DataFrame:
             "claim": CLAIM_TEXT,
         }
         if out is None:
-            rows.append({**base, "verdict": "not tested", "n": 0, "statistic": "fewer than two scales"})
+            rows.append(
+                {**base, "verdict": "not tested", "n": 0, "statistic": "fewer than two scales"}
+            )
             continue
         shown = after_correction(out, p_adj, family["extension"], "extension", params)
         rows.append(
@@ -215,7 +227,9 @@ def plot_travel_sweep(table: pd.DataFrame, claims: pd.DataFrame, outputs: Sequen
                 rows = rows.sort_values("travel_scale")
                 x = rows["travel_scale"].to_numpy(float)
                 label = f"{arm.replace('rliac_', 'RL-IAC ')} vs {other}"
-                ax.plot(x, rows["effect"], styles[arm], marker="o", color=colours[other], label=label)
+                ax.plot(
+                    x, rows["effect"], styles[arm], marker="o", color=colours[other], label=label
+                )
                 ax.fill_between(x, rows["ci_low"], rows["ci_high"], color=colours[other], alpha=0.1)
             ax.axhline(0.0, color="black", lw=0.8)
             ax.set_xscale("log", base=2)

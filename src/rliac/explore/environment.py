@@ -35,11 +35,11 @@ What a learn grabs (``learn_grabs``)
 Learning a frame (all rules)
     Every learn counts as a frame learnt (``frames``, what the paper's Fig. 8 counts),
     a frame learnt again included; ``distinct_frames`` counts the distinct frames of the
-    dataset learnt so far.  The frame's cells labelled salient or not salient by the depth segmentation train
-    the region's learner (a frame without any labelled cell trains nothing); the
-    meta-learners see the whole frame (``before_update`` / ``after_update``, forward
-    or backward: :mod:`rliac.explore.progress`); the learner's evaluation frames are
-    evaluated again.
+    dataset learnt so far.  The frame's cells labelled salient or not salient by the
+    depth segmentation train the region's learner (a frame without any labelled cell
+    trains nothing); the meta-learners see the whole frame (``before_update`` /
+    ``after_update``, forward or backward: :mod:`rliac.explore.progress`); the learner's
+    evaluation frames are evaluated again.
 
 Overall error (:class:`Evaluator`)
     ``error`` (the authors' definition, what every figure and claim uses): for each
@@ -128,7 +128,7 @@ class SimulationParams:
     learn_grabs: str = "position"
     max_actions: int = 200000
     travel_times: str = "kinds"
-    move_time_s: Mapping[str, float] = field(
+    move_time_s: dict[str, float] = field(
         default_factory=lambda: dict(travel_mod.AUTHORS_MOVE_TIME_S)
     )
     travel_scale: float = 1.0

@@ -37,9 +37,10 @@ Observation: a ``Dict`` of what a strategy may see (:class:`rliac.explore.enviro
 
 Reward (``reward=``)
     ``"progress"`` (default, the paper's reward of Eq. 5 with the ``progress``
-    motivation): after a step that learnt a frame, the learning progress ``LP_i``
-    (:meth:`rliac.explore.progress.ProgressTracker.progress`: under ``progress.sign``, ``|LP|`` by default) of the region learnt in; 0 for
-    a step that learnt nothing (a move).  It needs the region errors measured
+    motivation): after a step that learnt a frame, the learning progress ``LP_i`` of
+    the region learnt in under ``progress.sign`` (``|LP|`` by default;
+    :meth:`rliac.explore.progress.ProgressTracker.progress`); 0 for a step that learnt
+    nothing (a move).  It needs the region errors measured
     (``"progress"`` in ``reads``, the default).
     ``"error_decrease"``: the decrease of the overall error (``error`` of the run table)
     over the step, ``error_before - error_after``; it sums over an episode to the

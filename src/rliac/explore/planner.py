@@ -232,9 +232,7 @@ class PlannerParams:
                 f"planner.mode: expected one of {', '.join(MODES)}, got {self.mode!r}"
             )
         if self.ties not in TIES:
-            raise ConfigError(
-                f"planner.ties: expected one of {', '.join(TIES)}, got {self.ties!r}"
-            )
+            raise ConfigError(f"planner.ties: expected one of {', '.join(TIES)}, got {self.ties!r}")
         if self.behaviour not in BEHAVIOURS:
             raise ConfigError(
                 f"planner.behaviour: expected one of {', '.join(BEHAVIOURS)}, "
