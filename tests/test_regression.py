@@ -175,7 +175,9 @@ def test_refresh_and_check_commands(ci_summary, tmp_path, capsys):
     expected = regression.read_expected(out)
     tol = regression.tolerances(expected)["frames"]
     assert tol > 0
-    expected.loc[0, "frames"] += tol / 2
+    # a quarter of the tolerance: the move cannot shrink the recomputed tolerance below it
+    # (half the smallest gap, which the move narrows by at most this much)
+    expected.loc[0, "frames"] += tol / 4
     expected.to_csv(out, sep="\t", index=False, lineterminator="\n", float_format="%.10g")
     capsys.readouterr()
     assert main(["regression", "check", str(ci_summary), "--expected", str(out)]) == 1
