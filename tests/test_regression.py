@@ -14,6 +14,7 @@ import itertools
 import json
 import shutil
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -175,9 +176,12 @@ def test_refresh_and_check_commands(ci_summary, tmp_path, capsys):
     expected = regression.read_expected(out)
     tol = regression.tolerances(expected)["frames"]
     assert tol > 0
-    # a quarter of the tolerance: the move cannot shrink the recomputed tolerance below it
-    # (half the smallest gap, which the move narrows by at most this much)
-    expected.loc[0, "frames"] += tol / 4
+    # a row whose value no other run of its graph shares (moving one of two equal values
+    # makes a new, smaller gap), by a quarter of the tolerance: the recomputed tolerance,
+    # half the smallest gap, which the move narrows by at most this much, stays above it
+    shared = expected.groupby("graph")["frames"].transform(lambda v: v.duplicated(keep=False))
+    i = int(np.flatnonzero(~shared.to_numpy())[0])
+    expected.loc[i, "frames"] += tol / 4
     expected.to_csv(out, sep="\t", index=False, lineterminator="\n", float_format="%.10g")
     capsys.readouterr()
     assert main(["regression", "check", str(ci_summary), "--expected", str(out)]) == 1
