@@ -214,7 +214,7 @@ def plot_travel_sweep(table: pd.DataFrame, claims: pd.DataFrame, outputs: Sequen
 
     from rliac.plotting import save_figure
 
-    graphs = list(dict.fromkeys(table["graph"]))
+    graphs = sorted(dict.fromkeys(table["graph"]), key=lambda g: (g != "short", g))
     colours = {"rnd": "tab:grey", "iac": "tab:orange", "rnd_learn": "tab:green"}
     styles = {"rliac_backward": "-", "rliac_forward": "--"}
     with matplotlib.style.context("default"):
