@@ -349,13 +349,15 @@ def test_travel_time_matters_only_to_time_aware():
     assert q[0, RIGHT] > q[0, LEFT] * 1.5
     assert ta.act(0, lp) == RIGHT
     # exact: gamma per action, travel time plays no role -> an exact tie, broken towards
-    # the lowest index (left, the far region).
-    ex = Planner(nb, tt, PlannerParams(mode="exact"))
+    # the lowest index (left, the far region) by the first rule, at random by default.
+    ex = Planner(nb, tt, PlannerParams(mode="exact", ties="first"))
     q = ex.q_values(0, lp)
     assert q[0, LEFT] == q[0, RIGHT]
     assert ex.act(0, lp) == LEFT
+    rand = Planner(nb, tt, PlannerParams(mode="exact"), seed=1)
+    assert {rand.act(0, lp) for _ in range(50)} == {LEFT, RIGHT}
     # paper, horizon 3600 s: the same tie, up to the convergence of the episodes.
-    pa = Planner(nb, tt, PlannerParams(), seed=0)
+    pa = Planner(nb, tt, PlannerParams(ties="first"), seed=0)
     q = pa.q_values(0, lp)
     np.testing.assert_allclose(q[0, LEFT], q[0, RIGHT], rtol=1e-9)
     assert pa.act(0, lp) == LEFT
