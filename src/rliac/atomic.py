@@ -162,6 +162,15 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         raise
 
 
+def _temporary_folder(path: Path) -> tuple[str, Path]:
+    """A fresh temporary folder next to ``path`` (its parent made if need be, the
+    leftovers of killed writes of ``path`` removed first) and the prefix of its name."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    remove_leftovers(path)
+    prefix = f".{path.name}.{_host()}-{os.getpid()}."
+    return prefix, _mkdtemp(prefix, path)
+
+
 @contextlib.contextmanager
 def atomic_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a fresh temporary directory next to ``path``; move it to ``path`` on success.
@@ -172,10 +181,7 @@ def atomic_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
     (:func:`remove_leftovers`).
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    remove_leftovers(path)
-    prefix = f".{path.name}.{_host()}-{os.getpid()}."
-    tmp = _mkdtemp(prefix, path)
+    prefix, tmp = _temporary_folder(path)
     try:
         yield tmp
         os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp makes the folder private (0700)
@@ -200,11 +206,7 @@ def staging_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
     It is named like :func:`atomic_dir`'s temporary folders, so that one a killed
     process left is removed by the next write (:func:`remove_leftovers`).
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    remove_leftovers(path)
-    prefix = f".{path.name}.{_host()}-{os.getpid()}."
-    tmp = _mkdtemp(prefix, path)
+    prefix, tmp = _temporary_folder(Path(path))
     try:
         yield tmp
     finally:
